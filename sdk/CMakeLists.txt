@@ -1,0 +1,59 @@
+# libprotoplan_sdk: the public headers and the SDK's own code (parameters, diagnostics,
+# meshes, hashes, interface glue). The only thing plugin authors depend on.
+configure_file(include/protoplan/version.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/include/protoplan/version.h @ONLY)
+
+add_library(protoplan_sdk SHARED
+  src/collision.cpp
+  src/diagnostics.cpp
+  src/geometry.cpp
+  src/hash.cpp
+  src/interfaces.cpp
+  src/mesh.cpp
+  src/params.cpp
+  src/rng.cpp
+  src/scene_model.cpp)
+add_library(protoplan::sdk ALIAS protoplan_sdk)
+set_target_properties(protoplan_sdk PROPERTIES
+  OUTPUT_NAME protoplan_sdk
+  VERSION ${PROTOPLAN_SDK_VERSION_MAJOR}.${PROTOPLAN_SDK_VERSION_MINOR}.0
+  SOVERSION ${PROTOPLAN_SDK_VERSION_MAJOR}
+  EXPORT_NAME sdk)
+target_include_directories(protoplan_sdk PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(protoplan_sdk PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Qt6::Core)
+target_compile_features(protoplan_sdk PUBLIC cxx_std_20)
+target_link_options(protoplan_sdk PRIVATE "LINKER:-z,defs")
+
+# In-tree plugins use the same function the installed package provides.
+set(PROTOPLAN_SDK_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include CACHE INTERNAL "")
+set(PROTOPLAN_SDK_LIBRARY_DIR ${CMAKE_LIBRARY_OUTPUT_DIRECTORY} CACHE INTERNAL "")
+include(cmake/ProtoplanPlugin.cmake)
+set(PROTOPLAN_PLUGIN_CMAKE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/cmake PARENT_SCOPE)
+
+# Installable package: cmake --install, then find_package(protoplan_sdk) out of tree.
+include(CMakePackageConfigHelpers)
+set(cmake_dest ${CMAKE_INSTALL_LIBDIR}/cmake/protoplan_sdk)
+install(TARGETS protoplan_sdk EXPORT protoplan_sdkTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/protoplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/protoplan/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/protoplan)
+install(DIRECTORY testing/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/protoplan/testing
+        FILES_MATCHING PATTERN "*.h")
+install(EXPORT protoplan_sdkTargets NAMESPACE protoplan:: DESTINATION ${cmake_dest})
+configure_package_config_file(cmake/protoplan_sdkConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/protoplan_sdkConfig.cmake
+  INSTALL_DESTINATION ${cmake_dest}
+  PATH_VARS CMAKE_INSTALL_INCLUDEDIR CMAKE_INSTALL_LIBDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/protoplan_sdkConfigVersion.cmake
+  VERSION ${PROTOPLAN_SDK_VERSION_MAJOR}.${PROTOPLAN_SDK_VERSION_MINOR}
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/protoplan_sdkConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/protoplan_sdkConfigVersion.cmake
+              cmake/ProtoplanPlugin.cmake cmake/abi_probe.cpp
+        DESTINATION ${cmake_dest})

@@ -1,0 +1,89 @@
+#pragma once
+
+/// @file
+/// Triangle meshes and the geometry utilities every plugin needs: bounds, closedness,
+/// point containment, mass properties, content hashes and a few exact primitives.
+/// Meshes are plain values in their own frame (the body's mesh frame), in metres.
+
+#include "protoplan/geometry.h"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace protoplan::sdk {
+
+/// An indexed triangle mesh. Triangles are counter-clockwise seen from outside when the mesh
+/// is a closed surface (outward normals).
+struct Mesh {
+    std::vector<Vec3> vertices;
+    std::vector<std::array<std::int32_t, 3>> triangles;
+
+    std::size_t triangleCount() const { return triangles.size(); }
+    bool empty() const { return triangles.empty(); }
+};
+
+/// Mass properties of a solid bounded by a closed mesh, for a uniform density.
+struct MassProperties {
+    double volume = 0;       ///< m^3, positive for outward-oriented meshes
+    double mass = 0;         ///< kg
+    Vec3 centerOfMass;       ///< in the mesh frame, m
+    Mat3 inertia;            ///< about the centre of mass, mesh-frame axes, kg m^2
+};
+
+/// Bounding box of the vertices in the mesh frame.
+Aabb bounds(const Mesh& mesh);
+
+/// Bounding box of the mesh placed at `pose` (exact over the vertices, not a transformed box).
+Aabb worldBounds(const Mesh& mesh, const Pose& pose);
+
+/// True when every edge is shared by exactly two triangles with opposite orientation — the
+/// mesh bounds a volume, so containment and mass properties are meaningful.
+bool isClosed(const Mesh& mesh);
+
+/// Mass properties for a closed mesh (divergence theorem, exact for polyhedra). Returns
+/// nothing when the mesh is not closed or its volume is not positive.
+std::optional<MassProperties> massProperties(const Mesh& mesh, double density);
+
+/// Whether `point` (mesh frame) lies strictly inside the closed mesh. Uses ray parity with
+/// three fixed, non-axis-aligned rays and takes the majority, so a ray grazing an edge does
+/// not decide alone. Undefined for meshes that are not closed.
+bool containsPoint(const Mesh& mesh, const Vec3& point);
+
+/// Closest point on the mesh surface to `point` (mesh frame), brute force over triangles.
+Vec3 closestSurfacePoint(const Mesh& mesh, const Vec3& point);
+
+/// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection 5.1.5).
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// The smallest extent of the mesh's bounding box, m: the scale of its thinnest feature
+/// as far as motion sub-sampling is concerned.
+double smallestExtent(const Mesh& mesh);
+
+/// Largest distance of a vertex from `center`, m (bounding-sphere radius about it).
+double radiusAbout(const Mesh& mesh, const Vec3& center);
+
+/// SHA-256 (hex) of the vertex and triangle data, independent of where the mesh came from.
+std::string contentHash(const Mesh& mesh);
+
+/// Applies `scale` and then `pose` to every vertex.
+Mesh transformed(const Mesh& mesh, const Pose& pose, double scale = 1.0);
+
+/// Appends `other` to `into` (indices shifted).
+void append(Mesh& into, const Mesh& other);
+
+/// Merges vertices with identical positions and drops triangles that become degenerate.
+/// File formats split vertices at normal and texture seams; welding restores the topology
+/// that isClosed() and containsPoint() need.
+Mesh weldVertices(const Mesh& mesh);
+
+/// An axis-aligned box centred on the origin with the given full extents.
+Mesh makeBox(const Vec3& extents);
+/// A sphere of `radius` centred on the origin: an icosahedron subdivided `subdivisions` times.
+Mesh makeIcosphere(double radius, int subdivisions);
+/// A closed cylinder along +z from z = 0 to z = height with `segments` sides.
+Mesh makeCylinder(double radius, double height, int segments);
+
+}  // namespace protoplan::sdk

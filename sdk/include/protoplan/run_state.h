@@ -1,0 +1,66 @@
+#pragma once
+
+/// @file
+/// RunState: everything that changes during one run of a SceneModel — time, body poses and
+/// velocities, per-robot generalised coordinates and guiding-path progress, the contacts of
+/// the last step, and the run's random number generator. One RunState per run (per thread);
+/// it is plain data that the engine copies to keep the previous step.
+
+#include "protoplan/geometry.h"
+#include "protoplan/rng.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace protoplan::sdk {
+
+/// Kinematic state of one body: mesh-frame pose, velocity of the centre of mass and angular
+/// velocity, all in world coordinates (m/s, rad/s).
+struct BodyState {
+    Pose pose;
+    Vec3 linearVelocity = Vec3::Zero();
+    Vec3 angularVelocity = Vec3::Zero();
+};
+
+/// A contact between two bodies: `point` in the world, `normal` a unit vector pointing from
+/// body A towards body B, `depth` the penetration depth (m, >= 0).
+struct Contact {
+    int bodyA = -1;
+    int bodyB = -1;
+    Vec3 point = Vec3::Zero();
+    Vec3 normal = Vec3::UnitZ();
+    double depth = 0;
+};
+
+/// A guiding path for a robot's reference body: milestones in the world frame, in order; the
+/// last one is the goal position.
+struct GuidingPath {
+    std::vector<Vec3> milestones;
+};
+
+/// Per-robot state. `q` / `qd` are generalised coordinates owned by the dynamics provider
+/// (empty for rigid robots, whose state is their BodyState); `points` are owned by
+/// dynamics that simulate point sets (deformable robots).
+struct RobotState {
+    std::vector<double> q, qd;
+    std::vector<Vec3> points;
+    GuidingPath guide;
+    int milestone = 0;          ///< index of the milestone currently pursued
+    Vec3 target = Vec3::Zero();  ///< position of that milestone
+    bool reached = false;
+    double pathLength = 0;  ///< distance travelled by the reference body so far, m
+};
+
+struct RunState {
+    double time = 0;         ///< simulated time, s
+    std::int64_t step = 0;   ///< number of completed steps
+    std::vector<BodyState> bodies;   ///< one per SceneModel::bodies
+    std::vector<RobotState> robots;  ///< one per SceneModel::robots
+    std::vector<Contact> contacts;   ///< contacts resolved during the last step
+    Rng rng;
+
+    /// Every body's pose, indexed like SceneModel::bodies.
+    std::vector<Pose> poses() const;
+};
+
+}  // namespace protoplan::sdk

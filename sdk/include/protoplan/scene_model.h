@@ -1,0 +1,177 @@
+#pragma once
+
+/// @file
+/// SceneModel: a study compiled once into immutable data — bodies with their geometry and
+/// mass properties, robots with start and goal, joints, obstacle motion scripts, the
+/// constraint and component specifications and the simulation settings. Everything that
+/// changes during a run lives in RunState (protoplan/run_state.h). A SceneModel is never
+/// modified after compilation; all its members may be read from any thread.
+///
+/// Frames: every body has a *mesh frame*, the frame its mesh vertices are given in. Poses
+/// in the model and in the run state are mesh-frame poses in the world. The centre of mass
+/// and the inertia tensor are given in the mesh frame.
+
+#include "protoplan/geometry.h"
+#include "protoplan/mesh.h"
+#include "protoplan/params.h"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace protoplan::sdk {
+
+/// One keyframe of an obstacle script: the mesh-frame pose at `time` (s from run start).
+struct Keyframe {
+    double time = 0;
+    Pose pose;
+};
+
+/// How an obstacle moves. The engine samples a script only at the current simulated time;
+/// no component may look ahead (the planner reacts to current poses only).
+struct MotionScript {
+    enum class Type { Static, Keyframes, Velocity };
+    enum class Interpolation { Linear, Step, Smooth };
+
+    Type type = Type::Static;
+    /// Keyframes: times strictly increasing; before the first the first pose holds, after
+    /// the last the last pose holds unless `loop` is set.
+    std::vector<Keyframe> keyframes;
+    /// Linear: lerp/slerp; Step: hold each keyframe; Smooth: smoothstep-eased lerp/slerp.
+    Interpolation interpolation = Interpolation::Linear;
+    /// Velocity: constant linear velocity of the mesh-frame origin (m/s, world) and angular
+    /// velocity about that origin (rad/s, world axes).
+    Vec3 linearVelocity = Vec3::Zero();
+    Vec3 angularVelocity = Vec3::Zero();
+    /// Keyframes: repeat with the period of the last keyframe time. Velocity: restart from
+    /// the initial pose every `period` seconds (a conveyor's loop); 0 means never.
+    bool loop = false;
+    double period = 0;
+
+    bool isStatic() const { return type == Type::Static; }
+    /// The mesh-frame pose at simulated time `t` (s, t >= 0) for a body starting at `initial`.
+    Pose sample(const Pose& initial, double t) const;
+};
+
+enum class BodyRole { Robot, Obstacle };
+
+/// A rigid body (or, for deformable robots, the rest shape of one). Mass properties are in the
+/// mesh frame: `centerOfMass` is a point of the mesh frame, `inertia` is about the centre of
+/// mass with mesh-frame axes.
+struct Body {
+    std::string name;
+    BodyRole role = BodyRole::Obstacle;
+    int robot = -1;  ///< index into SceneModel::robots, -1 for obstacles
+    std::shared_ptr<const Mesh> mesh;
+    std::string meshFile;  ///< as the study names it
+    std::string meshHash;  ///< contentHash() of the mesh
+    bool closed = false;   ///< isClosed(mesh): containment and volume are meaningful
+    Pose initialPose;
+    bool solid = true;  ///< false: permeable, never in a collision pair
+    double mass = 1;
+    Vec3 centerOfMass = Vec3::Zero();
+    Mat3 inertia = Mat3::Identity();
+    MotionScript motion;  ///< obstacles only
+    std::array<float, 4> color{0.7f, 0.7f, 0.7f, 1.0f};  ///< linear RGBA in [0, 1]
+    Aabb localBounds;        ///< of the mesh, mesh frame
+    double featureSize = 0;  ///< smallestExtent(mesh), m
+    double boundingRadius = 0;  ///< of the mesh about the centre of mass, m
+};
+
+enum class JointType { Fixed, Revolute, Continuous, Prismatic, Ball };
+
+/// A joint between two bodies (parent -1 = world). `origin` is the joint frame in the
+/// parent's mesh frame at zero joint position; `axis` is a unit vector in the joint frame.
+struct Joint {
+    std::string name;
+    JointType type = JointType::Fixed;
+    int parent = -1;
+    int child = -1;
+    Pose origin;
+    Vec3 axis = Vec3::UnitZ();
+    bool limited = false;
+    double lower = 0, upper = 0;  ///< rad or m
+};
+
+/// A robot's goal: a pose of its reference body (position and, optionally, orientation).
+struct Goal {
+    Vec3 position = Vec3::Zero();
+    bool hasOrientation = false;
+    Quat orientation = Quat::Identity();
+    double positionTolerance = 1e-3;    ///< m
+    double orientationTolerance = 0.05;  ///< rad
+};
+
+/// A robot: the bodies it is made of, its start and goal, and the user's waypoints.
+struct Robot {
+    std::string name;
+    std::string type;  ///< "rigid" in SDK 1.0; dynamics providers declare what they support
+    std::vector<int> bodies;
+    int referenceBody = -1;  ///< body whose mesh-frame origin the goal and waypoints refer to
+    Pose start;
+    Goal goal;
+    std::vector<Vec3> waypoints;  ///< user waypoints for the reference body, world frame
+    nlohmann::json options = nlohmann::json::object();  ///< type-specific settings
+};
+
+/// A component the study names: provider kind, name and validated parameters.
+struct ComponentSpec {
+    std::string name;
+    ParamValues params;
+    std::string pointer;  ///< where in the study it was named
+};
+
+/// One entry of the study's "constraints" list.
+struct ConstraintSpec {
+    std::string type;
+    ParamValues params;
+    std::string pointer;
+};
+
+struct SimulationSettings {
+    double timeStep = 0.002;     ///< h, s
+    std::int64_t maxSteps = 100000;
+    /// Stuck when the closest approach of a robot to its current target has not improved by
+    /// `stuckProgress` metres within `stuckSteps` steps.
+    std::int64_t stuckSteps = 2000;
+    double stuckProgress = 1e-4;
+    /// A waypoint counts as passed when the reference body is within this distance, m.
+    double milestoneTolerance = 2e-3;
+    /// Steps between recorded trajectory states (1 = every step).
+    std::int64_t recordEvery = 1;
+};
+
+struct SceneModel {
+    std::string name;
+    std::string studyFile;    ///< path as given on the command line
+    std::string studyDir;     ///< directory relative files were resolved against
+    std::string studySha256;  ///< of the study file's bytes
+    std::uint64_t seed = 0;
+
+    std::vector<Body> bodies;
+    std::vector<Robot> robots;
+    std::vector<Joint> joints;
+    /// Pairs of body indices (first < second) that must never interpenetrate: every pair of
+    /// solid bodies with at least one robot body, minus the study's allowed-contact pairs.
+    std::vector<std::pair<int, int>> collisionPairs;
+
+    std::vector<ConstraintSpec> constraints;
+    ComponentSpec dynamics, collision, solver, sampler;
+    SimulationSettings simulation;
+    nlohmann::json outputs = nlohmann::json::object();
+
+    /// Index of the body / robot of that name, -1 if none.
+    int findBody(const std::string& name) const;
+    int findRobot(const std::string& name) const;
+    /// Every body's pose at t = 0 (robots at their start, obstacles at their initial pose).
+    std::vector<Pose> initialPoses() const;
+    /// Collision pairs that involve `body`.
+    std::vector<std::pair<int, int>> pairsOf(int body) const;
+    /// Total triangle count of all bodies.
+    std::size_t triangleCount() const;
+};
+
+}  // namespace protoplan::sdk

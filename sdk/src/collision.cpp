@@ -1,0 +1,89 @@
+#include "protoplan/collision.h"
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+namespace protoplan::sdk {
+namespace {
+
+class ScopedTimer {
+public:
+    explicit ScopedTimer(double& sink) : sink_(sink), start_(std::chrono::steady_clock::now()) {}
+    ~ScopedTimer() {
+        sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
+
+private:
+    double& sink_;
+    std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+CollisionWorld::~CollisionWorld() = default;
+
+void CollisionWorld::checkPairs(const std::vector<BodyPair>& pairs) const {
+    const int n = int(model_->bodies.size());
+    for (const auto& [a, b] : pairs)
+        if (a < 0 || b < 0 || a >= n || b >= n || a == b)
+            throw std::invalid_argument("collision query: invalid body pair (" +
+                                        std::to_string(a) + ", " + std::to_string(b) +
+                                        ") for a model of " + std::to_string(n) + " bodies");
+}
+
+void CollisionWorld::update(std::span<const Pose> poses) {
+    if (poses.size() != model_->bodies.size())
+        throw std::invalid_argument("CollisionWorld::update: " + std::to_string(poses.size()) +
+                                    " poses for " + std::to_string(model_->bodies.size()) +
+                                    " bodies");
+    ScopedTimer t(stats_.seconds);
+    ++stats_.updateCalls;
+    doUpdate(poses);
+}
+
+void CollisionWorld::updateBody(int body, const Pose& pose) {
+    if (body < 0 || body >= int(model_->bodies.size()))
+        throw std::invalid_argument("CollisionWorld::updateBody: no body " + std::to_string(body));
+    ScopedTimer t(stats_.seconds);
+    ++stats_.updateCalls;
+    doUpdateBody(body, pose);
+}
+
+void CollisionWorld::updateVertices(int body, std::span<const Vec3> vertices) {
+    if (body < 0 || body >= int(model_->bodies.size()))
+        throw std::invalid_argument("CollisionWorld::updateVertices: no body " +
+                                    std::to_string(body));
+    if (vertices.size() != model_->bodies[body].mesh->vertices.size())
+        throw std::invalid_argument("CollisionWorld::updateVertices: vertex count differs from "
+                                    "the mesh of body \"" + model_->bodies[body].name + "\"");
+    if (!capabilities().deformable)
+        throw std::logic_error("this collision backend does not support deforming bodies");
+    ScopedTimer t(stats_.seconds);
+    ++stats_.updateCalls;
+    doUpdateVertices(body, vertices);
+}
+
+void CollisionWorld::doUpdateVertices(int, std::span<const Vec3>) {
+    throw std::logic_error("this collision backend does not support deforming bodies");
+}
+
+void CollisionWorld::collide(const CollisionRequest& request, CollisionResult& result) {
+    checkPairs(request.pairs);
+    result.clear();
+    ScopedTimer t(stats_.seconds);
+    ++stats_.collideCalls;
+    doCollide(request, result);
+}
+
+void CollisionWorld::distance(const DistanceRequest& request, DistanceResult& result) {
+    checkPairs(request.pairs);
+    if (!capabilities().distance)
+        throw std::logic_error("this collision backend does not support distance queries");
+    result.clear();
+    ScopedTimer t(stats_.seconds);
+    ++stats_.distanceCalls;
+    doDistance(request, result);
+}
+
+}  // namespace protoplan::sdk

@@ -1,0 +1,88 @@
+#include "protoplan/scene_model.h"
+
+#include "protoplan/run_state.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace protoplan::sdk {
+namespace {
+
+Quat rotationFromVector(const Vec3& w, double t) {
+    const double angle = w.norm() * t;
+    if (angle == 0) return Quat::Identity();
+    return Quat(Eigen::AngleAxisd(angle, w.normalized()));
+}
+
+}  // namespace
+
+Pose MotionScript::sample(const Pose& initial, double t) const {
+    switch (type) {
+        case Type::Static: return initial;
+        case Type::Velocity: {
+            const double tt = (loop && period > 0) ? std::fmod(t, period) : t;
+            Pose p;
+            p.position = initial.position + linearVelocity * tt;
+            p.orientation = (rotationFromVector(angularVelocity, tt) * initial.orientation).normalized();
+            return p;
+        }
+        case Type::Keyframes: {
+            if (keyframes.empty()) return initial;
+            double tt = t;
+            const double last = keyframes.back().time;
+            if (loop && last > 0) tt = std::fmod(t, last);
+            if (tt <= keyframes.front().time) return keyframes.front().pose;
+            if (tt >= last) return keyframes.back().pose;
+            auto it = std::upper_bound(keyframes.begin(), keyframes.end(), tt,
+                                       [](double x, const Keyframe& k) { return x < k.time; });
+            const Keyframe& b = *it;
+            const Keyframe& a = *(it - 1);
+            double s = (tt - a.time) / (b.time - a.time);
+            if (interpolation == Interpolation::Step) return a.pose;
+            if (interpolation == Interpolation::Smooth) s = s * s * (3 - 2 * s);
+            return interpolate(a.pose, b.pose, s);
+        }
+    }
+    return initial;
+}
+
+int SceneModel::findBody(const std::string& n) const {
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+        if (bodies[i].name == n) return int(i);
+    return -1;
+}
+
+int SceneModel::findRobot(const std::string& n) const {
+    for (std::size_t i = 0; i < robots.size(); ++i)
+        if (robots[i].name == n) return int(i);
+    return -1;
+}
+
+std::vector<Pose> SceneModel::initialPoses() const {
+    std::vector<Pose> out;
+    out.reserve(bodies.size());
+    for (const auto& b : bodies) out.push_back(b.initialPose);
+    return out;
+}
+
+std::vector<std::pair<int, int>> SceneModel::pairsOf(int body) const {
+    std::vector<std::pair<int, int>> out;
+    for (const auto& p : collisionPairs)
+        if (p.first == body || p.second == body) out.push_back(p);
+    return out;
+}
+
+std::size_t SceneModel::triangleCount() const {
+    std::size_t n = 0;
+    for (const auto& b : bodies) n += b.mesh ? b.mesh->triangleCount() : 0;
+    return n;
+}
+
+std::vector<Pose> RunState::poses() const {
+    std::vector<Pose> out;
+    out.reserve(bodies.size());
+    for (const auto& b : bodies) out.push_back(b.pose);
+    return out;
+}
+
+}  // namespace protoplan::sdk
