@@ -1,0 +1,8 @@
+# First-party plugins: each a shared library built with protoplan_add_plugin(), using only
+# the SDK (protoplan::sdk) and its own third-party libraries.
+add_subdirectory(importer_assimp)
+add_subdirectory(collision_fcl)
+add_subdirectory(dynamics_rigid)
+add_subdirectory(constraints_standard)
+add_subdirectory(solver_gauss_seidel)
+add_subdirectory(sampler_waypoints)

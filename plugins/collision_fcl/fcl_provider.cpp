@@ -1,0 +1,37 @@
+#include "fcl_provider.h"
+
+#include "fcl_world.h"
+
+namespace protoplan::plugins::collision_fcl {
+
+sdk::ProviderInfo FclCollisionProvider::info() const {
+    sdk::ProviderInfo i;
+    i.name = "fcl";
+    i.version = PROTOPLAN_PLUGIN_VERSION;
+    i.summary = "exact mesh collision and distance (FCL, BVH of OBBRSS) with broad phase and "
+                "containment detection";
+    i.parameters = {sdk::param("containment", sdk::ParamType::Bool,
+                               "also report a body wholly inside a closed mesh (FCL alone "
+                               "tests surfaces only)")
+                        .withDefault(true)};
+    i.capabilities = {"exact", "distance", "containment", "broadphase"};
+    return i;
+}
+
+sdk::CollisionCapabilities FclCollisionProvider::capabilities(const sdk::ParamValues& params) const {
+    return {sdk::CollisionAccuracy::Exact, true, params.getBool("containment"), false};
+}
+
+std::unique_ptr<sdk::CollisionWorld> FclCollisionProvider::createWorld(
+    const sdk::SceneModel& model, const sdk::ParamValues& params, sdk::Diagnostics& diag) const {
+    for (std::size_t i = 0; i < model.bodies.size(); ++i)
+        if (!model.bodies[i].mesh || model.bodies[i].mesh->empty()) {
+            diag.error("", "fcl: body \"" + model.bodies[i].name + "\" has no triangles");
+            return nullptr;
+        }
+    FclOptions options;
+    options.containment = params.getBool("containment");
+    return makeFclWorld(model, options);
+}
+
+}  // namespace protoplan::plugins::collision_fcl

@@ -1,0 +1,100 @@
+#include "goal_attraction.h"
+
+namespace protoplan::plugins::constraints_standard {
+namespace {
+
+sdk::Vec3 saturate(const sdk::Vec3& v, double limit) {
+    const double n = v.norm();
+    return n > limit ? sdk::Vec3(v * (limit / n)) : v;
+}
+
+}  // namespace
+
+GoalAttraction::GoalAttraction(const sdk::SceneModel& model, double priority,
+                               const GoalAttractionOptions& o)
+    : sdk::SoftConstraint(priority), model_(model), o_(o) {}
+
+std::string GoalAttraction::describe() const {
+    return "goal_attraction(" + model_.robots[o_.robot].name + ")";
+}
+
+void GoalAttraction::computeForces(const sdk::ForceContext& ctx, std::span<sdk::Wrench> wrenches) {
+    const auto& robot = model_.robots[o_.robot];
+    const int b = robot.referenceBody;
+    const auto& body = model_.bodies[b];
+    const auto& s = ctx.state.bodies[b];
+    const sdk::Vec3 target = ctx.state.robots[o_.robot].target;
+    const sdk::Vec3 com = s.pose.transformPoint(body.centerOfMass);
+    if (o_.point) {
+        const sdk::Vec3 p = s.pose.transformPoint(*o_.point);
+        const sdk::Vec3 vp = s.linearVelocity + s.angularVelocity.cross(p - com);
+        const sdk::Vec3 f = body.mass * (saturate(o_.stiffness * (target - p), o_.maxAcceleration) -
+                                         o_.damping * vp);
+        wrenches[b].force += f;
+        wrenches[b].torque += (p - com).cross(f);
+    } else {
+        const sdk::Vec3 e = target - s.pose.position;
+        wrenches[b].force += body.mass * (saturate(o_.stiffness * e, o_.maxAcceleration) -
+                                          o_.damping * s.linearVelocity);
+    }
+    if (o_.orientation && robot.goal.hasOrientation) {
+        sdk::Quat err = robot.goal.orientation * s.pose.orientation.conjugate();
+        if (err.w() < 0) err.coeffs() *= -1;  // the short way round
+        const Eigen::AngleAxisd aa(err);
+        const sdk::Vec3 rot = aa.angle() * aa.axis();
+        const sdk::Mat3 r = s.pose.orientation.toRotationMatrix();
+        const sdk::Mat3 iWorld = r * body.inertia * r.transpose();
+        const sdk::Vec3 alpha = saturate(o_.angularStiffness * rot, o_.maxAngularAcceleration) -
+                                o_.angularDamping * s.angularVelocity;
+        wrenches[b].torque += iWorld * alpha;
+    }
+}
+
+sdk::ProviderInfo GoalAttractionProvider::info() const {
+    sdk::ProviderInfo i;
+    i.name = "goal_attraction";
+    i.version = PROTOPLAN_PLUGIN_VERSION;
+    i.summary = "soft: spring-damper pull of a robot towards its current milestone and goal";
+    using sdk::ParamType;
+    i.parameters = {
+        sdk::param("robot", ParamType::RobotName, "the robot it pulls"),
+        sdk::param("priority", ParamType::Double, "scales the force").withDefault(1.0).range(0, 1),
+        sdk::param("stiffness", ParamType::Double, "acceleration per metre of position error")
+            .withDefault(25.0).range(0, 1e6).inUnit("1/s^2"),
+        sdk::param("damping", ParamType::Double, "acceleration per m/s of velocity")
+            .withDefault(10.0).range(0, 1e6).inUnit("1/s"),
+        sdk::param("max_acceleration", ParamType::Double, "saturation of the spring term")
+            .withDefault(1.0).above(0).inUnit("m/s^2"),
+        sdk::param("point", ParamType::Vec3,
+                   "point of the reference body (mesh frame) that is pulled; default: the "
+                   "body's origin, force at the centre of mass")
+            .optional(),
+        sdk::param("orientation", ParamType::Bool, "also turn towards the goal orientation")
+            .withDefault(false),
+        sdk::param("angular_stiffness", ParamType::Double, "angular acceleration per radian")
+            .withDefault(25.0).range(0, 1e6).inUnit("1/s^2"),
+        sdk::param("angular_damping", ParamType::Double, "angular acceleration per rad/s")
+            .withDefault(10.0).range(0, 1e6).inUnit("1/s"),
+        sdk::param("max_angular_acceleration", ParamType::Double, "saturation of the angular spring")
+            .withDefault(10.0).above(0).inUnit("rad/s^2")};
+    i.capabilities = {"soft"};
+    return i;
+}
+
+std::unique_ptr<sdk::Constraint> GoalAttractionProvider::create(const sdk::SceneModel& model,
+                                                                const sdk::ParamValues& params,
+                                                                sdk::Diagnostics&) const {
+    GoalAttractionOptions o;
+    o.robot = model.findRobot(params.getString("robot"));
+    o.stiffness = params.getDouble("stiffness");
+    o.damping = params.getDouble("damping");
+    o.maxAcceleration = params.getDouble("max_acceleration");
+    if (params.has("point")) o.point = params.getVec3("point");
+    o.orientation = params.getBool("orientation");
+    o.angularStiffness = params.getDouble("angular_stiffness");
+    o.angularDamping = params.getDouble("angular_damping");
+    o.maxAngularAcceleration = params.getDouble("max_angular_acceleration");
+    return std::make_unique<GoalAttraction>(model, params.getDouble("priority"), o);
+}
+
+}  // namespace protoplan::plugins::constraints_standard

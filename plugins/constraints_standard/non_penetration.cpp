@@ -1,0 +1,222 @@
+#include "non_penetration.h"
+
+#include "motion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace protoplan::plugins::constraints_standard {
+namespace {
+
+sdk::Quat expMap(const sdk::Vec3& w, double dt) {
+    const double angle = w.norm() * dt;
+    if (angle < 1e-300) return sdk::Quat::Identity();
+    return sdk::Quat(Eigen::AngleAxisd(angle, w / w.norm()));
+}
+
+}  // namespace
+
+NonPenetration::NonPenetration(const sdk::SceneModel& model, const NonPenetrationOptions& options)
+    : model_(model), options_(options), pairs_(model.collisionPairs) {
+    dynamic_.resize(model.bodies.size());
+    for (std::size_t i = 0; i < model.bodies.size(); ++i)
+        dynamic_[i] = model.bodies[i].role == sdk::BodyRole::Robot;
+    maxStep_ = options.maxSubstepMotion;
+    if (maxStep_ <= 0) {
+        double feature = std::numeric_limits<double>::infinity();
+        for (const auto& [a, b] : pairs_)
+            feature = std::min({feature, model.bodies[a].featureSize, model.bodies[b].featureSize});
+        maxStep_ = std::isfinite(feature) && feature > 0 ? options.motionFraction * feature : 1e-3;
+    }
+}
+
+std::string NonPenetration::describe() const {
+    std::ostringstream os;
+    os << "non_penetration(" << pairs_.size() << " pairs, substep " << maxStep_ << " m)";
+    return os.str();
+}
+
+int NonPenetration::discreteCollisions(sdk::ConstraintContext& ctx) {
+    sdk::CollisionRequest req;
+    req.pairs = pairs_;
+    req.computeContacts = false;
+    sdk::CollisionResult res;
+    a_ = ctx.state.poses();
+    ctx.collision.update(a_);
+    ctx.collision.collide(req, res);
+    return int(res.collidingPairs.size());
+}
+
+double NonPenetration::residual(sdk::ConstraintContext& ctx) {
+    if (pairs_.empty()) return 0;
+    if (projectedStep_ == ctx.previous.step) return discreteCollisions(ctx);
+    // Not yet projected this step: check the whole motion, not only where it ends.
+    a_ = ctx.previous.poses();
+    b_ = ctx.state.poses();
+    const FirstContact fc = findFirstContact(ctx.collision, a_, b_, pairs_, maxStep_, 0, scratch_);
+    return double(fc.pairs.size());
+}
+
+void NonPenetration::fly(const sdk::ConstraintContext& ctx, const std::vector<sdk::Pose>& from,
+                         double dt, std::vector<sdk::Pose>& to) const {
+    to = from;
+    for (std::size_t i = 0; i < from.size(); ++i) {
+        if (!dynamic_[i]) {
+            to[i] = ctx.state.bodies[i].pose;  // obstacles follow their script to the step's end
+            continue;
+        }
+        const auto& body = model_.bodies[i];
+        const auto& s = ctx.state.bodies[i];
+        const sdk::Vec3 com = from[i].transformPoint(body.centerOfMass) + dt * s.linearVelocity;
+        to[i].orientation = (expMap(s.angularVelocity, dt) * from[i].orientation).normalized();
+        to[i].position = com - to[i].orientation * body.centerOfMass;
+    }
+}
+
+void NonPenetration::applyImpulse(sdk::ConstraintContext& ctx, const sdk::BodyPair& pair,
+                                  const std::vector<sdk::Pose>& freePoses,
+                                  const std::vector<sdk::Pose>& hitPoses) {
+    const auto [a, b] = pair;
+    // Contact frame from the closest points at the free poses; from FCL contacts at the hit
+    // poses when the free poses are too close to measure a direction.
+    sdk::Vec3 normal = sdk::Vec3::Zero(), point = sdk::Vec3::Zero();
+    ctx.collision.update(freePoses);
+    sdk::DistanceRequest dreq;
+    dreq.pairs = {pair};
+    sdk::DistanceResult dres;
+    ctx.collision.distance(dreq, dres);
+    const auto& pd = dres.pairs.front();
+    if (!pd.penetrating && (pd.pointB - pd.pointA).norm() > 1e-12) {
+        normal = (pd.pointB - pd.pointA).normalized();
+        point = 0.5 * (pd.pointA + pd.pointB);
+    } else {
+        ctx.collision.update(hitPoses);
+        sdk::CollisionRequest creq;
+        creq.pairs = {pair};
+        creq.maxContactsPerPair = 8;
+        sdk::CollisionResult cres;
+        ctx.collision.collide(creq, cres);
+        for (const auto& c : cres.contacts) {
+            normal += c.normal;
+            point += c.point;
+        }
+        if (cres.contacts.empty() || normal.norm() < 1e-12) {
+            // No usable direction: stop the relative motion instead of guessing one.
+            normal = (hitPoses[b].position - hitPoses[a].position);
+            if (normal.norm() < 1e-12) normal = sdk::Vec3::UnitZ();
+            point = 0.5 * (hitPoses[a].position + hitPoses[b].position);
+        } else {
+            point /= double(cres.contacts.size());
+        }
+        normal.normalize();
+    }
+    auto& sa = ctx.state.bodies[a];
+    auto& sb = ctx.state.bodies[b];
+    const auto& ba = model_.bodies[a];
+    const auto& bb = model_.bodies[b];
+    const sdk::Vec3 ca = freePoses[a].transformPoint(ba.centerOfMass);
+    const sdk::Vec3 cb = freePoses[b].transformPoint(bb.centerOfMass);
+    const sdk::Vec3 ra = point - ca, rb = point - cb;
+    auto invInertia = [&](int i) -> sdk::Mat3 {
+        const sdk::Mat3 r = freePoses[i].orientation.toRotationMatrix();
+        return r * model_.bodies[i].inertia.inverse() * r.transpose();
+    };
+    const bool da = dynamic_[a], db = dynamic_[b];
+    const sdk::Mat3 ia = da ? invInertia(a) : sdk::Mat3::Zero();
+    const sdk::Mat3 ib = db ? invInertia(b) : sdk::Mat3::Zero();
+    const double ima = da ? 1.0 / ba.mass : 0, imb = db ? 1.0 / bb.mass : 0;
+    auto effective = [&](const sdk::Vec3& dir) {
+        return ima + imb + dir.dot((ia * ra.cross(dir)).cross(ra)) + dir.dot((ib * rb.cross(dir)).cross(rb));
+    };
+    const sdk::Vec3 vrel = (sa.linearVelocity + sa.angularVelocity.cross(ra)) -
+                           (sb.linearVelocity + sb.angularVelocity.cross(rb));
+    const double vn = vrel.dot(normal);  // > 0: A approaches B
+    if (vn > 0) {
+        const double jn = (1 + options_.restitution) * vn / effective(normal);
+        sdk::Vec3 impulse = -jn * normal;  // on A
+        const sdk::Vec3 vt = vrel - vn * normal;
+        if (options_.friction > 0 && vt.norm() > 1e-12) {
+            const sdk::Vec3 t = vt.normalized();
+            const double jt = std::min(options_.friction * jn, vt.norm() / effective(t));
+            impulse -= jt * t;
+        }
+        if (da) {
+            sa.linearVelocity += ima * impulse;
+            sa.angularVelocity += ia * ra.cross(impulse);
+        }
+        if (db) {
+            sb.linearVelocity -= imb * impulse;
+            sb.angularVelocity -= ib * rb.cross(impulse);
+        }
+    }
+    ctx.state.contacts.push_back({a, b, point, normal, 0.0});
+}
+
+void NonPenetration::project(sdk::ConstraintContext& ctx) {
+    projectedStep_ = ctx.previous.step;
+    if (pairs_.empty()) return;
+    a_ = ctx.previous.poses();
+    b_ = ctx.state.poses();
+    double elapsed = 0;  // fraction of the step already flown
+    for (int event = 0; event < options_.maxEvents; ++event) {
+        const FirstContact fc =
+            findFirstContact(ctx.collision, a_, b_, pairs_, maxStep_, options_.bisections, scratch_);
+        if (!fc.found) {
+            for (std::size_t i = 0; i < b_.size(); ++i)
+                if (dynamic_[i]) ctx.state.bodies[i].pose = b_[i];
+            return;
+        }
+        interpolateAll(a_, b_, fc.free, free_);
+        interpolateAll(a_, b_, fc.hit, hit_);
+        for (const auto& pair : fc.pairs) applyImpulse(ctx, pair, free_, hit_);
+        elapsed += fc.free * (1 - elapsed);
+        a_ = free_;
+        fly(ctx, free_, (1 - elapsed) * ctx.timeStep, b_);
+    }
+    // Out of contact events: stay at the last free poses.
+    for (std::size_t i = 0; i < a_.size(); ++i)
+        if (dynamic_[i]) ctx.state.bodies[i].pose = a_[i];
+}
+
+sdk::ProviderInfo NonPenetrationProvider::info() const {
+    sdk::ProviderInfo i;
+    i.name = "non_penetration";
+    i.version = PROTOPLAN_PLUGIN_VERSION;
+    i.summary = "hard: bodies of every collision pair stay disjoint at the end of each step and "
+                "along it; impulse-based response";
+    using sdk::ParamType;
+    i.parameters = {
+        sdk::param("restitution", ParamType::Double, "coefficient of restitution of contacts")
+            .withDefault(0.0).range(0, 1),
+        sdk::param("friction", ParamType::Double, "Coulomb friction coefficient of contacts")
+            .withDefault(0.0).range(0, 10),
+        sdk::param("max_substep_motion", ParamType::Double,
+                   "largest vertex motion between collision samples; 0 = motion_fraction x the "
+                   "smallest bounding-box extent of any body in a collision pair")
+            .withDefault(0.0).range(0, 1).inUnit("m"),
+        sdk::param("motion_fraction", ParamType::Double,
+                   "fraction of the smallest feature a body may move between collision samples")
+            .withDefault(0.1).range(1e-6, 1),
+        sdk::param("bisections", ParamType::Int, "halvings that locate the time of contact")
+            .withDefault(12).range(0, 60),
+        sdk::param("max_events", ParamType::Int, "contacts resolved per step and relaxation pass")
+            .withDefault(8).range(1, 1000)};
+    i.capabilities = {"hard", "body-level", "continuous"};
+    return i;
+}
+
+std::unique_ptr<sdk::Constraint> NonPenetrationProvider::create(const sdk::SceneModel& model,
+                                                                const sdk::ParamValues& params,
+                                                                sdk::Diagnostics&) const {
+    NonPenetrationOptions o;
+    o.restitution = params.getDouble("restitution");
+    o.friction = params.getDouble("friction");
+    o.maxSubstepMotion = params.getDouble("max_substep_motion");
+    o.motionFraction = params.getDouble("motion_fraction");
+    o.bisections = int(params.getInt("bisections"));
+    o.maxEvents = int(params.getInt("max_events"));
+    return std::make_unique<NonPenetration>(model, o);
+}
+
+}  // namespace protoplan::plugins::constraints_standard

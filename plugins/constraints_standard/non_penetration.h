@@ -1,0 +1,60 @@
+#pragma once
+
+// Non-penetration (hard, body level; SPEC §1): no two bodies of a collision pair may
+// interpenetrate at the end of a step, nor on the way there. The motion of a step is
+// sub-sampled (no vertex moves more than `max_substep_motion` between samples); at the first
+// contact the bodies are backed off to the last free fraction (bisection), an impulse with
+// restitution and Coulomb friction is applied at the closest points, and the rest of the
+// step is flown with the new velocities, for at most `max_events` contacts per step.
+// Residual: the number of colliding pairs (0 when disjoint, 1 per pair otherwise).
+
+#include "protoplan/constraint.h"
+
+namespace protoplan::plugins::constraints_standard {
+
+struct NonPenetrationOptions {
+    double restitution = 0;
+    double friction = 0;
+    double maxSubstepMotion = 0;  ///< m; 0: motionFraction x smallest feature
+    double motionFraction = 0.1;
+    int bisections = 12;
+    int maxEvents = 8;
+};
+
+class NonPenetration final : public sdk::HardConstraint {
+public:
+    NonPenetration(const sdk::SceneModel& model, const NonPenetrationOptions& options);
+    std::string type() const override { return "non_penetration"; }
+    std::string describe() const override;
+    sdk::ConstraintLevel level() const override { return sdk::ConstraintLevel::Body; }
+    double residual(sdk::ConstraintContext& ctx) override;
+    void project(sdk::ConstraintContext& ctx) override;
+
+    /// The motion resolution in use, m.
+    double substepMotion() const { return maxStep_; }
+
+private:
+    void applyImpulse(sdk::ConstraintContext& ctx, const sdk::BodyPair& pair,
+                      const std::vector<sdk::Pose>& freePoses, const std::vector<sdk::Pose>& hitPoses);
+    void fly(const sdk::ConstraintContext& ctx, const std::vector<sdk::Pose>& from, double dt,
+             std::vector<sdk::Pose>& to) const;
+    int discreteCollisions(sdk::ConstraintContext& ctx);
+
+    const sdk::SceneModel& model_;
+    NonPenetrationOptions options_;
+    double maxStep_ = 0;
+    std::vector<sdk::BodyPair> pairs_;
+    std::vector<bool> dynamic_;
+    std::int64_t projectedStep_ = -1;  ///< previous.step of the last project() call
+    std::vector<sdk::Pose> a_, b_, scratch_, free_, hit_;
+};
+
+class NonPenetrationProvider final : public sdk::ConstraintProvider {
+public:
+    sdk::ProviderInfo info() const override;
+    bool hard() const override { return true; }
+    std::unique_ptr<sdk::Constraint> create(const sdk::SceneModel& model, const sdk::ParamValues& params,
+                                            sdk::Diagnostics& diag) const override;
+};
+
+}  // namespace protoplan::plugins::constraints_standard

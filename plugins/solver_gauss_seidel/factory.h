@@ -1,0 +1,21 @@
+#pragma once
+
+#include "gauss_seidel.h"
+#include "protoplan/qt_plugin.h"
+
+#include <QObject>
+
+namespace protoplan::plugins::solver_gauss_seidel {
+
+class Factory : public QObject, public sdk::PluginFactory {
+    Q_OBJECT
+    Q_PLUGIN_METADATA(IID PROTOPLAN_PLUGIN_IID FILE "protoplan_plugin_metadata.json")
+    Q_INTERFACES(protoplan::sdk::PluginFactory)
+public:
+    sdk::BuildInfo buildInfo() const override { return PROTOPLAN_THIS_BUILD; }
+    std::vector<std::unique_ptr<sdk::Provider>> createProviders() const override {
+        return sdk::makeProviders<GaussSeidelProvider>();
+    }
+};
+
+}  // namespace protoplan::plugins::solver_gauss_seidel
