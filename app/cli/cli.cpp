@@ -1,0 +1,59 @@
+#include "cli/cli.h"
+
+#include "build_info.h"
+#include "protoplan/abi.h"
+#include "protoplan/version.h"
+
+#include <cstdio>
+
+namespace protoplan::app::cli {
+
+std::string versionLine() {
+    return std::string("protoplan ") + PROTOPLAN_PROGRAM_VERSION_STRING + " (SDK " PROTOPLAN_SDK_VERSION_STRING
+           ", ABI " PROTOPLAN_ABI_TAG ", git " + kGitRevision + ", " + kBuildType + ")";
+}
+
+namespace {
+
+void usage(std::FILE* out) {
+    std::fprintf(out,
+                 "usage: protoplan <command> [options]\n\n"
+                 "commands:\n"
+                 "  run STUDY --out DIR [--quiet] [--seed N] [--max-steps N]\n"
+                 "                         plan a study; write metrics, trajectory and log to DIR\n"
+                 "  validate STUDY         check a study file; print every problem found\n"
+                 "  verify STUDY TRAJECTORY\n"
+                 "                         re-check a saved trajectory for collisions and limits\n"
+                 "  plugins [--json]       list accepted providers and rejected libraries\n"
+                 "  --version              print program and SDK versions\n\n"
+                 "every command takes --plugin-dir DIR (repeatable) and --help.\n"
+                 "exit codes: 0 ok, 1 internal error, 2 bad input, 3 planning failed / violations.\n");
+}
+
+}  // namespace
+
+int run(const QStringList& args) {
+    if (args.size() < 2) {
+        usage(stderr);
+        return kExitBadInput;
+    }
+    const QString cmd = args.at(1);
+    const QStringList rest = args.mid(1);
+    if (cmd == "--version" || cmd == "version") {
+        std::printf("%s\n", versionLine().c_str());
+        return kExitOk;
+    }
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+        usage(stdout);
+        return kExitOk;
+    }
+    if (cmd == "plugins") return cmdPlugins(rest);
+    if (cmd == "validate") return cmdValidate(rest);
+    if (cmd == "run") return cmdRun(rest);
+    if (cmd == "verify") return cmdVerify(rest);
+    std::fprintf(stderr, "protoplan: unknown command \"%s\"; commands: run, validate, verify, plugins, --version\n",
+                 qPrintable(cmd));
+    return kExitBadInput;
+}
+
+}  // namespace protoplan::app::cli

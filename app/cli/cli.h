@@ -1,0 +1,35 @@
+#pragma once
+
+// The `protoplan` command line (docs/cli.md): subcommands and their exit codes.
+//   0  success (run: every robot reached its goal; validate/verify: valid)
+//   1  internal error
+//   2  bad input (command line, study file, meshes, trajectory)
+//   3  run: planning ran but failed (reason in metrics.json); verify: violations found
+
+#include <QStringList>
+
+#include <string>
+#include <vector>
+
+namespace protoplan::app::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitFailed = 3;
+
+/// Entry point after QCoreApplication exists.
+int run(const QStringList& args);
+
+int cmdPlugins(const QStringList& args);
+int cmdValidate(const QStringList& args);
+int cmdRun(const QStringList& args);
+int cmdVerify(const QStringList& args);
+
+/// Parses `args` (argv[1..], the subcommand first) with the options common to every
+/// subcommand plus `extra`; on error prints usage to stderr and returns false.
+class Parser;
+
+std::string versionLine();
+
+}  // namespace protoplan::app::cli

@@ -1,0 +1,189 @@
+#include "cli/cli.h"
+#include "cli/options.h"
+
+#include "engine/components.h"
+#include "engine/engine.h"
+#include "plugins/plugin_registry.h"
+#include "report/atomic_file.h"
+#include "report/metrics.h"
+#include "report/provenance.h"
+#include "report/run_log.h"
+#include "study/study_loader.h"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
+namespace protoplan::app::cli {
+namespace {
+
+std::atomic<bool> gStop{false};
+
+extern "C" void onSignal(int) { gStop.store(true); }
+
+void installSignalHandlers() {
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string joinArgs(const QStringList& args) { return ("protoplan " + args.join(' ')).toStdString(); }
+
+bool parseUnsigned(const QString& s, std::uint64_t& out) {
+    bool ok = false;
+    out = s.toULongLong(&ok);
+    return ok;
+}
+
+// Bad input: the diagnostics go to stderr and into run.log, and nothing else is written.
+int badInput(const sdk::Diagnostics& diag, RunLog& log, const std::string& logPath) {
+    std::fputs(diag.format().c_str(), stderr);
+    log.line("study: " + std::to_string(diag.errorCount()) + " error(s); nothing was run:");
+    log.line(diag.format());
+    log.write(logPath);
+    return kExitBadInput;
+}
+
+}  // namespace
+
+int cmdRun(const QStringList& args) {
+    Options o("run STUDY --out DIR [--quiet] [--seed N] [--max-steps N] [--plugin-dir DIR]", {"STUDY"});
+    o.add({"out", "Directory for metrics.json, trajectory.json/.csv and run.log.", "DIR"});
+    o.add({{"q", "quiet"}, "No progress on stderr."});
+    o.add({"seed", "Overrides the study's seed.", "N"});
+    o.add({"max-steps", "Overrides simulation.max_steps.", "N"});
+    if (!o.parse(args)) return o.helped() ? kExitOk : kExitBadInput;
+    if (!o.isSet("out") || o.value("out").isEmpty()) {
+        std::fprintf(stderr, "protoplan run: --out DIR is required\n");
+        return kExitBadInput;
+    }
+    RunOptions ro;
+    std::uint64_t n = 0;
+    if (o.isSet("seed")) {
+        if (!parseUnsigned(o.value("seed"), n)) {
+            std::fprintf(stderr, "protoplan run: --seed must be a non-negative integer, got \"%s\"\n", qPrintable(o.value("seed")));
+            return kExitBadInput;
+        }
+        ro.seed = n;
+    }
+    if (o.isSet("max-steps")) {
+        if (!parseUnsigned(o.value("max-steps"), n)) {
+            std::fprintf(stderr, "protoplan run: --max-steps must be a non-negative integer, got \"%s\"\n",
+                         qPrintable(o.value("max-steps")));
+            return kExitBadInput;
+        }
+        ro.maxSteps = std::int64_t(n);
+    }
+    const bool quiet = o.isSet("quiet");
+    const std::string out = o.value("out").toStdString();
+    const std::string studyPath = o.positional(0);
+    const std::string logPath = (std::filesystem::path(out) / "run.log").string();
+    RunLog log;
+    log.line("protoplan: " + versionLine());
+    log.line("protoplan: " + joinArgs(args));
+    log.line("protoplan: started " + utcNow());
+
+    const auto t0 = std::chrono::steady_clock::now();
+    PluginRegistry registry;
+    registry.loadDirectories(PluginRegistry::searchPath(o.pluginDirs()));
+    const double pluginsMs = msSince(t0);
+    for (const auto& e : registry.providers())
+        log.line("plugins: " + std::string(sdk::kindName(e.kind)) + " \"" + e.name + "\" " + e.version + " from " + e.library);
+    for (const auto& r : registry.rejections()) log.line("plugins: rejected " + r.path + ": " + r.reason);
+
+    const auto t1 = std::chrono::steady_clock::now();
+    LoadedStudy study = loadStudy(studyPath, registry);
+    if (!study.ok()) return badInput(study.diagnostics, log, logPath);
+    std::fputs(study.diagnostics.format().c_str(), stderr);  // warnings
+    const sdk::SceneModel& model = *study.model;
+    log.line("study: \"" + model.name + "\" from " + studyPath + " (sha256 " + model.studySha256 + "), " +
+             std::to_string(model.bodies.size()) + " bodies, " + std::to_string(model.triangleCount()) +
+             " triangles, " + std::to_string(model.collisionPairs.size()) + " collision pairs");
+    sdk::Diagnostics diag;
+    auto components = createComponents(model, registry, diag);
+    for (auto& d : diag.items()) d.file = studyPath;
+    if (!components) return badInput(diag, log, logPath);
+    const double loadMs = msSince(t1);
+
+    const auto t2 = std::chrono::steady_clock::now();
+    gStop.store(false);
+    ro.stop = &gStop;
+    installSignalHandlers();
+    Engine engine(model, *components, ro);
+    std::vector<std::string> prepLog;
+    if (!engine.prepare(diag, prepLog)) {
+        for (auto& d : diag.items()) d.file = studyPath;
+        return badInput(diag, log, logPath);
+    }
+    log.lines(prepLog);
+    for (auto* c : components->soft) log.line("engine: soft " + c->describe() + ", priority " + std::to_string(c->priority()));
+    for (auto* c : components->hard) log.line("engine: hard " + c->describe());
+    const double prepareMs = msSince(t2);
+    const nlohmann::json startup = {{"plugins", pluginsMs}, {"study_load", loadMs}, {"prepare", prepareMs},
+                                    {"total", pluginsMs + loadMs + prepareMs}};
+    const std::uint64_t seed = ro.seed.value_or(model.seed);
+    const nlohmann::json prov = provenance(model, registry, components->provenance, seed, joinArgs(args));
+
+    RunResult result;
+    try {
+        result = engine.run([&](const Progress& p) {
+            char buf[256];
+            std::snprintf(buf, sizeof buf, "step %lld  t %.3f s  to goal %.4g m  %.0f steps/s  ETA %s",
+                          (long long)p.step, p.simTime, p.distanceToGoal, p.stepsPerSecond,
+                          p.etaSeconds < 0 ? "?" : (std::to_string(int(p.etaSeconds + 0.5)) + " s").c_str());
+            log.line(std::string("engine: ") + buf);
+            if (!quiet) std::fprintf(stderr, "%s\n", buf);
+        });
+    } catch (const std::exception& e) {
+        const std::string why = std::string("internal error: ") + e.what();
+        std::fprintf(stderr, "protoplan: %s\n", why.c_str());
+        log.line("engine: " + why);
+        RunResult failed;
+        failed.status = "failed";
+        failed.reason = why;
+        writeFileAtomically((std::filesystem::path(out) / "metrics.json").string(),
+                            metricsJson(model, failed, prov, startup).dump(2) + "\n");
+        log.write(logPath);
+        return kExitInternal;
+    }
+    log.line("engine: " + result.status + ": " + result.reason);
+    log.line("engine: " + std::to_string(result.steps) + " steps, " + std::to_string(result.simTime) +
+             " s simulated, " + std::to_string(result.wallSeconds) + " s wall");
+
+    namespace fs = std::filesystem;
+    std::string err;
+    auto write = [&](const std::string& name, const std::string& content) {
+        if (!err.empty()) return;
+        err = writeFileAtomically((fs::path(out) / name).string(), content);
+    };
+    write("trajectory.json", trajectoryJson(result.trajectory));
+    if (model.outputs.value("trajectory_csv", true)) write("trajectory.csv", trajectoryCsv(result.trajectory));
+    write("metrics.json", metricsJson(model, result, prov, startup).dump(2) + "\n");
+    if (!err.empty()) {
+        std::fprintf(stderr, "protoplan: %s\n", err.c_str());
+        log.line("report: " + err);
+        log.write(logPath);
+        return kExitInternal;
+    }
+    log.line("report: wrote trajectory.json" + std::string(model.outputs.value("trajectory_csv", true) ? ", trajectory.csv" : "") +
+             ", metrics.json to " + out);
+    if (const std::string e = log.write(logPath); !e.empty()) {
+        std::fprintf(stderr, "protoplan: %s\n", e.c_str());
+        return kExitInternal;
+    }
+    if (!quiet || result.status != "reached_goal")
+        std::fprintf(stderr, "%s: %s (%lld steps, %.3f s simulated, %.2f s wall)\n", result.status.c_str(),
+                     result.reason.c_str(), (long long)result.steps, result.simTime, result.wallSeconds);
+    return result.status == "reached_goal" ? kExitOk : kExitFailed;
+}
+
+}  // namespace protoplan::app::cli

@@ -1,0 +1,66 @@
+#include "cli/cli.h"
+#include "cli/options.h"
+
+#include "plugins/plugin_registry.h"
+#include "report/trajectory.h"
+#include "study/study_loader.h"
+#include "verify/verifier.h"
+
+#include <cstdio>
+
+namespace protoplan::app::cli {
+
+int cmdVerify(const QStringList& args) {
+    Options o("verify STUDY TRAJECTORY [--fraction F] [--resolution M] [--plugin-dir DIR]", {"STUDY", "TRAJECTORY"});
+    o.add({"fraction", "Largest vertex motion between checks, as a fraction of the smallest feature (default 0.1).", "F"});
+    o.add({"resolution", "Largest vertex motion between checks in metres (overrides --fraction).", "M"});
+    if (!o.parse(args)) return o.helped() ? kExitOk : kExitBadInput;
+    VerifyOptions vo;
+    bool ok = true;
+    if (o.isSet("fraction")) vo.fraction = o.value("fraction").toDouble(&ok);
+    if (!ok || !(vo.fraction > 0 && vo.fraction <= 1)) {
+        std::fprintf(stderr, "protoplan verify: --fraction must be a number in (0, 1]\n");
+        return kExitBadInput;
+    }
+    if (o.isSet("resolution")) vo.resolution = o.value("resolution").toDouble(&ok);
+    if (!ok || vo.resolution < 0) {
+        std::fprintf(stderr, "protoplan verify: --resolution must be a positive length in metres\n");
+        return kExitBadInput;
+    }
+    PluginRegistry registry;
+    registry.loadDirectories(PluginRegistry::searchPath(o.pluginDirs()));
+    LoadedStudy study = loadStudy(o.positional(0), registry);
+    std::fputs(study.diagnostics.format().c_str(), stderr);
+    if (!study.ok()) return kExitBadInput;
+    sdk::Diagnostics diag;
+    auto trajectory = readTrajectory(o.positional(1), diag);
+    if (!trajectory) {
+        std::fputs(diag.format().c_str(), stderr);
+        return kExitBadInput;
+    }
+    const auto& model = *study.model;
+    auto* provider = registry.get<sdk::CollisionProvider>(sdk::ProviderKind::Collision, model.collision.name);
+    auto world = provider ? provider->createWorld(model, model.collision.params, diag) : nullptr;
+    if (!world) {
+        std::fputs(diag.format().c_str(), stderr);
+        return kExitBadInput;
+    }
+    const VerifyReport rep = verifyTrajectory(model, *trajectory, *world, vo);
+    for (const auto& e : rep.errors) std::fprintf(stderr, "%s: error: %s\n", o.positional(1).c_str(), e.c_str());
+    if (!rep.errors.empty()) return kExitBadInput;
+    std::printf("checked %zu states and %zu motions (%zu collision checks, resolution %.3g m) with collision "
+                "backend \"%s\"\n",
+                rep.states, rep.motions, rep.samples, rep.resolution, model.collision.name.c_str());
+    std::printf("joint limits: %s\n", rep.jointsChecked ? "checked" : "none in this study");
+    if (rep.violations.empty()) {
+        std::printf("valid: no collisions\n");
+        return kExitOk;
+    }
+    std::printf("%zu violation(s):\n", rep.violations.size());
+    const std::size_t shown = std::min<std::size_t>(rep.violations.size(), 50);
+    for (std::size_t i = 0; i < shown; ++i) std::printf("  %s\n", rep.violations[i].c_str());
+    if (shown < rep.violations.size()) std::printf("  ... and %zu more\n", rep.violations.size() - shown);
+    return kExitFailed;
+}
+
+}  // namespace protoplan::app::cli

@@ -1,0 +1,324 @@
+#include "engine/engine.h"
+
+#include "engine/force_field.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace protoplan::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string vec(const sdk::Vec3& v) {
+    std::ostringstream os;
+    os.precision(4);
+    os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+    return os.str();
+}
+
+}  // namespace
+
+Engine::Engine(const sdk::SceneModel& model, RunComponents& components, const RunOptions& options)
+    : model_(model), c_(components), options_(options),
+      maxSteps_(options.maxSteps.value_or(model.simulation.maxSteps)) {}
+
+void Engine::sampleObstacles(double time) {
+    for (std::size_t i = 0; i < model_.bodies.size(); ++i) {
+        const auto& b = model_.bodies[i];
+        if (b.role != sdk::BodyRole::Obstacle || b.motion.isStatic()) continue;
+        // Only the current time is ever sampled; velocity is the backward difference.
+        auto& s = state_.bodies[i];
+        const sdk::Pose before = s.pose;
+        s.pose = b.motion.sample(b.initialPose, time);
+        const double h = model_.simulation.timeStep;
+        const sdk::Vec3 c0 = before.transformPoint(b.centerOfMass), c1 = s.pose.transformPoint(b.centerOfMass);
+        s.linearVelocity = (c1 - c0) / h;
+        Eigen::AngleAxisd d(s.pose.orientation * before.orientation.conjugate());
+        s.angularVelocity = d.axis() * (d.angle() / h);
+        if (d.angle() > M_PI) s.angularVelocity = d.axis() * ((d.angle() - 2 * M_PI) / h);
+    }
+}
+
+bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
+    const std::uint64_t seed = options_.seed.value_or(model_.seed);
+    state_ = sdk::RunState{};
+    state_.rng = sdk::Rng(seed);
+
+    state_.bodies.resize(model_.bodies.size());
+    for (std::size_t i = 0; i < model_.bodies.size(); ++i) state_.bodies[i].pose = model_.bodies[i].initialPose;
+    state_.robots.resize(model_.robots.size());
+    c_.dynamics->initialize(state_);
+    sampleObstacles(0.0);
+    for (std::size_t i = 0; i < model_.bodies.size(); ++i)
+        if (model_.bodies[i].role == sdk::BodyRole::Obstacle) {
+            state_.bodies[i].linearVelocity.setZero();
+            state_.bodies[i].angularVelocity.setZero();
+        }
+    c_.collision->update(state_.poses());
+    sdk::CollisionRequest req;
+    req.computeContacts = true;
+    sdk::CollisionResult res;
+    c_.collision->collide(req, res);
+    for (const auto& [a, b] : res.collidingPairs) {
+        const int robotBody = model_.bodies[a].role == sdk::BodyRole::Robot ? a : b;
+        const int other = robotBody == a ? b : a;
+        const int r = model_.bodies[robotBody].robot;
+        diag.error("/scene/robots/" + std::to_string(r) + "/start",
+                   "robot \"" + model_.robots[r].name + "\" starts in collision with \"" +
+                       model_.bodies[other].name + "\"; move its start pose or list the pair in "
+                       "/scene/allow_contact");
+    }
+    if (diag.hasErrors()) return false;
+
+    trackers_.assign(model_.robots.size(), Tracker{});
+    const sdk::FlagOrDeadline termination(options_.stop);
+    for (std::size_t r = 0; r < model_.robots.size(); ++r) {
+        auto& rs = state_.robots[r];
+        sdk::SamplerQuery q{model_, int(r), state_.bodies[model_.robots[r].referenceBody].pose,
+                            *c_.collision, state_.rng, termination};
+        const sdk::SamplerResult sr = c_.sampler->plan(q);
+        if (sr.status != sdk::SamplerStatus::Found || sr.path.milestones.empty()) {
+            prepareFailure_ = "sampler \"" + model_.sampler.name + "\" found no guiding path for robot \"" +
+                              model_.robots[r].name + "\": " + (sr.message.empty() ? "no reason given" : sr.message);
+            return true;
+        }
+        rs.guide = sr.path;
+        rs.milestone = 0;
+        rs.target = rs.guide.milestones.front();
+        log.push_back("engine: robot \"" + model_.robots[r].name + "\": guiding path of " +
+                      std::to_string(rs.guide.milestones.size()) + " milestones from sampler \"" +
+                      model_.sampler.name + "\"");
+        trackers_[r].best = std::numeric_limits<double>::infinity();
+    }
+    c_.collision->update(state_.poses());
+    for (const auto& p : model_.collisionPairs) clearancePairs_.push_back(p);
+    return true;
+}
+
+void Engine::record(RunResult& result) {
+    TrajectoryState s;
+    s.step = state_.step;
+    s.time = state_.time;
+    s.poses = state_.poses();
+    result.trajectory.states.push_back(std::move(s));
+}
+
+void Engine::measureClearance(RunResult& result) {
+    if (clearancePairs_.empty()) return;
+    sdk::DistanceRequest req;
+    req.nearestPoints = false;
+    for (const auto& [a, b] : clearancePairs_) {
+        const auto ba = model_.bodies[a].localBounds.transformed(state_.bodies[a].pose);
+        const auto bb = model_.bodies[b].localBounds.transformed(state_.bodies[b].pose);
+        // A box distance at or above the best clearance so far cannot lower it.
+        if (result.minClearance >= 0 && ba.distance(bb) >= result.minClearance) continue;
+        req.pairs.push_back({a, b});
+    }
+    if (req.pairs.empty()) return;
+    sdk::DistanceResult res;
+    c_.collision->update(state_.poses());
+    c_.collision->distance(req, res);
+    for (const auto& d : res.pairs)
+        if (result.minClearance < 0 || d.distance < result.minClearance) result.minClearance = d.distance;
+}
+
+void Engine::updateRobots(RunResult& result, std::string& failure) {
+    const auto& sim = model_.simulation;
+    for (const auto& c : state_.contacts)
+        for (int body : {c.bodyA, c.bodyB}) {
+            const int r = model_.bodies[body].robot;
+            if (r < 0) continue;
+            trackers_[r].lastContactBody = body == c.bodyA ? c.bodyB : c.bodyA;
+            trackers_[r].lastContactStep = state_.step;
+        }
+    for (std::size_t r = 0; r < model_.robots.size(); ++r) {
+        const auto& robot = model_.robots[r];
+        auto& rs = state_.robots[r];
+        const sdk::Pose& pose = state_.bodies[robot.referenceBody].pose;
+        rs.pathLength += (pose.position - previous_.bodies[robot.referenceBody].pose.position).norm();
+        const int last = int(rs.guide.milestones.size()) - 1;
+        while (rs.milestone < last && (pose.position - rs.guide.milestones[rs.milestone]).norm() < sim.milestoneTolerance) {
+            ++rs.milestone;
+            trackers_[r].best = std::numeric_limits<double>::infinity();
+            trackers_[r].bestStep = state_.step;
+        }
+        rs.target = rs.guide.milestones[rs.milestone];
+        const double toGoal = (pose.position - robot.goal.position).norm();
+        const bool orientationOk = !robot.goal.hasOrientation ||
+            sdk::angleBetween(pose.orientation, robot.goal.orientation) <= robot.goal.orientationTolerance;
+        rs.reached = rs.milestone == last && toGoal <= robot.goal.positionTolerance && orientationOk;
+        auto& t = trackers_[r];
+        const double d = (pose.position - rs.target).norm();
+        if (d < t.best - sim.stuckProgress) {
+            t.best = d;
+            t.bestStep = state_.step;
+        }
+        if (!rs.reached && failure.empty() && state_.step - t.bestStep >= sim.stuckSteps) {
+            std::ostringstream os;
+            os << "stuck: robot \"" << robot.name << "\" made no progress (> " << sim.stuckProgress
+               << " m) towards milestone " << rs.milestone + 1 << " of " << last + 1 << " for "
+               << sim.stuckSteps << " steps, at " << vec(pose.position) << ", " << d
+               << " m from it; ";
+            if (t.lastContactBody >= 0)
+                os << "last in contact with \"" << model_.bodies[t.lastContactBody].name << "\" at step "
+                   << t.lastContactStep;
+            else
+                os << "no contact (held by the balance of soft forces)";
+            failure = os.str();
+        }
+    }
+    (void)result;
+}
+
+RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
+    RunResult result;
+    result.seed = options_.seed.value_or(model_.seed);
+    result.trajectory.study = model_.name;
+    result.trajectory.seed = result.seed;
+    result.trajectory.timeStep = model_.simulation.timeStep;
+    for (const auto& b : model_.bodies) result.trajectory.bodies.push_back(b.name);
+    for (const char* p : {"forces", "dynamics", "constraints", "collision", "metrics", "record"})
+        result.phaseSeconds[p] = 0;
+    const auto runStart = Clock::now();
+    record(result);
+    const double h = model_.simulation.timeStep;
+    const std::int64_t clearanceEvery = model_.outputs.value("clearance_every", 1);
+    SoftForceField forces(model_, *c_.collision, c_.soft);
+    sdk::ConstraintContext cctx{model_, previous_, state_, *c_.collision, h};
+    sdk::SolverContext sctx{cctx, c_.hard};
+    std::string failure = prepareFailure_;
+    std::int64_t capRun = 0;
+    result.stepMs.reserve(std::size_t(std::min<std::int64_t>(maxSteps_, 10'000'000)));
+    auto lastReport = Clock::now();
+    double lastDistance = -1;
+    std::int64_t lastStep = 0;
+    auto goalDistance = [&] {
+        double d = 0;
+        for (std::size_t r = 0; r < model_.robots.size(); ++r)
+            if (!state_.robots[r].reached)
+                d = std::max(d, (state_.bodies[model_.robots[r].referenceBody].pose.position -
+                                 model_.robots[r].goal.position).norm());
+        return d;
+    };
+    if (failure.empty() && clearanceEvery > 0) measureClearance(result);
+    bool allReached = false;
+    while (failure.empty()) {
+        allReached = std::all_of(state_.robots.begin(), state_.robots.end(), [](const auto& r) { return r.reached; });
+        if (allReached && state_.step > 0) break;
+        if (options_.stop && options_.stop->load()) break;
+        if (state_.step >= maxSteps_) break;
+        const auto stepStart = Clock::now();
+        const double coll0 = c_.collision->stats().seconds;
+        const double force0 = forces.seconds();
+        previous_ = state_;
+        // 1-2. soft forces and dynamics
+        auto t = Clock::now();
+        c_.dynamics->step(state_, forces, h);
+        const double dynTotal = since(t);
+        const double forceTime = forces.seconds() - force0;
+        const double collInForces = c_.collision->stats().seconds - coll0;
+        // 3. obstacles at the new time
+        state_.time = double(previous_.step + 1) * h;
+        sampleObstacles(state_.time);
+        // 4. hard constraints
+        state_.contacts.clear();
+        const double coll1 = c_.collision->stats().seconds;
+        t = Clock::now();
+        const sdk::SolverResult sr = c_.solver->relax(sctx);
+        const double solveTotal = since(t);
+        const double collInSolve = c_.collision->stats().seconds - coll1;
+        state_.step = previous_.step + 1;
+        result.maxHardResidual = std::max(result.maxHardResidual, sr.residual);
+        if (!state_.contacts.empty()) ++result.contactSteps;
+        if (sr.status == sdk::SolverStatus::IterationCap) {
+            ++result.cappedSteps;
+            ++capRun;
+        } else {
+            capRun = 0;
+        }
+        // 5. metrics
+        t = Clock::now();
+        if (sr.residual > 0) {
+            sdk::CollisionRequest req;
+            sdk::CollisionResult res;
+            c_.collision->update(state_.poses());
+            c_.collision->collide(req, res);
+            for (const auto& ct : res.contacts) result.maxPenetration = std::max(result.maxPenetration, ct.depth);
+        }
+        if (clearanceEvery > 0 && state_.step % clearanceEvery == 0) measureClearance(result);
+        updateRobots(result, failure);
+        if (sr.status == sdk::SolverStatus::Infeasible && failure.empty())
+            failure = "infeasible constraints at step " + std::to_string(state_.step) + ": " + sr.detail;
+        if (capRun >= 200 && failure.empty()) {
+            std::ostringstream os;
+            os << "non-convergent constraints: the solver hit its iteration cap on " << capRun
+               << " consecutive steps (residual " << sr.residual << " at step " << state_.step << ")";
+            failure = os.str();
+        }
+        const double metricsTime = since(t);
+        // 6. record
+        t = Clock::now();
+        const bool done = std::all_of(state_.robots.begin(), state_.robots.end(), [](const auto& r) { return r.reached; });
+        if (state_.step % model_.simulation.recordEvery == 0 || done || !failure.empty()) record(result);
+        const double recordTime = since(t);
+        result.phaseSeconds["forces"] += forceTime - collInForces;
+        result.phaseSeconds["dynamics"] += dynTotal - forceTime;
+        result.phaseSeconds["constraints"] += solveTotal - collInSolve;
+        result.phaseSeconds["collision"] += collInForces + collInSolve;
+        result.phaseSeconds["metrics"] += metricsTime;
+        result.phaseSeconds["record"] += recordTime;
+        result.stepMs.push_back(float(since(stepStart) * 1e3));
+        if (progress && std::chrono::duration<double>(Clock::now() - lastReport).count() >= 0.5) {
+            const double dt = std::chrono::duration<double>(Clock::now() - lastReport).count();
+            Progress p;
+            p.step = state_.step;
+            p.simTime = state_.time;
+            p.distanceToGoal = goalDistance();
+            p.stepsPerSecond = double(state_.step - lastStep) / dt;
+            const double rate = lastDistance >= 0 ? (lastDistance - p.distanceToGoal) / dt : 0;
+            if (rate > 0) p.etaSeconds = p.distanceToGoal / rate;
+            progress(p);
+            lastReport = Clock::now();
+            lastDistance = p.distanceToGoal;
+            lastStep = state_.step;
+        }
+    }
+    allReached = std::all_of(state_.robots.begin(), state_.robots.end(), [](const auto& r) { return r.reached; });
+    if (!failure.empty()) {
+        result.status = "failed";
+        result.reason = failure;
+    } else if (allReached) {
+        result.status = "reached_goal";
+        result.reason = "every robot reached its goal";
+    } else if (options_.stop && options_.stop->load()) {
+        result.status = "interrupted";
+        result.reason = "interrupted by a signal at step " + std::to_string(state_.step);
+    } else {
+        std::ostringstream os;
+        os << "step limit: " << maxSteps_ << " steps done; the farthest robot is " << goalDistance()
+           << " m from its goal";
+        result.status = "failed";
+        result.reason = os.str();
+    }
+    if (result.trajectory.states.back().step != state_.step) record(result);
+    result.steps = state_.step;
+    result.simTime = state_.time;
+    result.wallSeconds = since(runStart);
+    for (std::size_t r = 0; r < model_.robots.size(); ++r) {
+        const auto& robot = model_.robots[r];
+        RobotOutcome o;
+        o.name = robot.name;
+        o.reached = state_.robots[r].reached;
+        o.finalDistance = (state_.bodies[robot.referenceBody].pose.position - robot.goal.position).norm();
+        o.pathLength = state_.robots[r].pathLength;
+        result.robots.push_back(o);
+    }
+    return result;
+}
+
+}  // namespace protoplan::app

@@ -1,0 +1,91 @@
+#pragma once
+
+// The planning loop (SPEC, "one idea"): per step, soft forces -> dynamics step -> obstacle
+// scripts sampled at the new time -> hard-constraint relaxation -> milestone, goal and stuck
+// checks -> record. Timing per phase; progress through a callback; stops at the end of a step
+// when the stop flag is raised (Ctrl-C).
+
+#include "engine/components.h"
+#include "report/trajectory.h"
+#include "protoplan/run_state.h"
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace protoplan::app {
+
+struct RunOptions {
+    std::optional<std::uint64_t> seed;     ///< overrides the study's seed
+    std::optional<std::int64_t> maxSteps;  ///< overrides simulation.max_steps
+    const std::atomic<bool>* stop = nullptr;
+};
+
+struct Progress {
+    std::int64_t step = 0;
+    double simTime = 0;
+    double distanceToGoal = 0;  ///< largest over robots not yet at their goal, m
+    double stepsPerSecond = 0;
+    double etaSeconds = -1;  ///< -1 when unknown
+};
+
+struct RobotOutcome {
+    std::string name;
+    bool reached = false;
+    double finalDistance = 0;
+    double pathLength = 0;
+};
+
+struct RunResult {
+    std::string status;  ///< reached_goal | failed | interrupted
+    std::string reason;
+    std::int64_t steps = 0;
+    double simTime = 0;
+    double wallSeconds = 0;
+    std::vector<float> stepMs;
+    std::map<std::string, double> phaseSeconds;  ///< totals over the run
+    double minClearance = -1;  ///< -1: never measured
+    double maxPenetration = 0;
+    double maxHardResidual = 0;
+    std::int64_t cappedSteps = 0;
+    std::int64_t contactSteps = 0;
+    std::vector<RobotOutcome> robots;
+    Trajectory trajectory;
+    std::uint64_t seed = 0;
+};
+
+class Engine {
+public:
+    Engine(const sdk::SceneModel& model, RunComponents& components, const RunOptions& options);
+
+    /// Initial state, start-collision check and guiding paths. Bad input (a robot starting in
+    /// collision) goes to `diag`; a sampler that finds no path makes run() fail at once.
+    bool prepare(sdk::Diagnostics& diag, std::vector<std::string>& log);
+    RunResult run(const std::function<void(const Progress&)>& progress);
+
+private:
+    void sampleObstacles(double time);
+    void updateRobots(RunResult& result, std::string& failure);
+    void measureClearance(RunResult& result);
+    void record(RunResult& result);
+
+    const sdk::SceneModel& model_;
+    RunComponents& c_;
+    RunOptions options_;
+    sdk::RunState state_, previous_;
+    std::int64_t maxSteps_;
+    std::string prepareFailure_;
+    struct Tracker {
+        double best = 0;
+        std::int64_t bestStep = 0;
+        int lastContactBody = -1;
+        std::int64_t lastContactStep = -1;
+    };
+    std::vector<Tracker> trackers_;
+    std::vector<sdk::BodyPair> clearancePairs_;
+};
+
+}  // namespace protoplan::app

@@ -1,0 +1,49 @@
+#include "report/metrics.h"
+
+#include <algorithm>
+
+namespace protoplan::app {
+
+double quantile(std::vector<float> v, double q) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    const double pos = q * double(v.size() - 1);
+    const std::size_t lo = std::size_t(pos);
+    const std::size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (pos - double(lo)) * (v[hi] - v[lo]);
+}
+
+nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
+                           const nlohmann::json& provenance, const nlohmann::json& startup) {
+    nlohmann::json phases = nlohmann::json::object();
+    const double n = r.steps > 0 ? double(r.steps) : 1.0;
+    for (const auto& [k, v] : r.phaseSeconds) phases[k] = v * 1e3 / n;
+    nlohmann::json robots = nlohmann::json::array();
+    for (const auto& o : r.robots)
+        robots.push_back({{"name", o.name},
+                          {"reached", o.reached},
+                          {"final_distance_to_goal_m", o.finalDistance},
+                          {"path_length_m", o.pathLength}});
+    const float maxMs = r.stepMs.empty() ? 0.0f : *std::max_element(r.stepMs.begin(), r.stepMs.end());
+    return {{"status", r.status},
+            {"reason", r.reason},
+            {"study", model.name},
+            {"steps", r.steps},
+            {"sim_time_s", r.simTime},
+            {"wall_time_s", r.wallSeconds},
+            {"step_ms", {{"median", quantile(r.stepMs, 0.5)}, {"p95", quantile(r.stepMs, 0.95)}, {"max", maxMs}}},
+            {"phase_ms", phases},
+            {"startup_ms", startup},
+            {"min_clearance_m", r.minClearance >= 0 ? nlohmann::json(r.minClearance) : nlohmann::json(nullptr)},
+            {"max_penetration_m", r.maxPenetration},
+            {"max_hard_residual", r.maxHardResidual},
+            {"iteration_capped_steps", r.cappedSteps},
+            {"contact_steps", r.contactSteps},
+            {"polygons", model.triangleCount()},
+            {"bodies", model.bodies.size()},
+            {"constraints", model.constraints.size()},
+            {"robots", robots},
+            {"provenance", provenance}};
+}
+
+}  // namespace protoplan::app

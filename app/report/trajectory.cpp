@@ -1,0 +1,111 @@
+#include "report/trajectory.h"
+
+#include "study/json_locator.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace protoplan::app {
+
+std::string trajectoryJson(const Trajectory& t) {
+    nlohmann::json j;
+    j["format"] = "protoplan-trajectory";
+    j["version"] = kTrajectoryFormatVersion;
+    j["study"] = t.study;
+    j["seed"] = t.seed;
+    j["time_step"] = t.timeStep;
+    j["bodies"] = t.bodies;
+    j["pose_layout"] = {"px", "py", "pz", "qw", "qx", "qy", "qz"};
+    auto& states = j["states"] = nlohmann::json::array();
+    for (const auto& s : t.states) {
+        nlohmann::json poses = nlohmann::json::array();
+        for (const auto& p : s.poses)
+            poses.push_back({p.position.x(), p.position.y(), p.position.z(), p.orientation.w(),
+                             p.orientation.x(), p.orientation.y(), p.orientation.z()});
+        states.push_back({{"step", s.step}, {"time", s.time}, {"poses", std::move(poses)}});
+    }
+    return j.dump(1) + "\n";
+}
+
+std::string trajectoryCsv(const Trajectory& t) {
+    std::string out = "step,time";
+    for (const auto& b : t.bodies)
+        for (const char* c : {"px", "py", "pz", "qw", "qx", "qy", "qz"}) out += "," + b + "." + c;
+    out += "\n";
+    char buf[64];
+    for (const auto& s : t.states) {
+        out += std::to_string(s.step);
+        std::snprintf(buf, sizeof buf, ",%.17g", s.time);
+        out += buf;
+        for (const auto& p : s.poses) {
+            const double v[7] = {p.position.x(), p.position.y(), p.position.z(), p.orientation.w(),
+                                 p.orientation.x(), p.orientation.y(), p.orientation.z()};
+            for (double x : v) {
+                std::snprintf(buf, sizeof buf, ",%.17g", x);
+                out += buf;
+            }
+        }
+        out += "\n";
+    }
+    return out;
+}
+
+std::optional<Trajectory> readTrajectory(const std::string& path, sdk::Diagnostics& diag) {
+    auto fail = [&](const std::string& pointer, const std::string& msg, int line = 0, int col = 0) {
+        diag.add({sdk::Severity::Error, path, line, col, pointer, msg});
+        return std::nullopt;
+    };
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return fail("", "cannot open the trajectory file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+        const SourcePos p = JsonLocator::position(text, e.byte > 0 ? e.byte - 1 : 0);
+        return fail("", std::string("not valid JSON: ") + e.what(), p.line, p.column);
+    }
+    if (!j.is_object() || j.value("format", "") != "protoplan-trajectory")
+        return fail("/format", "not a Protoplan trajectory (expected \"format\": \"protoplan-trajectory\")");
+    if (j.value("version", 0) != kTrajectoryFormatVersion)
+        return fail("/version", "unsupported trajectory version; this program reads version " +
+                                    std::to_string(kTrajectoryFormatVersion));
+    Trajectory t;
+    try {
+        t.study = j.at("study").get<std::string>();
+        t.seed = j.at("seed").get<std::uint64_t>();
+        t.timeStep = j.at("time_step").get<double>();
+        t.bodies = j.at("bodies").get<std::vector<std::string>>();
+        const auto& states = j.at("states");
+        for (std::size_t i = 0; i < states.size(); ++i) {
+            const auto& s = states[i];
+            TrajectoryState ts;
+            ts.step = s.at("step").get<std::int64_t>();
+            ts.time = s.at("time").get<double>();
+            const auto& poses = s.at("poses");
+            if (poses.size() != t.bodies.size())
+                return fail("/states/" + std::to_string(i) + "/poses",
+                            "has " + std::to_string(poses.size()) + " poses for " +
+                                std::to_string(t.bodies.size()) + " bodies");
+            for (const auto& p : poses) {
+                const auto v = p.get<std::vector<double>>();
+                if (v.size() != 7) return fail("/states/" + std::to_string(i), "a pose has 7 numbers: px py pz qw qx qy qz");
+                sdk::Pose pose;
+                pose.position = {v[0], v[1], v[2]};
+                pose.orientation = sdk::Quat(v[3], v[4], v[5], v[6]).normalized();
+                ts.poses.push_back(pose);
+            }
+            t.states.push_back(std::move(ts));
+        }
+    } catch (const nlohmann::json::exception& e) {
+        return fail("", std::string("malformed trajectory: ") + e.what());
+    }
+    return t;
+}
+
+}  // namespace protoplan::app

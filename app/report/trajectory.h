@@ -1,0 +1,40 @@
+#pragma once
+
+// The recorded trajectory of a run: time and every body's mesh-frame pose at each recorded
+// step. Written as trajectory.json (read back by `protoplan verify` and `render`) and as
+// trajectory.csv (one row per state, for spreadsheets and plotting tools). Doubles are
+// written with round-trip precision, so the files are bit-for-bit reproducible.
+
+#include "protoplan/diagnostics.h"
+#include "protoplan/geometry.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace protoplan::app {
+
+struct TrajectoryState {
+    std::int64_t step = 0;
+    double time = 0;
+    std::vector<sdk::Pose> poses;  ///< one per body, in `Trajectory::bodies` order
+};
+
+struct Trajectory {
+    std::string study;  ///< study name
+    std::uint64_t seed = 0;
+    double timeStep = 0;
+    std::vector<std::string> bodies;
+    std::vector<TrajectoryState> states;
+};
+
+inline constexpr int kTrajectoryFormatVersion = 1;
+
+std::string trajectoryJson(const Trajectory& t);
+std::string trajectoryCsv(const Trajectory& t);
+/// Reads trajectory.json; on failure returns nothing and adds a diagnostic naming the file
+/// and place.
+std::optional<Trajectory> readTrajectory(const std::string& path, sdk::Diagnostics& diag);
+
+}  // namespace protoplan::app

@@ -1,0 +1,41 @@
+#pragma once
+
+// Maps JSON pointers of a parsed document back to line and column in its text, so that
+// diagnostics can say `study.json:14:9`. nlohmann-json keeps no source positions, so the
+// text is scanned once more here (it has already been parsed successfully).
+
+#include <map>
+#include <string>
+#include <string_view>
+
+namespace protoplan::app {
+
+struct SourcePos {
+    int line = 0;    ///< 1-based, 0 = unknown
+    int column = 0;  ///< 1-based, in bytes
+};
+
+class JsonLocator {
+public:
+    explicit JsonLocator(std::string_view text);
+    /// Position of the value at `pointer`; for an unknown pointer, that of its nearest
+    /// ancestor that exists.
+    SourcePos value(const std::string& pointer) const;
+    /// Position of the key naming the value at `pointer` (falls back to value()).
+    SourcePos key(const std::string& pointer) const;
+
+    /// Line and column of a byte offset.
+    static SourcePos position(std::string_view text, std::size_t offset);
+
+private:
+    void scanValue(const std::string& pointer);
+    void scanString();
+    void skipSpace();
+    SourcePos here() const { return position(text_, i_); }
+
+    std::string_view text_;
+    std::size_t i_ = 0;
+    std::map<std::string, std::size_t> values_, keys_;
+};
+
+}  // namespace protoplan::app

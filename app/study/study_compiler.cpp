@@ -1,0 +1,594 @@
+#include "study/pose_parsing.h"
+#include "study/study_document.h"
+#include "study/study_loader.h"
+
+#include "protoplan/importer.h"
+#include "protoplan/dynamics.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+
+namespace protoplan::app {
+namespace {
+
+using sdk::ParamType;
+using sdk::childPointer;
+using sdk::param;
+namespace fs = std::filesystem;
+
+const std::array<float, 4> kRobotColor{0.93f, 0.55f, 0.13f, 1.0f};
+const std::array<float, 4> kObstacleColor{0.62f, 0.64f, 0.68f, 1.0f};
+const std::array<float, 4> kMovingObstacleColor{0.25f, 0.52f, 0.85f, 1.0f};
+
+bool looksLikeLibraryPath(const std::string& s) {
+    return s.find('/') != std::string::npos || s.find(".so") != std::string::npos ||
+           s.find(".dll") != std::string::npos || s.find(".dylib") != std::string::npos;
+}
+
+class StudyCompiler {
+public:
+    StudyCompiler(const StudyDocument& doc, const PluginRegistry& registry, sdk::Diagnostics& diag)
+        : doc_(doc), registry_(registry), diag_(diag) {}
+
+    std::unique_ptr<sdk::SceneModel> compile();
+
+private:
+    void root();
+    void scene(const nlohmann::json& j);
+    void robot(const nlohmann::json& j, const std::string& ptr, std::size_t index);
+    void obstacle(const nlohmann::json& j, const std::string& ptr);
+    void allowContact(const nlohmann::json& j, const std::string& ptr);
+    std::shared_ptr<const sdk::Mesh> mesh(const nlohmann::json& j, const std::string& ptr,
+                                          const std::string& owner, std::string& file);
+    void massProperties(sdk::Body& body, const sdk::ParamValues& v, const std::string& ptr);
+    sdk::MotionScript motion(const nlohmann::json& j, const std::string& ptr);
+    void components(const nlohmann::json& j);
+    sdk::ComponentSpec component(const nlohmann::json& j, const std::string& ptr, sdk::ProviderKind kind,
+                                 const std::string& what);
+    void constraints(const nlohmann::json& j);
+    void simulation(const nlohmann::json& j);
+    void outputs(const nlohmann::json& j);
+    void collisionPairs();
+    std::array<float, 4> color(const sdk::ParamValues& v, const std::string& ptr, std::array<float, 4> dflt);
+    void addName(const std::string& name, const std::string& ptr);
+
+    const StudyDocument& doc_;
+    const PluginRegistry& registry_;
+    sdk::Diagnostics& diag_;
+    std::unique_ptr<sdk::SceneModel> model_ = std::make_unique<sdk::SceneModel>();
+    sdk::NameContext names_;
+    std::set<std::pair<std::string, std::string>> allowed_;
+    std::string allowPtr_;
+    std::map<std::string, std::shared_ptr<const sdk::Mesh>> meshCache_;
+    std::vector<std::string> robotPointers_;
+};
+
+std::unique_ptr<sdk::SceneModel> StudyCompiler::compile() {
+    model_->studyFile = doc_.path;
+    model_->studyDir = doc_.dir;
+    model_->studySha256 = doc_.sha256;
+    root();
+    if (diag_.hasErrors()) return nullptr;
+    return std::move(model_);
+}
+
+void StudyCompiler::root() {
+    const std::vector<sdk::ParamSpec> specs = {
+        param("protoplan", ParamType::Int, "study format version (1)"),
+        param("name", ParamType::String, "what the study is"),
+        param("description", ParamType::String, "longer text for the report").withDefault(""),
+        param("seed", ParamType::Int, "seed of the run's random number generator").withDefault(0).atLeast(0),
+        param("scene", ParamType::Object, "robots and obstacles"),
+        param("constraints", ParamType::Array, "soft and hard constraints").withDefault(nlohmann::json::array()),
+        param("components", ParamType::Object, "dynamics, collision, solver and sampler providers"),
+        param("simulation", ParamType::Object, "time step and limits").withDefault(nlohmann::json::object()),
+        param("outputs", ParamType::Object, "what the run writes").withDefault(nlohmann::json::object())};
+    const auto& j = doc_.json;
+    const int before = diag_.errorCount();
+    sdk::ParamValues v = sdk::resolveParams(specs, j, "", {}, nullptr, "study", diag_);
+    if (j.contains("protoplan") && j["protoplan"].is_number_integer() &&
+        j["protoplan"].get<int>() != kStudyFormatVersion)
+        diag_.error("/protoplan", "unsupported study format version " + j["protoplan"].dump() +
+                                      "; this program reads version " +
+                                      std::to_string(kStudyFormatVersion));
+    if (v.has("name") && v.get("name").is_string()) model_->name = v.getString("name");
+    if (v.has("seed") && v.get("seed").is_number_integer() && v.get("seed").get<std::int64_t>() >= 0)
+        model_->seed = v.get("seed").get<std::uint64_t>();
+    // The sections are checked even when others are broken, so that every problem is reported.
+    (void)before;
+    if (j.contains("components") && j["components"].is_object()) components(j["components"]);
+    if (j.contains("scene") && j["scene"].is_object()) scene(j["scene"]);
+    if (j.contains("constraints") && j["constraints"].is_array()) constraints(j["constraints"]);
+    simulation(j.contains("simulation") ? j["simulation"] : nlohmann::json::object());
+    outputs(j.contains("outputs") ? j["outputs"] : nlohmann::json::object());
+    collisionPairs();
+}
+
+void StudyCompiler::addName(const std::string& name, const std::string& ptr) {
+    if (std::find(names_.bodies.begin(), names_.bodies.end(), name) != names_.bodies.end())
+        diag_.error(ptr, "duplicate name \"" + name + "\"; robots and obstacles need unique names");
+    names_.bodies.push_back(name);
+}
+
+void StudyCompiler::scene(const nlohmann::json& j) {
+    const std::vector<sdk::ParamSpec> specs = {
+        param("robots", ParamType::Array, "the robots to plan"),
+        param("obstacles", ParamType::Array, "static or scripted obstacles").withDefault(nlohmann::json::array()),
+        param("allow_contact", ParamType::Array,
+              "pairs of body names [a, b] that may touch or overlap (permeable to each other)")
+            .withDefault(nlohmann::json::array())};
+    sdk::resolveParams(specs, j, "/scene", {}, nullptr, "scene", diag_);
+    // Names first, so constraints and allow_contact can refer to any body.
+    if (j.contains("robots") && j["robots"].is_array()) {
+        if (j["robots"].empty()) diag_.error("/scene/robots", "a study needs at least one robot");
+        for (std::size_t i = 0; i < j["robots"].size(); ++i) {
+            const auto& r = j["robots"][i];
+            if (r.is_object() && r.contains("name") && r["name"].is_string())
+                names_.robots.push_back(r["name"].get<std::string>());
+        }
+        for (std::size_t i = 0; i < j["robots"].size(); ++i)
+            robot(j["robots"][i], childPointer("/scene/robots", i), i);
+    }
+    if (j.contains("obstacles") && j["obstacles"].is_array())
+        for (std::size_t i = 0; i < j["obstacles"].size(); ++i)
+            obstacle(j["obstacles"][i], childPointer("/scene/obstacles", i));
+    if (j.contains("allow_contact") && j["allow_contact"].is_array()) allowContact(j["allow_contact"], "/scene/allow_contact");
+}
+
+std::array<float, 4> StudyCompiler::color(const sdk::ParamValues& v, const std::string& ptr,
+                                          std::array<float, 4> dflt) {
+    if (!v.has("color")) return dflt;
+    const auto c = sdk::vec3FromJson(v.get("color"));
+    if (!c) return dflt;
+    if ((c->array() < 0).any() || (c->array() > 1).any()) {
+        diag_.error(childPointer(ptr, "color"), "colour components must be in [0, 1], got " + v.get("color").dump());
+        return dflt;
+    }
+    return {float(c->x()), float(c->y()), float(c->z()), 1.0f};
+}
+
+std::shared_ptr<const sdk::Mesh> StudyCompiler::mesh(const nlohmann::json& j, const std::string& ptr,
+                                                     const std::string& owner, std::string& file) {
+    sdk::ImportRequest req;
+    if (j.is_string()) {
+        file = j.get<std::string>();
+    } else if (j.is_object()) {
+        const std::vector<sdk::ParamSpec> specs = {
+            param("file", ParamType::String, "mesh file, relative to the study"),
+            param("scale", ParamType::Double, "file units to metres (0.001 for mm)").withDefault(1.0).above(0),
+            param("up_axis", ParamType::Enum, "axis that points up in the file").withDefault("z").oneOf({"z", "y"})};
+        const int before = diag_.errorCount();
+        sdk::ParamValues v = sdk::resolveParams(specs, j, ptr, {}, nullptr, owner + " mesh", diag_);
+        if (diag_.errorCount() != before) return nullptr;
+        file = v.getString("file");
+        req.scale = v.getDouble("scale");
+        req.upAxis = v.getString("up_axis") == "y" ? sdk::UpAxis::Y : sdk::UpAxis::Z;
+    } else {
+        diag_.error(ptr, owner + ": \"mesh\" must be a file name or {\"file\", \"scale\", \"up_axis\"}, got " +
+                             std::string(j.type_name()));
+        return nullptr;
+    }
+    fs::path p(file);
+    if (p.is_relative()) p = fs::path(doc_.dir) / p;
+    p = p.lexically_normal();
+    req.file = p;
+    req.searchRoots = {fs::path(doc_.dir)};
+    const std::string key = p.string() + "|" + std::to_string(req.scale) + "|" + (req.upAxis == sdk::UpAxis::Y ? "y" : "z");
+    if (auto it = meshCache_.find(key); it != meshCache_.end()) return it->second;
+    std::vector<std::string> tried;
+    for (const ProviderEntry* e : registry_.all(sdk::ProviderKind::Importer)) {
+        auto* provider = dynamic_cast<const sdk::ImporterProvider*>(e->provider);
+        if (!provider) continue;
+        auto importer = provider->create(sdk::ParamValues());
+        tried.push_back(e->name);
+        if (!importer->canImport(req)) continue;
+        sdk::ImportResult r = importer->import(req);
+        if (r.status == sdk::ImportStatus::NotHandled) continue;
+        if (r.status != sdk::ImportStatus::Loaded) {
+            for (auto d : r.diagnostics.items()) {
+                d.pointer = ptr;
+                d.message = owner + ": " + d.message + " (file \"" + file + "\", importer " + e->name + ")";
+                diag_.add(std::move(d));
+            }
+            if (!r.diagnostics.hasErrors())
+                diag_.error(ptr, owner + ": mesh file \"" + file + "\" could not be imported by " + e->name);
+            return nullptr;
+        }
+        sdk::Mesh merged;
+        for (const auto& b : r.scene.bodies) sdk::append(merged, sdk::transformed(b.mesh, b.pose));
+        auto m = std::make_shared<const sdk::Mesh>(std::move(merged));
+        meshCache_[key] = m;
+        return m;
+    }
+    std::error_code ec;
+    if (!fs::exists(p, ec))
+        diag_.error(ptr, owner + ": mesh file \"" + file + "\" not found (looked for " + p.string() + ")");
+    else
+        diag_.error(ptr, owner + ": no importer reads \"" + file + "\"; importers: " + sdk::joinNames(tried));
+    return nullptr;
+}
+
+void StudyCompiler::massProperties(sdk::Body& body, const sdk::ParamValues& v, const std::string& ptr) {
+    const auto mp = body.closed ? sdk::massProperties(*body.mesh, v.getDouble("density")) : std::nullopt;
+    if (mp) {
+        body.mass = mp->mass;
+        body.centerOfMass = mp->centerOfMass;
+        body.inertia = mp->inertia;
+    }
+    if (v.has("mass")) {
+        const double m = v.getDouble("mass");
+        if (mp) body.inertia *= m / mp->mass;
+        body.mass = m;
+    }
+    if (v.has("center_of_mass")) body.centerOfMass = v.getVec3("center_of_mass");
+    if (v.has("inertia")) {
+        const auto& in = v.get("inertia");
+        const bool numbers = std::all_of(in.begin(), in.end(), [](const auto& x) { return x.is_number(); });
+        if (!numbers || (in.size() != 3 && in.size() != 6)) {
+            diag_.error(childPointer(ptr, "inertia"),
+                        "inertia must be [ixx, iyy, izz] or [ixx, iyy, izz, ixy, ixz, iyz] in kg m^2 "
+                        "about the centre of mass, got " + in.dump());
+            return;
+        }
+        sdk::Mat3 I = sdk::Mat3::Zero();
+        I(0, 0) = in[0];
+        I(1, 1) = in[1];
+        I(2, 2) = in[2];
+        if (in.size() == 6) {
+            I(0, 1) = I(1, 0) = in[3];
+            I(0, 2) = I(2, 0) = in[4];
+            I(1, 2) = I(2, 1) = in[5];
+        }
+        if (Eigen::SelfAdjointEigenSolver<sdk::Mat3>(I).eigenvalues().minCoeff() <= 0) {
+            diag_.error(childPointer(ptr, "inertia"), "inertia must be positive definite, got " + in.dump());
+            return;
+        }
+        body.inertia = I;
+    }
+    if (!mp && (!v.has("mass") || !v.has("inertia")))
+        diag_.error(ptr, "robot \"" + body.name + "\": its mesh is not a closed surface, so mass "
+                         "properties cannot be computed from it; give \"mass\" and \"inertia\"");
+}
+
+void StudyCompiler::robot(const nlohmann::json& j, const std::string& ptr, std::size_t index) {
+    std::vector<std::string> types;
+    for (const ProviderEntry* e : registry_.all(sdk::ProviderKind::Dynamics))
+        if (auto* d = dynamic_cast<const sdk::DynamicsProvider*>(e->provider))
+            for (const auto& t : d->robotTypes())
+                if (std::find(types.begin(), types.end(), t) == types.end()) types.push_back(t);
+    std::sort(types.begin(), types.end());
+    const std::vector<sdk::ParamSpec> specs = {
+        param("name", ParamType::String, "unique name"),
+        param("type", ParamType::Enum, "robot type (which dynamics simulates it)").withDefault("rigid").oneOf(types),
+        param("mesh", ParamType::Object, "mesh file or {file, scale, up_axis}"),
+        param("start", ParamType::Object, "start pose").withDefault(nlohmann::json::object()),
+        param("goal", ParamType::Object, "goal position (and orientation) with tolerances"),
+        param("waypoints", ParamType::Vec3List, "user waypoints of the mesh-frame origin, m").withDefault(nlohmann::json::array()),
+        param("density", ParamType::Double, "for mass properties from a closed mesh").withDefault(1000.0).above(0).inUnit("kg/m^3"),
+        param("mass", ParamType::Double, "overrides the mass from density").optional().above(0).inUnit("kg"),
+        param("inertia", ParamType::Array, "[ixx, iyy, izz(, ixy, ixz, iyz)] about the centre of mass").optional(),
+        param("center_of_mass", ParamType::Vec3, "in the mesh frame, m").optional(),
+        param("color", ParamType::Vec3, "linear RGB in [0, 1]").optional()};
+    std::string name = "robot " + std::to_string(index);
+    if (j.is_object() && j.contains("name") && j["name"].is_string()) name = j["name"].get<std::string>();
+    const std::string owner = "robot \"" + name + "\"";
+    const int before = diag_.errorCount();
+    nlohmann::json copy = j;
+    if (j.is_object() && j.contains("mesh") && j["mesh"].is_string()) copy["mesh"] = nlohmann::json::object();
+    sdk::ParamValues v = sdk::resolveParams(specs, copy, ptr, {}, nullptr, owner, diag_);
+    if (j.is_object() && j.contains("name") && j["name"].is_string()) addName(name, childPointer(ptr, "name"));
+    if (!j.is_object() || diag_.errorCount() != before) return;
+
+    sdk::Robot robot;
+    robot.name = name;
+    robot.type = v.getString("type");
+    sdk::Body body;
+    body.name = name;
+    body.role = sdk::BodyRole::Robot;
+    body.robot = int(model_->robots.size());
+    body.mesh = mesh(j["mesh"], childPointer(ptr, "mesh"), owner, body.meshFile);
+    robot.start = parsePose(v.get("start"), childPointer(ptr, "start"), owner + " start", {}, diag_);
+    sdk::ParamValues gv;
+    const std::vector<sdk::ParamSpec> goalExtra = {
+        param("tolerance", ParamType::Double, "position tolerance").withDefault(1e-3).above(0).inUnit("m"),
+        param("orientation_tolerance", ParamType::Double, "orientation tolerance").withDefault(0.05).above(0).inUnit("rad")};
+    const std::string gptr = childPointer(ptr, "goal");
+    if (!v.get("goal").contains("position"))
+        diag_.error(gptr, owner + " goal is missing required key \"position\" ([x, y, z]: goal of the mesh-frame origin, m)");
+    const int gbefore = diag_.errorCount();
+    const sdk::Pose goal = parsePose(v.get("goal"), gptr, owner + " goal", goalExtra, diag_, &gv);
+    if (diag_.errorCount() == gbefore) {
+        robot.goal.position = goal.position;
+        if (auto q = orientationFrom(gv, gptr, diag_)) {
+            robot.goal.hasOrientation = true;
+            robot.goal.orientation = *q;
+        }
+        robot.goal.positionTolerance = gv.getDouble("tolerance");
+        robot.goal.orientationTolerance = gv.getDouble("orientation_tolerance");
+    }
+    robot.waypoints = v.getVec3List("waypoints");
+    if (!body.mesh) return;
+    body.meshHash = sdk::contentHash(*body.mesh);
+    body.closed = sdk::isClosed(*body.mesh);
+    body.initialPose = robot.start;
+    body.color = color(v, ptr, kRobotColor);
+    massProperties(body, v, ptr);
+    body.localBounds = sdk::bounds(*body.mesh);
+    body.featureSize = sdk::smallestExtent(*body.mesh);
+    body.boundingRadius = sdk::radiusAbout(*body.mesh, body.centerOfMass);
+    robot.bodies = {int(model_->bodies.size())};
+    robot.referenceBody = robot.bodies.front();
+    model_->bodies.push_back(std::move(body));
+    model_->robots.push_back(std::move(robot));
+    robotPointers_.push_back(ptr);
+}
+
+sdk::MotionScript StudyCompiler::motion(const nlohmann::json& j, const std::string& ptr) {
+    const std::vector<sdk::ParamSpec> specs = {
+        param("type", ParamType::Enum, "how the obstacle moves").oneOf({"static", "keyframes", "velocity"}),
+        param("keyframes", ParamType::Array, "[{time, position, rpy...}], times increasing").optional(),
+        param("interpolation", ParamType::Enum, "between keyframes").withDefault("linear").oneOf({"linear", "step", "smooth"}),
+        param("linear_velocity", ParamType::Vec3, "m/s, world").optional(),
+        param("angular_velocity", ParamType::Vec3, "rad/s about the mesh-frame origin, world axes").optional(),
+        param("loop", ParamType::Bool, "repeat (keyframes: with the last keyframe's time)").withDefault(false),
+        param("period", ParamType::Double, "velocity: restart every period seconds (0 = never)").withDefault(0.0).atLeast(0).inUnit("s")};
+    sdk::MotionScript m;
+    const int before = diag_.errorCount();
+    sdk::ParamValues v = sdk::resolveParams(specs, j, ptr, {}, nullptr, "motion", diag_);
+    if (diag_.errorCount() != before) return m;
+    const std::string type = v.getString("type");
+    m.loop = v.getBool("loop");
+    m.period = v.getDouble("period");
+    const std::string interp = v.getString("interpolation");
+    m.interpolation = interp == "step" ? sdk::MotionScript::Interpolation::Step
+                    : interp == "smooth" ? sdk::MotionScript::Interpolation::Smooth
+                                         : sdk::MotionScript::Interpolation::Linear;
+    auto onlyFor = [&](const char* key, const char* t) {
+        if (v.has(key) && type != t)
+            diag_.error(childPointer(ptr, key), std::string("\"") + key + "\" is only used by motion type " + t);
+    };
+    onlyFor("keyframes", "keyframes");
+    onlyFor("linear_velocity", "velocity");
+    onlyFor("angular_velocity", "velocity");
+    if (type == "velocity") {
+        m.type = sdk::MotionScript::Type::Velocity;
+        if (v.has("linear_velocity")) m.linearVelocity = v.getVec3("linear_velocity");
+        if (v.has("angular_velocity")) m.angularVelocity = v.getVec3("angular_velocity");
+        m.loop = m.period > 0;
+    } else if (type == "keyframes") {
+        m.type = sdk::MotionScript::Type::Keyframes;
+        if (!v.has("keyframes") || v.get("keyframes").empty()) {
+            diag_.error(ptr, "motion type keyframes needs a non-empty \"keyframes\" list");
+            return m;
+        }
+        const auto& kf = v.get("keyframes");
+        const std::vector<sdk::ParamSpec> extra = {param("time", ParamType::Double, "s from the start").atLeast(0).inUnit("s")};
+        for (std::size_t i = 0; i < kf.size(); ++i) {
+            sdk::ParamValues kv;
+            const std::string kptr = childPointer(childPointer(ptr, "keyframes"), i);
+            const int kb = diag_.errorCount();
+            const sdk::Pose pose = parsePose(kf[i], kptr, "keyframe", extra, diag_, &kv);
+            if (diag_.errorCount() != kb) continue;
+            const double t = kv.getDouble("time");
+            if (!m.keyframes.empty() && t <= m.keyframes.back().time)
+                diag_.error(childPointer(kptr, "time"), "keyframe times must increase strictly; " +
+                                                            std::to_string(t) + " follows " +
+                                                            std::to_string(m.keyframes.back().time));
+            m.keyframes.push_back({t, pose});
+        }
+    }
+    return m;
+}
+
+void StudyCompiler::obstacle(const nlohmann::json& j, const std::string& ptr) {
+    const std::vector<sdk::ParamSpec> specs = {
+        param("name", ParamType::String, "unique name"),
+        param("mesh", ParamType::Object, "mesh file or {file, scale, up_axis}"),
+        param("pose", ParamType::Object, "pose at t = 0").withDefault(nlohmann::json::object()),
+        param("solid", ParamType::Bool, "false: permeable, never collides").withDefault(true),
+        param("motion", ParamType::Object, "motion script").optional(),
+        param("color", ParamType::Vec3, "linear RGB in [0, 1]").optional()};
+    std::string name = "obstacle";
+    if (j.is_object() && j.contains("name") && j["name"].is_string()) name = j["name"].get<std::string>();
+    const std::string owner = "obstacle \"" + name + "\"";
+    nlohmann::json copy = j;
+    if (j.is_object() && j.contains("mesh") && j["mesh"].is_string()) copy["mesh"] = nlohmann::json::object();
+    const int before = diag_.errorCount();
+    sdk::ParamValues v = sdk::resolveParams(specs, copy, ptr, {}, nullptr, owner, diag_);
+    if (j.is_object() && j.contains("name") && j["name"].is_string()) addName(name, childPointer(ptr, "name"));
+    if (!j.is_object() || diag_.errorCount() != before) return;
+    sdk::Body body;
+    body.name = name;
+    body.role = sdk::BodyRole::Obstacle;
+    body.mesh = mesh(j["mesh"], childPointer(ptr, "mesh"), owner, body.meshFile);
+    body.initialPose = parsePose(v.get("pose"), childPointer(ptr, "pose"), owner + " pose", {}, diag_);
+    body.solid = v.getBool("solid");
+    if (v.has("motion")) body.motion = motion(v.get("motion"), childPointer(ptr, "motion"));
+    body.color = color(v, ptr, body.motion.isStatic() ? kObstacleColor : kMovingObstacleColor);
+    if (!body.mesh) return;
+    body.meshHash = sdk::contentHash(*body.mesh);
+    body.closed = sdk::isClosed(*body.mesh);
+    if (auto mp = body.closed ? sdk::massProperties(*body.mesh, 1.0) : std::nullopt)
+        body.centerOfMass = mp->centerOfMass;
+    else
+        body.centerOfMass = sdk::bounds(*body.mesh).center();
+    body.mass = 0;  // kinematic
+    body.localBounds = sdk::bounds(*body.mesh);
+    body.featureSize = sdk::smallestExtent(*body.mesh);
+    body.boundingRadius = sdk::radiusAbout(*body.mesh, body.centerOfMass);
+    model_->bodies.push_back(std::move(body));
+}
+
+void StudyCompiler::allowContact(const nlohmann::json& j, const std::string& ptr) {
+    for (std::size_t i = 0; i < j.size(); ++i) {
+        const auto& e = j[i];
+        const std::string ep = childPointer(ptr, i);
+        if (!e.is_array() || e.size() != 2 || !e[0].is_string() || !e[1].is_string()) {
+            diag_.error(ep, "allow_contact entries must be pairs of body names [\"a\", \"b\"], got " + e.dump());
+            continue;
+        }
+        for (int k = 0; k < 2; ++k) {
+            const std::string n = e[k].get<std::string>();
+            if (std::find(names_.bodies.begin(), names_.bodies.end(), n) == names_.bodies.end())
+                diag_.error(childPointer(ep, k), "no body named \"" + n + "\"; bodies in this study: " +
+                                                     sdk::joinNames(names_.bodies));
+        }
+        allowed_.insert(std::minmax(e[0].get<std::string>(), e[1].get<std::string>()));
+    }
+}
+
+sdk::ComponentSpec StudyCompiler::component(const nlohmann::json& j, const std::string& ptr,
+                                            sdk::ProviderKind kind, const std::string& what) {
+    sdk::ComponentSpec spec;
+    spec.pointer = ptr;
+    const std::vector<std::string> available = registry_.names(kind);
+    std::string name;
+    nlohmann::json params = nlohmann::json::object();
+    if (j.is_string()) {
+        name = j.get<std::string>();
+    } else if (j.is_object()) {
+        for (const char* k : {"library", "path", "plugin", "file"})
+            if (j.contains(k))
+                diag_.error(childPointer(ptr, k), "a study names components by kind and name, never by a "
+                                                  "library path (plugins are found in the plugin search "
+                                                  "path); available " + what + ": " + sdk::joinNames(available));
+        if (!j.contains("name") || !j["name"].is_string()) {
+            diag_.error(ptr, what + " component needs a \"name\" (string); available: " + sdk::joinNames(available));
+            return spec;
+        }
+        name = j["name"].get<std::string>();
+        params = j;
+        for (const char* k : {"library", "path", "plugin", "file"}) params.erase(k);
+    } else {
+        diag_.error(ptr, what + " component must be a provider name or {\"name\": ..., parameters}, got " +
+                             std::string(j.type_name()) + "; available: " + sdk::joinNames(available));
+        return spec;
+    }
+    spec.name = name;
+    const ProviderEntry* e = registry_.find(kind, name);
+    if (!e) {
+        const std::string p = j.is_object() ? childPointer(ptr, "name") : ptr;
+        if (looksLikeLibraryPath(name))
+            diag_.error(p, "\"" + name + "\" looks like a library path; a study names components by kind "
+                           "and name only (plugins are found in the plugin search path); available " +
+                           what + ": " + sdk::joinNames(available));
+        else
+            diag_.error(p, "unknown " + what + " \"" + name + "\"; available: " + sdk::joinNames(available));
+        return spec;
+    }
+    spec.params = sdk::resolveParams(e->info.parameters, params, ptr, {"name"}, &names_,
+                                     what + " \"" + name + "\"", diag_);
+    return spec;
+}
+
+void StudyCompiler::components(const nlohmann::json& j) {
+    const std::vector<sdk::ParamSpec> specs = {
+        param("dynamics", ParamType::Object, "dynamics provider"),
+        param("collision", ParamType::Object, "collision backend"),
+        param("solver", ParamType::Object, "hard-constraint solver"),
+        param("sampler", ParamType::Object, "guiding-path sampler").withDefault("waypoints")};
+    nlohmann::json shape = j;
+    for (auto& [k, val] : shape.items())
+        if (val.is_string()) val = nlohmann::json::object();
+    sdk::resolveParams(specs, shape, "/components", {}, nullptr, "components", diag_);
+    if (j.contains("dynamics")) model_->dynamics = component(j["dynamics"], "/components/dynamics", sdk::ProviderKind::Dynamics, "dynamics");
+    if (j.contains("collision")) model_->collision = component(j["collision"], "/components/collision", sdk::ProviderKind::Collision, "collision backend");
+    if (j.contains("solver")) model_->solver = component(j["solver"], "/components/solver", sdk::ProviderKind::Solver, "solver");
+    model_->sampler = component(j.contains("sampler") ? j["sampler"] : nlohmann::json("waypoints"),
+                                "/components/sampler", sdk::ProviderKind::Sampler, "sampler");
+}
+
+void StudyCompiler::constraints(const nlohmann::json& j) {
+    const std::vector<std::string> available = registry_.names(sdk::ProviderKind::Constraint);
+    for (std::size_t i = 0; i < j.size(); ++i) {
+        const auto& c = j[i];
+        const std::string ptr = childPointer("/constraints", i);
+        if (!c.is_object() || !c.contains("type") || !c["type"].is_string()) {
+            diag_.error(ptr, "a constraint is an object with a \"type\"; available types: " + sdk::joinNames(available));
+            continue;
+        }
+        const std::string type = c["type"].get<std::string>();
+        const ProviderEntry* e = registry_.find(sdk::ProviderKind::Constraint, type);
+        if (!e) {
+            diag_.error(childPointer(ptr, "type"), "unknown constraint type \"" + type + "\"; available: " + sdk::joinNames(available));
+            continue;
+        }
+        sdk::ConstraintSpec spec;
+        spec.type = type;
+        spec.pointer = ptr;
+        spec.params = sdk::resolveParams(e->info.parameters, c, ptr, {"type"}, &names_,
+                                         "constraint \"" + type + "\"", diag_);
+        model_->constraints.push_back(std::move(spec));
+    }
+}
+
+void StudyCompiler::simulation(const nlohmann::json& j) {
+    const std::vector<sdk::ParamSpec> specs = {
+        param("time_step", ParamType::Double, "h").withDefault(0.002).range(1e-7, 0.1).inUnit("s"),
+        param("max_steps", ParamType::Int, "step limit").withDefault(100000).range(0, 1e10),
+        param("stuck_steps", ParamType::Int, "steps without progress that count as stuck").withDefault(2000).range(1, 1e10),
+        param("stuck_progress", ParamType::Double, "improvement that counts as progress").withDefault(1e-4).atLeast(0).inUnit("m"),
+        param("milestone_tolerance", ParamType::Double, "distance at which a waypoint counts as passed").withDefault(2e-3).above(0).inUnit("m"),
+        param("record_every", ParamType::Int, "steps between recorded states").withDefault(1).range(1, 1e9)};
+    const int before = diag_.errorCount();
+    sdk::ParamValues v = sdk::resolveParams(specs, j, "/simulation", {}, nullptr, "simulation", diag_);
+    if (diag_.errorCount() != before) return;
+    auto& s = model_->simulation;
+    s.timeStep = v.getDouble("time_step");
+    s.maxSteps = v.getInt("max_steps");
+    s.stuckSteps = v.getInt("stuck_steps");
+    s.stuckProgress = v.getDouble("stuck_progress");
+    s.milestoneTolerance = v.getDouble("milestone_tolerance");
+    s.recordEvery = v.getInt("record_every");
+}
+
+void StudyCompiler::outputs(const nlohmann::json& j) {
+    const std::vector<sdk::ParamSpec> specs = {
+        param("trajectory_csv", ParamType::Bool, "also write trajectory.csv").withDefault(true),
+        param("clearance_every", ParamType::Int, "steps between minimum-clearance measurements (0 = never)").withDefault(1).range(0, 1e9)};
+    const int before = diag_.errorCount();
+    sdk::ParamValues v = sdk::resolveParams(specs, j, "/outputs", {}, nullptr, "outputs", diag_);
+    if (diag_.errorCount() == before) model_->outputs = v.json();
+}
+
+void StudyCompiler::collisionPairs() {
+    auto& m = *model_;
+    for (std::size_t a = 0; a < m.bodies.size(); ++a)
+        for (std::size_t b = a + 1; b < m.bodies.size(); ++b) {
+            const auto& ba = m.bodies[a];
+            const auto& bb = m.bodies[b];
+            if (!ba.solid || !bb.solid) continue;
+            if (ba.role == sdk::BodyRole::Obstacle && bb.role == sdk::BodyRole::Obstacle) continue;
+            if (ba.robot >= 0 && ba.robot == bb.robot) continue;
+            if (allowed_.count(std::minmax(ba.name, bb.name))) continue;
+            m.collisionPairs.emplace_back(int(a), int(b));
+        }
+    // Robot types the chosen dynamics cannot simulate.
+    if (const auto* d = registry_.get<sdk::DynamicsProvider>(sdk::ProviderKind::Dynamics, m.dynamics.name)) {
+        const auto types = d->robotTypes();
+        for (std::size_t i = 0; i < m.robots.size(); ++i)
+            if (std::find(types.begin(), types.end(), m.robots[i].type) == types.end())
+                diag_.error(childPointer(robotPointers_[i], "type"),
+                            "dynamics \"" + m.dynamics.name + "\" does not simulate robots of type \"" +
+                                m.robots[i].type + "\"; it simulates: " + sdk::joinNames(types));
+    }
+}
+
+}  // namespace
+
+LoadedStudy loadStudy(const std::string& path, const PluginRegistry& registry) {
+    LoadedStudy out;
+    auto doc = readStudyDocument(path, out.diagnostics);
+    if (!doc) return out;
+    StudyCompiler compiler(*doc, registry, out.diagnostics);
+    out.model = compiler.compile();
+    doc->locate(out.diagnostics);
+    if (out.diagnostics.hasErrors()) out.model.reset();
+    return out;
+}
+
+}  // namespace protoplan::app

@@ -1,0 +1,33 @@
+#pragma once
+
+// A study file as text and parsed JSON, with the locator that turns JSON pointers into
+// line:column. Reading never throws for bad input: problems become diagnostics.
+
+#include "protoplan/diagnostics.h"
+#include "study/json_locator.h"
+
+#include <nlohmann/json.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace protoplan::app {
+
+struct StudyDocument {
+    std::string path;  ///< as given by the user
+    std::string dir;   ///< absolute directory the study's relative paths are resolved against
+    std::string text;
+    std::string sha256;
+    nlohmann::json json;
+    std::unique_ptr<JsonLocator> locator;
+
+    /// Fills in file, line and column of every diagnostic from its JSON pointer.
+    void locate(sdk::Diagnostics& diag, bool useKeyPositionsForUnknownKeys = true) const;
+};
+
+/// Reads and parses `path`. On failure returns nothing and adds a diagnostic with the file
+/// and place (syntax errors at their line:column).
+std::optional<StudyDocument> readStudyDocument(const std::string& path, sdk::Diagnostics& diag);
+
+}  // namespace protoplan::app

@@ -1,0 +1,29 @@
+#pragma once
+
+// Loading a study: read and parse the file, check every section against the study format
+// (docs/study_format.md) and every component and constraint against its provider's declared
+// parameters, import the meshes, and compile the result into an immutable SceneModel.
+// Every problem found is reported (not only the first), each with file, line:column, JSON
+// pointer, what was wrong and the valid choices.
+
+#include "plugins/plugin_registry.h"
+#include "protoplan/diagnostics.h"
+#include "protoplan/scene_model.h"
+
+#include <memory>
+#include <string>
+
+namespace protoplan::app {
+
+struct LoadedStudy {
+    std::unique_ptr<sdk::SceneModel> model;  ///< null when there were errors
+    sdk::Diagnostics diagnostics;            ///< errors and warnings, located
+    bool ok() const { return model && !diagnostics.hasErrors(); }
+};
+
+LoadedStudy loadStudy(const std::string& path, const PluginRegistry& registry);
+
+/// The study format version this program reads ("protoplan": 1).
+inline constexpr int kStudyFormatVersion = 1;
+
+}  // namespace protoplan::app

@@ -1,0 +1,81 @@
+#include "verify/verifier.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace protoplan::app {
+namespace {
+
+std::string describePairs(const sdk::SceneModel& model, const std::vector<sdk::BodyPair>& pairs) {
+    std::string out;
+    for (const auto& [a, b] : pairs)
+        out += (out.empty() ? "" : ", ") + ("\"" + model.bodies[a].name + "\" with \"" + model.bodies[b].name + "\"");
+    return out;
+}
+
+// Bound on vertex motion under interpolate(): translation of the origin plus rotation angle
+// times the farthest vertex from the origin.
+double vertexMotion(const sdk::Body& body, const sdk::Pose& a, const sdk::Pose& b) {
+    double reach = 0;
+    for (const auto& v : body.mesh->vertices) reach = std::max(reach, v.norm());
+    return (b.position - a.position).norm() + sdk::angleBetween(a.orientation, b.orientation) * reach;
+}
+
+}  // namespace
+
+VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
+                              sdk::CollisionWorld& world, const VerifyOptions& options) {
+    VerifyReport rep;
+    if (t.bodies.size() != model.bodies.size()) {
+        rep.errors.push_back("the trajectory has " + std::to_string(t.bodies.size()) + " bodies, the study " +
+                             std::to_string(model.bodies.size()));
+        return rep;
+    }
+    for (std::size_t i = 0; i < t.bodies.size(); ++i)
+        if (t.bodies[i] != model.bodies[i].name)
+            rep.errors.push_back("body " + std::to_string(i) + " is \"" + t.bodies[i] + "\" in the trajectory but \"" +
+                                 model.bodies[i].name + "\" in the study");
+    if (!rep.errors.empty()) return rep;
+
+    double feature = std::numeric_limits<double>::infinity();
+    for (const auto& [a, b] : model.collisionPairs)
+        feature = std::min({feature, model.bodies[a].featureSize, model.bodies[b].featureSize});
+    rep.resolution = options.resolution > 0 ? options.resolution
+                     : std::isfinite(feature) ? options.fraction * feature : 1e-3;
+    sdk::CollisionRequest req;
+    req.computeContacts = false;
+    sdk::CollisionResult res;
+    std::vector<sdk::Pose> poses(model.bodies.size());
+    auto check = [&](const std::vector<sdk::Pose>& p, const std::string& where) {
+        ++rep.samples;
+        world.update(p);
+        world.collide(req, res);
+        if (res.colliding()) rep.violations.push_back(where + ": " + describePairs(model, res.collidingPairs) + " collide");
+        return res.colliding();
+    };
+    for (std::size_t k = 0; k < t.states.size(); ++k) {
+        const auto& s = t.states[k];
+        std::ostringstream where;
+        where << "step " << s.step << " (t = " << s.time << " s)";
+        ++rep.states;
+        check(s.poses, where.str());
+        if (k == 0) continue;
+        const auto& prev = t.states[k - 1];
+        ++rep.motions;
+        double motion = 0;
+        for (std::size_t i = 0; i < model.bodies.size(); ++i)
+            motion = std::max(motion, vertexMotion(model.bodies[i], prev.poses[i], s.poses[i]));
+        const int n = std::max(1, int(std::ceil(motion / rep.resolution)));
+        for (int j = 1; j < n; ++j) {
+            const double u = double(j) / n;
+            for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = sdk::interpolate(prev.poses[i], s.poses[i], u);
+            std::ostringstream w;
+            w << "between steps " << prev.step << " and " << s.step << " (fraction " << u << ")";
+            if (check(poses, w.str())) break;  // one report per motion
+        }
+    }
+    return rep;
+}
+
+}  // namespace protoplan::app
