@@ -6,3 +6,7 @@ add_subdirectory(dynamics_rigid)
 add_subdirectory(constraints_standard)
 add_subdirectory(solver_gauss_seidel)
 add_subdirectory(sampler_waypoints)
+
+# Everything the host loads, for tests that run the CLI.
+add_custom_target(protoplan_plugins_all DEPENDS importer_assimp collision_fcl dynamics_rigid
+                  constraints_standard solver_gauss_seidel sampler_waypoints)

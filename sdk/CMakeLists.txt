@@ -43,7 +43,7 @@ install(DIRECTORY include/protoplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/protoplan/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/protoplan)
-install(DIRECTORY testing/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/protoplan/testing
+install(DIRECTORY testing/include/protoplan/testing DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/protoplan
         FILES_MATCHING PATTERN "*.h")
 install(EXPORT protoplan_sdkTargets NAMESPACE protoplan:: DESTINATION ${cmake_dest})
 configure_package_config_file(cmake/protoplan_sdkConfig.cmake.in

@@ -1,1 +1,78 @@
+# Test suite: unit tests per module (sdk/, plugins/, app/), the collision conformance suite,
+# deliberately broken plugins for the loader, CLI integration tests on scenes/, the
+# out-of-tree plugin build, and the JSON Schema check. Run with `ctest --preset release`.
+include(GoogleTest)
 
+set(PROTOPLAN_TEST_DEFINES
+  PROTOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PROTOPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  PROTOPLAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PROTOPLAN_PLUGIN_DIR="${PROTOPLAN_PLUGIN_OUTPUT_DIR}"
+  PROTOPLAN_BROKEN_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/broken_plugins"
+  PROTOPLAN_EXECUTABLE="$<TARGET_FILE:protoplan>")
+
+add_library(protoplan_sdk_testing INTERFACE)
+target_include_directories(protoplan_sdk_testing INTERFACE ${PROJECT_SOURCE_DIR}/sdk/testing/include)
+target_link_libraries(protoplan_sdk_testing INTERFACE protoplan::sdk GTest::gtest)
+
+add_executable(test_sdk
+  sdk/test_hash.cpp
+  sdk/test_mesh.cpp
+  sdk/test_params.cpp
+  sdk/test_geometry.cpp)
+target_link_libraries(test_sdk PRIVATE protoplan::sdk GTest::gtest_main)
+gtest_discover_tests(test_sdk DISCOVERY_TIMEOUT 60)
+
+add_executable(test_plugins
+  plugins/test_collision_fcl.cpp
+  plugins/test_importer_assimp.cpp
+  plugins/test_dynamics_rigid.cpp
+  plugins/test_constraints.cpp
+  plugins/test_solver.cpp)
+target_compile_definitions(test_plugins PRIVATE ${PROTOPLAN_TEST_DEFINES})
+target_link_libraries(test_plugins PRIVATE collision_fcl_core importer_assimp_core dynamics_rigid_core
+  constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core protoplan_sdk_testing GTest::gtest_main)
+gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60)
+
+add_executable(test_app
+  app/test_json_locator.cpp
+  app/test_study_loader.cpp
+  app/test_plugin_registry.cpp
+  app/test_atomic_file.cpp
+  app/test_verifier.cpp)
+target_compile_definitions(test_app PRIVATE ${PROTOPLAN_TEST_DEFINES})
+target_link_libraries(test_app PRIVATE protoplan_host protoplan_sdk_testing GTest::gtest)
+target_sources(test_app PRIVATE app/qt_main.cpp)
+add_dependencies(test_app protoplan_plugins_all broken_plugins_all)
+gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60)
+
+add_executable(test_integration
+  integration/cli_runner.cpp
+  integration/test_cli.cpp
+  integration/test_bad_input.cpp)
+target_compile_definitions(test_integration PRIVATE ${PROTOPLAN_TEST_DEFINES})
+target_link_libraries(test_integration PRIVATE Qt6::Core nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(test_integration protoplan protoplan_plugins_all broken_plugins_all)
+gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+add_subdirectory(plugins_broken)
+
+# Install the SDK into a temporary prefix, build sdk/examples/constant_force against it with
+# find_package(protoplan_sdk), load it with --plugin-dir and use it in a study.
+add_test(NAME out_of_tree_plugin
+  COMMAND ${CMAKE_COMMAND} -E env bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/out_of_tree.sh
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_BUILD_TYPE} ${CMAKE_GENERATOR})
+set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 600)
+
+# The JSON Schema of study files against the shipped studies and the bad-input fixtures.
+find_program(PROTOPLAN_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT PROTOPLAN_DEBIAN_PYTHON)
+  message(FATAL_ERROR "tests need /usr/bin/python3 with python3-jsonschema (see .ci/packages.txt)")
+endif()
+execute_process(COMMAND ${PROTOPLAN_DEBIAN_PYTHON} -c "import jsonschema" RESULT_VARIABLE _js_rc OUTPUT_QUIET ERROR_QUIET)
+if(NOT _js_rc EQUAL 0)
+  message(FATAL_ERROR "tests need the Debian package python3-jsonschema (see .ci/packages.txt)")
+endif()
+add_test(NAME study_schema
+  COMMAND ${PROTOPLAN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py
+          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:protoplan> ${PROTOPLAN_PLUGIN_OUTPUT_DIR})

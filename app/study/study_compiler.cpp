@@ -188,6 +188,10 @@ std::shared_ptr<const sdk::Mesh> StudyCompiler::mesh(const nlohmann::json& j, co
         if (!importer->canImport(req)) continue;
         sdk::ImportResult r = importer->import(req);
         if (r.status == sdk::ImportStatus::NotHandled) continue;
+        if (r.status == sdk::ImportStatus::NotFound) {
+            diag_.error(ptr, owner + ": mesh file \"" + file + "\" does not exist (looked for " + p.string() + ")");
+            return nullptr;
+        }
         if (r.status != sdk::ImportStatus::Loaded) {
             for (auto d : r.diagnostics.items()) {
                 d.pointer = ptr;
@@ -206,7 +210,7 @@ std::shared_ptr<const sdk::Mesh> StudyCompiler::mesh(const nlohmann::json& j, co
     }
     std::error_code ec;
     if (!fs::exists(p, ec))
-        diag_.error(ptr, owner + ": mesh file \"" + file + "\" not found (looked for " + p.string() + ")");
+        diag_.error(ptr, owner + ": mesh file \"" + file + "\" does not exist (looked for " + p.string() + ")");
     else
         diag_.error(ptr, owner + ": no importer reads \"" + file + "\"; importers: " + sdk::joinNames(tried));
     return nullptr;

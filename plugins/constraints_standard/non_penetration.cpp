@@ -78,79 +78,105 @@ void NonPenetration::applyImpulse(sdk::ConstraintContext& ctx, const sdk::BodyPa
                                   const std::vector<sdk::Pose>& freePoses,
                                   const std::vector<sdk::Pose>& hitPoses) {
     const auto [a, b] = pair;
-    // Contact frame from the closest points at the free poses; from FCL contacts at the hit
-    // poses when the free poses are too close to measure a direction.
-    sdk::Vec3 normal = sdk::Vec3::Zero(), point = sdk::Vec3::Zero();
+    // Contact points: FCL's contacts at the first colliding sample (a manifold over a face
+    // contact). Normal: from the closest points at the last free sample, which for parallel
+    // faces is the face normal; FCL's contact normals where the free poses are too close.
+    ctx.collision.update(hitPoses);
+    sdk::CollisionRequest creq;
+    creq.pairs = {pair};
+    creq.maxContactsPerPair = 16;
+    sdk::CollisionResult cres;
+    ctx.collision.collide(creq, cres);
     ctx.collision.update(freePoses);
     sdk::DistanceRequest dreq;
     dreq.pairs = {pair};
     sdk::DistanceResult dres;
     ctx.collision.distance(dreq, dres);
     const auto& pd = dres.pairs.front();
+    sdk::Vec3 normal = sdk::Vec3::Zero();
+    std::vector<sdk::Vec3> points;
+    for (const auto& c : cres.contacts) points.push_back(c.point);
     if (!pd.penetrating && (pd.pointB - pd.pointA).norm() > 1e-12) {
         normal = (pd.pointB - pd.pointA).normalized();
-        point = 0.5 * (pd.pointA + pd.pointB);
+        if (points.empty()) points.push_back(0.5 * (pd.pointA + pd.pointB));
     } else {
-        ctx.collision.update(hitPoses);
-        sdk::CollisionRequest creq;
-        creq.pairs = {pair};
-        creq.maxContactsPerPair = 8;
-        sdk::CollisionResult cres;
-        ctx.collision.collide(creq, cres);
-        for (const auto& c : cres.contacts) {
-            normal += c.normal;
-            point += c.point;
-        }
-        if (cres.contacts.empty() || normal.norm() < 1e-12) {
-            // No usable direction: stop the relative motion instead of guessing one.
-            normal = (hitPoses[b].position - hitPoses[a].position);
-            if (normal.norm() < 1e-12) normal = sdk::Vec3::UnitZ();
-            point = 0.5 * (hitPoses[a].position + hitPoses[b].position);
-        } else {
-            point /= double(cres.contacts.size());
-        }
+        for (const auto& c : cres.contacts) normal += c.normal;
+        if (normal.norm() < 1e-12) normal = hitPoses[b].position - hitPoses[a].position;
+        if (normal.norm() < 1e-12) normal = sdk::Vec3::UnitZ();
         normal.normalize();
+        if (points.empty()) points.push_back(0.5 * (hitPoses[a].position + hitPoses[b].position));
     }
     auto& sa = ctx.state.bodies[a];
     auto& sb = ctx.state.bodies[b];
-    const auto& ba = model_.bodies[a];
-    const auto& bb = model_.bodies[b];
-    const sdk::Vec3 ca = freePoses[a].transformPoint(ba.centerOfMass);
-    const sdk::Vec3 cb = freePoses[b].transformPoint(bb.centerOfMass);
-    const sdk::Vec3 ra = point - ca, rb = point - cb;
+    const bool da = dynamic_[a], db = dynamic_[b];
     auto invInertia = [&](int i) -> sdk::Mat3 {
         const sdk::Mat3 r = freePoses[i].orientation.toRotationMatrix();
         return r * model_.bodies[i].inertia.inverse() * r.transpose();
     };
-    const bool da = dynamic_[a], db = dynamic_[b];
     const sdk::Mat3 ia = da ? invInertia(a) : sdk::Mat3::Zero();
     const sdk::Mat3 ib = db ? invInertia(b) : sdk::Mat3::Zero();
-    const double ima = da ? 1.0 / ba.mass : 0, imb = db ? 1.0 / bb.mass : 0;
-    auto effective = [&](const sdk::Vec3& dir) {
-        return ima + imb + dir.dot((ia * ra.cross(dir)).cross(ra)) + dir.dot((ib * rb.cross(dir)).cross(rb));
+    const double ima = da ? 1.0 / model_.bodies[a].mass : 0, imb = db ? 1.0 / model_.bodies[b].mass : 0;
+    const sdk::Vec3 ca = freePoses[a].transformPoint(model_.bodies[a].centerOfMass);
+    const sdk::Vec3 cb = freePoses[b].transformPoint(model_.bodies[b].centerOfMass);
+    struct Point {
+        sdk::Vec3 ra, rb;
+        double kn, target, pn = 0;
+        sdk::Vec3 pt = sdk::Vec3::Zero();
     };
-    const sdk::Vec3 vrel = (sa.linearVelocity + sa.angularVelocity.cross(ra)) -
-                           (sb.linearVelocity + sb.angularVelocity.cross(rb));
-    const double vn = vrel.dot(normal);  // > 0: A approaches B
-    if (vn > 0) {
-        const double jn = (1 + options_.restitution) * vn / effective(normal);
-        sdk::Vec3 impulse = -jn * normal;  // on A
-        const sdk::Vec3 vt = vrel - vn * normal;
-        if (options_.friction > 0 && vt.norm() > 1e-12) {
-            const sdk::Vec3 t = vt.normalized();
-            const double jt = std::min(options_.friction * jn, vt.norm() / effective(t));
-            impulse -= jt * t;
-        }
+    auto relVel = [&](const Point& p) {
+        return sdk::Vec3((sa.linearVelocity + sa.angularVelocity.cross(p.ra)) -
+                         (sb.linearVelocity + sb.angularVelocity.cross(p.rb)));
+    };
+    auto effective = [&](const Point& p, const sdk::Vec3& dir) {
+        return ima + imb + dir.dot((ia * p.ra.cross(dir)).cross(p.ra)) + dir.dot((ib * p.rb.cross(dir)).cross(p.rb));
+    };
+    auto apply = [&](const Point& p, const sdk::Vec3& impulseOnA) {
         if (da) {
-            sa.linearVelocity += ima * impulse;
-            sa.angularVelocity += ia * ra.cross(impulse);
+            sa.linearVelocity += ima * impulseOnA;
+            sa.angularVelocity += ia * p.ra.cross(impulseOnA);
         }
         if (db) {
-            sb.linearVelocity -= imb * impulse;
-            sb.angularVelocity -= ib * rb.cross(impulse);
+            sb.linearVelocity -= imb * impulseOnA;
+            sb.angularVelocity -= ib * p.rb.cross(impulseOnA);
         }
+    };
+    std::vector<Point> pts;
+    for (const auto& x : points) {
+        Point p;
+        p.ra = x - ca;
+        p.rb = x - cb;
+        p.kn = effective(p, normal);
+        // Approaching speed (> 0) becomes a separating speed e times as large.
+        p.target = -options_.restitution * std::max(0.0, relVel(p).dot(normal));
+        pts.push_back(p);
     }
-    ctx.state.contacts.push_back({a, b, point, normal, 0.0});
+    // Sequential impulses with accumulated, clamped normal and friction impulses, so that no
+    // contact point still approaches when the pass ends.
+    for (int pass = 0; pass < 24; ++pass) {
+        double change = 0;
+        for (auto& p : pts) {
+            const double vn = relVel(p).dot(normal);
+            const double pn = std::max(0.0, p.pn + (vn - p.target) / p.kn);
+            const double dp = pn - p.pn;
+            p.pn = pn;
+            apply(p, -dp * normal);
+            change = std::max(change, std::abs(dp) * p.kn);
+            if (options_.friction > 0) {
+                const sdk::Vec3 v = relVel(p);
+                const sdk::Vec3 vt = v - v.dot(normal) * normal;
+                if (vt.norm() > 1e-12) {
+                    const sdk::Vec3 t = vt.normalized();
+                    sdk::Vec3 pt = p.pt + t * (vt.norm() / effective(p, t));
+                    const double limit = options_.friction * p.pn;
+                    if (pt.norm() > limit) pt *= limit / pt.norm();
+                    apply(p, -(pt - p.pt));
+                    p.pt = pt;
+                }
+            }
+        }
+        if (change < 1e-12) break;
+    }
+    for (const auto& p : pts) ctx.state.contacts.push_back({a, b, ca + p.ra, normal, 0.0});
 }
 
 void NonPenetration::project(sdk::ConstraintContext& ctx) {

@@ -36,7 +36,7 @@ function(_protoplan_abi_tag out_var)
   try_run(_run_rc _compile_ok
     ${CMAKE_BINARY_DIR}/protoplan_abi_probe
     ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/abi_probe.cpp
-    CMAKE_FLAGS "-DINCLUDE_DIRECTORIES=${PROTOPLAN_SDK_INCLUDE_DIR}"
+    COMPILE_DEFINITIONS "-I${PROTOPLAN_SDK_INCLUDE_DIR}"
     LINK_LIBRARIES Eigen3::Eigen
     CXX_STANDARD 20
     COMPILE_OUTPUT_VARIABLE _compile_out

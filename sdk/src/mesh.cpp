@@ -21,6 +21,79 @@ Aabb worldBounds(const Mesh& mesh, const Pose& pose) {
     return b;
 }
 
+namespace {
+
+using Edge = std::pair<std::int32_t, std::int32_t>;
+
+// Boundary edges indexed by the grid cells their (grown) boxes touch, so that the edges that
+// may run along a given edge are found without comparing all pairs.
+class EdgeGrid {
+public:
+    EdgeGrid(const Mesh& mesh, const std::vector<Edge>& edges, double tol) : mesh_(mesh), tol_(tol) {
+        double total = 0;
+        for (const auto& e : edges) total += (mesh.vertices[e.second] - mesh.vertices[e.first]).norm();
+        cell_ = std::max(total / double(std::max<std::size_t>(1, edges.size())), 1e3 * tol);
+        for (std::size_t i = 0; i < edges.size(); ++i)
+            forCells(edges[i], [&](std::uint64_t c) { cells_[c].push_back(std::int32_t(i)); });
+    }
+    std::vector<std::int32_t> near(const Edge& e) {
+        std::vector<std::int32_t> out;
+        forCells(e, [&](std::uint64_t c) {
+            auto it = cells_.find(c);
+            if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
+        });
+        std::sort(out.begin(), out.end());
+        out.erase(std::unique(out.begin(), out.end()), out.end());
+        return out;
+    }
+
+private:
+    template <class F>
+    void forCells(const Edge& e, F&& f) const {
+        const Vec3 a = mesh_.vertices[e.first], b = mesh_.vertices[e.second];
+        const Eigen::Array3d lo = (a.cwiseMin(b).array() - tol_) / cell_;
+        const Eigen::Array3d hi = (a.cwiseMax(b).array() + tol_) / cell_;
+        for (auto x = std::int64_t(std::floor(lo.x())); x <= std::int64_t(std::floor(hi.x())); ++x)
+            for (auto y = std::int64_t(std::floor(lo.y())); y <= std::int64_t(std::floor(hi.y())); ++y)
+                for (auto z = std::int64_t(std::floor(lo.z())); z <= std::int64_t(std::floor(hi.z())); ++z)
+                    f((std::uint64_t(x) * 73856093u) ^ (std::uint64_t(y) * 19349663u) ^ (std::uint64_t(z) * 83492791u));
+    }
+    const Mesh& mesh_;
+    double tol_, cell_ = 1;
+    std::unordered_map<std::uint64_t, std::vector<std::int32_t>> cells_;
+};
+
+// A boundary edge a -> b is still closed off when edges running the other way along the same
+// line cover it (a T-junction: one face's long edge against another face's split edges, or an
+// unwelded mesh whose coincident edges were never merged).
+bool coveredByOpposite(const Mesh& mesh, const std::vector<Edge>& boundary, const std::vector<std::int32_t>& near,
+                       std::size_t e, double tol) {
+    const Vec3& a = mesh.vertices[boundary[e].first];
+    const Vec3& b = mesh.vertices[boundary[e].second];
+    const double len = (b - a).norm();
+    if (len <= tol) return true;
+    const Vec3 u = (b - a) / len;
+    auto offLine = [&](const Vec3& p) { return ((p - a) - u * (p - a).dot(u)).norm(); };
+    std::vector<std::pair<double, double>> spans;
+    for (std::int32_t f : near) {
+        if (std::size_t(f) == e) continue;
+        const Vec3& c = mesh.vertices[boundary[f].first];
+        const Vec3& d = mesh.vertices[boundary[f].second];
+        if ((d - c).dot(u) >= 0 || offLine(c) > tol || offLine(d) > tol) continue;
+        spans.emplace_back((d - a).dot(u) / len, (c - a).dot(u) / len);
+    }
+    std::sort(spans.begin(), spans.end());
+    double reach = 0;
+    const double slack = tol / len;
+    for (const auto& [lo, hi] : spans) {
+        if (lo > reach + slack) break;
+        reach = std::max(reach, hi);
+    }
+    return reach >= 1 - slack;
+}
+
+}  // namespace
+
 bool isClosed(const Mesh& mesh) {
     if (mesh.triangles.empty()) return false;
     std::unordered_map<std::uint64_t, int> directed;
@@ -31,12 +104,19 @@ bool isClosed(const Mesh& mesh) {
     for (const auto& t : mesh.triangles)
         for (int e = 0; e < 3; ++e) {
             if (t[e] == t[(e + 1) % 3]) return false;
-            if (++directed[key(t[e], t[(e + 1) % 3])] > 1) return false;
+            if (++directed[key(t[e], t[(e + 1) % 3])] > 1) return false;  // non-manifold
         }
+    std::vector<Edge> boundary;
     for (const auto& [k, n] : directed) {
         const auto a = std::int32_t(k >> 32), b = std::int32_t(k & 0xffffffffu);
-        if (!directed.count(key(b, a))) return false;
+        if (!directed.count(key(b, a))) boundary.emplace_back(a, b);
     }
+    if (boundary.empty()) return true;
+    std::sort(boundary.begin(), boundary.end());  // deterministic order
+    const double tol = 1e-9 * std::max(1e-300, bounds(mesh).extents().norm());
+    EdgeGrid grid(mesh, boundary, tol);
+    for (std::size_t e = 0; e < boundary.size(); ++e)
+        if (!coveredByOpposite(mesh, boundary, grid.near(boundary[e]), e, tol)) return false;
     return true;
 }
 

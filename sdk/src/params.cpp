@@ -81,7 +81,9 @@ void checkValue(const ParamSpec& s, const nlohmann::json& v, const std::string& 
                 const NameContext* names, const std::string& owner, Diagnostics& diag) {
     const std::string who = owner + ": \"" + s.name + "\"";
     auto typeError = [&] {
-        diag.error(ptr, who + " must be a " + typeName(s.type) + ", got " + shortDump(v));
+        const std::string t = typeName(s.type);
+        const bool vowel = std::string("aeiou").find(t[0]) != std::string::npos;
+        diag.error(ptr, who + " must be " + (t[0] == '[' ? "" : vowel ? "an " : "a ") + t + ", got " + shortDump(v));
     };
     auto rangeCheck = [&](double x) {
         const bool lowOk = !s.minimum || (s.exclusiveMinimum ? x > *s.minimum : x >= *s.minimum);

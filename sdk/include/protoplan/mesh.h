@@ -39,8 +39,10 @@ Aabb bounds(const Mesh& mesh);
 /// Bounding box of the mesh placed at `pose` (exact over the vertices, not a transformed box).
 Aabb worldBounds(const Mesh& mesh, const Pose& pose);
 
-/// True when every edge is shared by exactly two triangles with opposite orientation — the
-/// mesh bounds a volume, so containment and mass properties are meaningful.
+/// True when the mesh bounds a volume, so containment and mass properties are meaningful:
+/// every edge is shared by two triangles with opposite orientation, or, at T-junctions, is
+/// covered by collinear edges running the other way. Non-manifold edges (used twice in the
+/// same direction) make a mesh not closed.
 bool isClosed(const Mesh& mesh);
 
 /// Mass properties for a closed mesh (divergence theorem, exact for polyhedra). Returns

@@ -1,0 +1,20 @@
+# An out-of-tree Protoplan plugin: a soft constraint that applies a constant force to a robot.
+# Build against an installed SDK:
+#   cmake -S . -B build -DCMAKE_PREFIX_PATH=<prefix> -DCMAKE_BUILD_TYPE=Release
+#   cmake --build build
+#   protoplan plugins --plugin-dir build
+cmake_minimum_required(VERSION 3.25)
+project(example_constant_force VERSION 1.2.0 LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(protoplan_sdk 1.0 REQUIRED)
+
+protoplan_add_plugin(example_constant_force
+  FACTORY factory.h
+  SOURCES constant_force.h constant_force.cpp
+  PROVIDERS constraint:constant_force
+  OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,59 @@
+#include "cli_runner.h"
+
+#include <QCoreApplication>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace protoplan::tests {
+
+CliResult runCli(const QStringList& args, const std::function<void(QProcess&)>& whileRunning, int timeoutMs) {
+    QProcess p;
+    p.start(PROTOPLAN_EXECUTABLE, args);
+    CliResult r;
+    if (!p.waitForStarted(20000)) {
+        r.err = "could not start " PROTOPLAN_EXECUTABLE;
+        return r;
+    }
+    if (whileRunning) whileRunning(p);
+    if (!p.waitForFinished(timeoutMs)) {
+        p.kill();
+        p.waitForFinished();
+        r.err = "timed out";
+        return r;
+    }
+    r.exitCode = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+    r.out = p.readAllStandardOutput().toStdString();
+    r.err += p.readAllStandardError().toStdString();
+    return r;
+}
+
+std::string freshDir(const std::string& name) {
+    namespace fs = std::filesystem;
+    const fs::path d = fs::temp_directory_path() / ("protoplan_it_" + std::to_string(::getpid())) / name;
+    fs::remove_all(d);
+    fs::create_directories(d.parent_path());
+    return d.string();
+}
+
+std::string readFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(readFile(path)); }
+
+std::vector<std::string> listDir(const std::string& dir) {
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+}  // namespace protoplan::tests

@@ -1,0 +1,35 @@
+#pragma once
+
+// Runs the `protoplan` executable as a user would, for the CLI contract tests.
+
+#include <QProcess>
+#include <QStringList>
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace protoplan::tests {
+
+struct CliResult {
+    int exitCode = -1;
+    std::string out, err;
+};
+
+/// Runs protoplan with `args`; `whileRunning` (if set) is called once the process started.
+CliResult runCli(const QStringList& args, const std::function<void(QProcess&)>& whileRunning = {},
+                 int timeoutMs = 240000);
+
+/// A fresh, empty directory under the system temp directory.
+std::string freshDir(const std::string& name);
+std::string readFile(const std::string& path);
+nlohmann::json readJson(const std::string& path);
+/// File names in `dir`, sorted (hidden files included).
+std::vector<std::string> listDir(const std::string& dir);
+
+inline const std::string kSource = PROTOPLAN_SOURCE_DIR;
+inline const std::string kPegStudy = kSource + "/scenes/peg_removal/study.json";
+
+}  // namespace protoplan::tests

@@ -1,0 +1,177 @@
+// The CLI contract (docs/cli.md) on the shipped peg_removal study.
+#include "cli_runner.h"
+
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include <QThread>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+
+namespace {
+
+using namespace protoplan::tests;
+namespace fs = std::filesystem;
+
+// One planned run shared by the tests that only read its outputs.
+class PegRun : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        out_ = freshDir("peg_run");
+        result_ = runCli({"run", QString::fromStdString(kPegStudy), "--out", QString::fromStdString(out_), "--quiet"});
+    }
+    static std::string out_;
+    static CliResult result_;
+};
+std::string PegRun::out_;
+CliResult PegRun::result_;
+
+TEST_F(PegRun, ReachesTheGoalAndWritesEveryOutput) {
+    ASSERT_EQ(result_.exitCode, 0) << result_.err;
+    EXPECT_EQ(listDir(out_), (std::vector<std::string>{"metrics.json", "run.log", "trajectory.csv", "trajectory.json"}));
+    const auto m = readJson(out_ + "/metrics.json");
+    EXPECT_EQ(m["status"], "reached_goal");
+    EXPECT_GT(m["steps"].get<int>(), 100);
+    EXPECT_NEAR(m["sim_time_s"].get<double>(), m["steps"].get<int>() * 0.002, 1e-9);
+    EXPECT_GT(m["wall_time_s"].get<double>(), 0.0);
+    for (const char* k : {"median", "p95", "max"}) EXPECT_GT(m["step_ms"][k].get<double>(), 0.0) << k;
+    EXPECT_LE(m["step_ms"]["median"].get<double>(), m["step_ms"]["p95"].get<double>());
+    for (const char* k : {"forces", "dynamics", "constraints", "collision", "metrics", "record"})
+        EXPECT_TRUE(m["phase_ms"][k].is_number()) << k;
+    // The peg never touches the bore: clearance about 0.108 mm (between the two 288-gons).
+    EXPECT_GT(m["min_clearance_m"].get<double>(), 0.5e-4);
+    EXPECT_LT(m["min_clearance_m"].get<double>(), 1.2e-4);
+    EXPECT_EQ(m["max_penetration_m"].get<double>(), 0.0);
+    EXPECT_TRUE(m["max_hard_residual"].is_number());
+    ASSERT_EQ(m["robots"].size(), 1u);
+    EXPECT_EQ(m["robots"][0]["name"], "peg");
+    EXPECT_EQ(m["robots"][0]["reached"], true);
+    EXPECT_LE(m["robots"][0]["final_distance_to_goal_m"].get<double>(), 0.0005);
+    EXPECT_GT(m["robots"][0]["path_length_m"].get<double>(), 0.06 - 0.0005);
+    const auto& p = m["provenance"];
+    for (const char* k : {"program_version", "sdk_version", "git_revision", "host", "cpu", "date", "study_sha256"})
+        EXPECT_TRUE(p[k].is_string() && !p[k].get<std::string>().empty()) << k;
+    EXPECT_EQ(p["seed"], 1);
+    EXPECT_EQ(p["study_sha256"].get<std::string>().size(), 64u);
+    EXPECT_EQ(p["components"].size(), 6u);  // dynamics, collision, solver, sampler, 2 constraints
+    for (const auto& c : p["components"]) {
+        EXPECT_TRUE(c["version"].is_string());
+        EXPECT_TRUE(c["parameters"].is_object());
+    }
+}
+
+TEST_F(PegRun, TrajectoryFilesAgree) {
+    ASSERT_EQ(result_.exitCode, 0);
+    const auto t = readJson(out_ + "/trajectory.json");
+    EXPECT_EQ(t["format"], "protoplan-trajectory");
+    EXPECT_EQ(t["bodies"], (nlohmann::json{"peg", "hole_block"}));
+    const auto& states = t["states"];
+    const auto m = readJson(out_ + "/metrics.json");
+    EXPECT_EQ(states.size(), m["steps"].get<std::size_t>() + 1);  // recorded every step, plus the start
+    EXPECT_EQ(states.back()["poses"][0][2].get<double>() >= 0.0595, true);
+    const std::string csv = readFile(out_ + "/trajectory.csv");
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), long(states.size()) + 1);
+    EXPECT_EQ(csv.rfind("step,time,peg.px,peg.py,peg.pz,peg.qw,peg.qx,peg.qy,peg.qz,hole_block.px", 0), 0u);
+}
+
+TEST_F(PegRun, VerifyPassesAndCatchesATamperedTrajectory) {
+    ASSERT_EQ(result_.exitCode, 0);
+    const CliResult v = runCli({"verify", QString::fromStdString(kPegStudy), QString::fromStdString(out_ + "/trajectory.json")});
+    EXPECT_EQ(v.exitCode, 0) << v.out << v.err;
+    EXPECT_NE(v.out.find("valid: no collisions"), std::string::npos) << v.out;
+    // Push the peg 1 mm sideways while it is still in the bore: verify must object.
+    auto t = readJson(out_ + "/trajectory.json");
+    t["states"][20]["poses"][0][0] = 0.001;
+    const std::string bad = freshDir("tampered") + ".json";
+    std::ofstream(bad) << t.dump();
+    const CliResult b = runCli({"verify", QString::fromStdString(kPegStudy), QString::fromStdString(bad)});
+    EXPECT_EQ(b.exitCode, 3) << b.out << b.err;
+    EXPECT_NE(b.out.find("step 20 "), std::string::npos) << b.out;
+    EXPECT_NE(b.out.find("\"peg\" with \"hole_block\" collide"), std::string::npos) << b.out;
+}
+
+TEST_F(PegRun, SameStudyAndSeedGiveTheSameTrajectoryBytes) {
+    ASSERT_EQ(result_.exitCode, 0);
+    const std::string again = freshDir("peg_again");
+    const CliResult r = runCli({"run", QString::fromStdString(kPegStudy), "--out", QString::fromStdString(again), "--quiet"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(readFile(out_ + "/trajectory.json"), readFile(again + "/trajectory.json"));
+    EXPECT_EQ(readFile(out_ + "/trajectory.csv"), readFile(again + "/trajectory.csv"));
+}
+
+TEST(Cli, StepLimitIsAFailureWithItsReason) {
+    const std::string out = freshDir("peg_limit");
+    const CliResult r = runCli({"run", QString::fromStdString(kPegStudy), "--out", QString::fromStdString(out),
+                                "--quiet", "--max-steps", "50", "--seed", "9"});
+    EXPECT_EQ(r.exitCode, 3) << r.err;
+    const auto m = readJson(out + "/metrics.json");
+    EXPECT_EQ(m["status"], "failed");
+    EXPECT_EQ(m["reason"].get<std::string>().rfind("step limit: 50 steps done", 0), 0u) << m["reason"];
+    EXPECT_EQ(m["steps"], 50);
+    EXPECT_EQ(m["provenance"]["seed"], 9);
+    EXPECT_EQ(m["robots"][0]["reached"], false);
+}
+
+TEST(Cli, InterruptStopsAtTheEndOfAStepWithTruthfulOutputs) {
+    const std::string out = freshDir("interrupted");
+    const std::string study = kSource + "/tests/data/studies/peg_slow.json";
+    bool sawProgress = false;
+    const CliResult r = runCli({"run", QString::fromStdString(study), "--out", QString::fromStdString(out)},
+                               [&](QProcess& p) {
+                                   // Wait for the first progress line, then Ctrl-C.
+                                   p.setReadChannel(QProcess::StandardError);
+                                   for (int i = 0; i < 300 && !sawProgress; ++i)
+                                       sawProgress = p.waitForReadyRead(100) && p.peek(4096).contains("step ");
+                                   ::kill(pid_t(p.processId()), SIGINT);
+                               });
+    ASSERT_TRUE(sawProgress);
+    EXPECT_EQ(r.exitCode, 3) << r.err;
+    const auto m = readJson(out + "/metrics.json");
+    EXPECT_EQ(m["status"], "interrupted");
+    EXPECT_EQ(m["reason"].get<std::string>().rfind("interrupted by a signal at step ", 0), 0u);
+    const auto t = readJson(out + "/trajectory.json");
+    EXPECT_EQ(t["states"].back()["step"], m["steps"]);
+    for (const auto& f : listDir(out)) EXPECT_EQ(f.find(".tmp"), std::string::npos) << f;
+}
+
+TEST(Cli, VersionAndPluginsJson) {
+    const CliResult v = runCli({"--version"});
+    EXPECT_EQ(v.exitCode, 0);
+    EXPECT_EQ(v.out.rfind("protoplan 0.1.0 (SDK 1.0, ", 0), 0u) << v.out;
+    const CliResult p = runCli({"plugins", "--json", "--plugin-dir", PROTOPLAN_BROKEN_PLUGIN_DIR});
+    ASSERT_EQ(p.exitCode, 0) << p.err;
+    const auto j = nlohmann::json::parse(p.out);
+    EXPECT_EQ(j["sdk"]["major"], 1);
+    EXPECT_EQ(j["sdk"]["minor"], 0);
+    bool fcl = false;
+    for (const auto& e : j["providers"]) {
+        for (const char* k : {"kind", "name", "version", "library", "parameters"}) EXPECT_TRUE(e.contains(k)) << k;
+        fcl |= e["kind"] == "collision" && e["name"] == "fcl";
+    }
+    EXPECT_TRUE(fcl);
+    EXPECT_EQ(j["rejected"].size(), 9u);
+    for (const auto& e : j["rejected"]) {
+        EXPECT_TRUE(e["path"].is_string());
+        EXPECT_FALSE(e["reason"].get<std::string>().empty());
+    }
+    const CliResult text = runCli({"plugins", "--plugin-dir", PROTOPLAN_BROKEN_PLUGIN_DIR});
+    EXPECT_NE(text.out.find("broken_sdk_major.so"), std::string::npos);
+}
+
+TEST(Cli, PluginPathEnvironmentVariable) {
+    QProcess p;
+    auto env = QProcessEnvironment::systemEnvironment();
+    env.insert("PROTOPLAN_PLUGIN_PATH", PROTOPLAN_BROKEN_PLUGIN_DIR);
+    p.setProcessEnvironment(env);
+    p.start(PROTOPLAN_EXECUTABLE, {"plugins", "--json"});
+    ASSERT_TRUE(p.waitForFinished(60000));
+    const auto j = nlohmann::json::parse(p.readAllStandardOutput().toStdString());
+    bool valid = false;
+    for (const auto& e : j["providers"]) valid |= e["name"] == "valid_test_sampler";
+    EXPECT_TRUE(valid);
+}
+
+}  // namespace
