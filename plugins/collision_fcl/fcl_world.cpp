@@ -57,12 +57,12 @@ public:
 protected:
     void doUpdate(std::span<const sdk::Pose> poses) override {
         for (std::size_t i = 0; i < poses.size(); ++i) place(int(i), poses[i]);
-        manager_.update();
+        broadPhaseStale_ = true;
     }
 
     void doUpdateBody(int body, const sdk::Pose& pose) override {
         place(body, pose);
-        manager_.update(objects_[body].get());
+        broadPhaseStale_ = true;
     }
 
     void doCollide(const sdk::CollisionRequest& request, sdk::CollisionResult& result) override {
@@ -72,7 +72,12 @@ protected:
             }
             return;
         }
-        // Broad phase over all objects, narrow phase on allowed pairs only.
+        // Broad phase over all objects, narrow phase on allowed pairs only. The tree is refitted
+        // here, not on every pose update: explicit-pair queries never need it.
+        if (broadPhaseStale_) {
+            manager_.update();
+            broadPhaseStale_ = false;
+        }
         candidates_.clear();
         manager_.collide(this, [](fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* self) {
             auto* w = static_cast<FclWorld*>(self);
@@ -189,6 +194,7 @@ private:
     std::unordered_set<std::uint64_t> allowed_;
     fcl::DynamicAABBTreeCollisionManagerd manager_;
     std::vector<std::pair<int, int>> candidates_;
+    bool broadPhaseStale_ = true;
 };
 
 }  // namespace

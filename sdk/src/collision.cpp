@@ -37,7 +37,6 @@ void CollisionWorld::update(std::span<const Pose> poses) {
         throw std::invalid_argument("CollisionWorld::update: " + std::to_string(poses.size()) +
                                     " poses for " + std::to_string(model_->bodies.size()) +
                                     " bodies");
-    ScopedTimer t(stats_.seconds);
     ++stats_.updateCalls;
     doUpdate(poses);
 }
@@ -45,7 +44,6 @@ void CollisionWorld::update(std::span<const Pose> poses) {
 void CollisionWorld::updateBody(int body, const Pose& pose) {
     if (body < 0 || body >= int(model_->bodies.size()))
         throw std::invalid_argument("CollisionWorld::updateBody: no body " + std::to_string(body));
-    ScopedTimer t(stats_.seconds);
     ++stats_.updateCalls;
     doUpdateBody(body, pose);
 }

@@ -100,7 +100,9 @@ struct CollisionStats {
     std::int64_t collideCalls = 0;
     std::int64_t distanceCalls = 0;
     std::int64_t updateCalls = 0;
-    double seconds = 0;  ///< wall time spent inside update/collide/distance
+    /// Wall time spent inside collide(), distance() and updateVertices(). Pose updates are
+    /// not timed: they cost a transform per body, and timing them would double their cost.
+    double seconds = 0;
 };
 
 class CollisionWorld {
