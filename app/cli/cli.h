@@ -26,10 +26,6 @@ int cmdValidate(const QStringList& args);
 int cmdRun(const QStringList& args);
 int cmdVerify(const QStringList& args);
 
-/// Parses `args` (argv[1..], the subcommand first) with the options common to every
-/// subcommand plus `extra`; on error prints usage to stderr and returns false.
-class Parser;
-
 std::string versionLine();
 
 }  // namespace protoplan::app::cli

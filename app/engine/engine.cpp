@@ -61,7 +61,7 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
         }
     c_.collision->update(state_.poses());
     sdk::CollisionRequest req;
-    req.computeContacts = true;
+    req.computeContacts = false;
     sdk::CollisionResult res;
     c_.collision->collide(req, res);
     for (const auto& [a, b] : res.collidingPairs) {
@@ -121,13 +121,14 @@ void Engine::measureClearance(RunResult& result) {
     }
     if (req.pairs.empty()) return;
     sdk::DistanceResult res;
-    c_.collision->update(state_.poses());
+    state_.copyPoses(poses_);
+    c_.collision->update(poses_);
     c_.collision->distance(req, res);
     for (const auto& d : res.pairs)
         if (result.minClearance < 0 || d.distance < result.minClearance) result.minClearance = d.distance;
 }
 
-void Engine::updateRobots(RunResult& result, std::string& failure) {
+void Engine::updateRobots(std::string& failure) {
     const auto& sim = model_.simulation;
     for (const auto& c : state_.contacts)
         for (int body : {c.bodyA, c.bodyB}) {
@@ -172,7 +173,6 @@ void Engine::updateRobots(RunResult& result, std::string& failure) {
             failure = os.str();
         }
     }
-    (void)result;
 }
 
 RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
@@ -246,12 +246,13 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         if (sr.residual > 0) {
             sdk::CollisionRequest req;
             sdk::CollisionResult res;
-            c_.collision->update(state_.poses());
+            state_.copyPoses(poses_);
+            c_.collision->update(poses_);
             c_.collision->collide(req, res);
             for (const auto& ct : res.contacts) result.maxPenetration = std::max(result.maxPenetration, ct.depth);
         }
         if (clearanceEvery > 0 && state_.step % clearanceEvery == 0) measureClearance(result);
-        updateRobots(result, failure);
+        updateRobots(failure);
         if (sr.status == sdk::SolverStatus::Infeasible && failure.empty())
             failure = "infeasible constraints at step " + std::to_string(state_.step) + ": " + sr.detail;
         if (capRun >= 200 && failure.empty()) {

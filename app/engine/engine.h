@@ -68,7 +68,7 @@ public:
 
 private:
     void sampleObstacles(double time);
-    void updateRobots(RunResult& result, std::string& failure);
+    void updateRobots(std::string& failure);
     void measureClearance(RunResult& result);
     void record(RunResult& result);
 
@@ -86,6 +86,7 @@ private:
     };
     std::vector<Tracker> trackers_;
     std::vector<sdk::BodyPair> clearancePairs_;
+    std::vector<sdk::Pose> poses_;  ///< scratch
 };
 
 }  // namespace protoplan::app

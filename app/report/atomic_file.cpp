@@ -15,7 +15,10 @@ std::string writeFileAtomically(const std::string& path, std::string_view conten
     std::error_code ec;
     if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
     if (ec) return "cannot create directory " + target.parent_path().string() + ": " + ec.message();
-    std::string tmp = (target.parent_path() / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+    std::string name = target.filename().string();
+    name.insert(0, 1, '.');
+    name += ".tmp-XXXXXX";
+    std::string tmp = (target.parent_path() / name).string();
     const int fd = mkstemp(tmp.data());
     if (fd < 0) return "cannot create a temporary file beside " + path + ": " + std::strerror(errno);
     std::size_t done = 0;

@@ -88,7 +88,6 @@ void StudyCompiler::root() {
         param("simulation", ParamType::Object, "time step and limits").withDefault(nlohmann::json::object()),
         param("outputs", ParamType::Object, "what the run writes").withDefault(nlohmann::json::object())};
     const auto& j = doc_.json;
-    const int before = diag_.errorCount();
     sdk::ParamValues v = sdk::resolveParams(specs, j, "", {}, nullptr, "study", diag_);
     if (j.contains("protoplan") && j["protoplan"].is_number_integer() &&
         j["protoplan"].get<int>() != kStudyFormatVersion)
@@ -99,7 +98,6 @@ void StudyCompiler::root() {
     if (v.has("seed") && v.get("seed").is_number_integer() && v.get("seed").get<std::int64_t>() >= 0)
         model_->seed = v.get("seed").get<std::uint64_t>();
     // The sections are checked even when others are broken, so that every problem is reported.
-    (void)before;
     if (j.contains("components") && j["components"].is_object()) components(j["components"]);
     if (j.contains("scene") && j["scene"].is_object()) scene(j["scene"]);
     if (j.contains("constraints") && j["constraints"].is_array()) constraints(j["constraints"]);

@@ -42,7 +42,7 @@ int NonPenetration::discreteCollisions(sdk::ConstraintContext& ctx) {
     req.pairs = pairs_;
     req.computeContacts = false;
     sdk::CollisionResult res;
-    a_ = ctx.state.poses();
+    ctx.state.copyPoses(a_);
     ctx.collision.update(a_);
     ctx.collision.collide(req, res);
     return int(res.collidingPairs.size());
@@ -52,8 +52,8 @@ double NonPenetration::residual(sdk::ConstraintContext& ctx) {
     if (pairs_.empty()) return 0;
     if (projectedStep_ == ctx.previous.step) return discreteCollisions(ctx);
     // Not yet projected this step: check the whole motion, not only where it ends.
-    a_ = ctx.previous.poses();
-    b_ = ctx.state.poses();
+    ctx.previous.copyPoses(a_);
+    ctx.state.copyPoses(b_);
     const FirstContact fc = findFirstContact(ctx.collision, a_, b_, pairs_, maxStep_, 0, scratch_);
     return double(fc.pairs.size());
 }
@@ -182,8 +182,8 @@ void NonPenetration::applyImpulse(sdk::ConstraintContext& ctx, const sdk::BodyPa
 void NonPenetration::project(sdk::ConstraintContext& ctx) {
     projectedStep_ = ctx.previous.step;
     if (pairs_.empty()) return;
-    a_ = ctx.previous.poses();
-    b_ = ctx.state.poses();
+    ctx.previous.copyPoses(a_);
+    ctx.state.copyPoses(b_);
     double elapsed = 0;  // fraction of the step already flown
     for (int event = 0; event < options_.maxEvents; ++event) {
         const FirstContact fc =

@@ -32,10 +32,10 @@ sdk::SolverResult GaussSeidel::relax(sdk::SolverContext& ctx) {
         double pointResidual = sumResidual(point_, cc);
         // Body residuals are evaluated one by one so that only violated ones are projected.
         double bodyResidual = 0;
-        std::vector<bool> violated(body_.size());
+        violated_.assign(body_.size(), 0);
         for (std::size_t i = 0; i < body_.size(); ++i) {
             const double r = body_[i]->residual(cc);
-            violated[i] = r > o_.tolerance;
+            violated_[i] = r > o_.tolerance;
             bodyResidual += r;
         }
         result.residual = pointResidual + bodyResidual;
@@ -54,7 +54,7 @@ sdk::SolverResult GaussSeidel::relax(sdk::SolverContext& ctx) {
         }
         for (auto* c : point_) c->afterPointRelaxation(cc);
         for (std::size_t i = 0; i < body_.size(); ++i)
-            if (violated[i]) body_[i]->project(cc);
+            if (violated_[i]) body_[i]->project(cc);
     }
 }
 

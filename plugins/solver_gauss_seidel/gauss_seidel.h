@@ -25,6 +25,7 @@ public:
 private:
     GaussSeidelOptions o_;
     std::vector<sdk::HardConstraint*> point_, body_;
+    std::vector<char> violated_;
 };
 
 class GaussSeidelProvider final : public sdk::SolverProvider {

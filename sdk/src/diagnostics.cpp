@@ -6,7 +6,13 @@ std::string Diagnostic::format() const {
     std::string out;
     if (!file.empty()) {
         out += file;
-        if (line > 0) out += ":" + std::to_string(line) + ":" + std::to_string(column);
+        if (line > 0) {
+            // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "x" + std::string.
+            out += ':';
+            out += std::to_string(line);
+            out += ':';
+            out += std::to_string(column);
+        }
         out += ": ";
     }
     switch (severity) {

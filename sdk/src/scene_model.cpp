@@ -80,9 +80,13 @@ std::size_t SceneModel::triangleCount() const {
 
 std::vector<Pose> RunState::poses() const {
     std::vector<Pose> out;
-    out.reserve(bodies.size());
-    for (const auto& b : bodies) out.push_back(b.pose);
+    copyPoses(out);
     return out;
+}
+
+void RunState::copyPoses(std::vector<Pose>& out) const {
+    out.resize(bodies.size());
+    for (std::size_t i = 0; i < bodies.size(); ++i) out[i] = bodies[i].pose;
 }
 
 }  // namespace protoplan::sdk

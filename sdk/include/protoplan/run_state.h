@@ -61,6 +61,8 @@ struct RunState {
 
     /// Every body's pose, indexed like SceneModel::bodies.
     std::vector<Pose> poses() const;
+    /// The same into `out`, reusing its storage (for per-step code).
+    void copyPoses(std::vector<Pose>& out) const;
 };
 
 }  // namespace protoplan::sdk

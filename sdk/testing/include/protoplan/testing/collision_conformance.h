@@ -220,7 +220,9 @@ TEST_P(CollisionConformance, BroadPhaseAgreesWithPairwiseTests) {
         sdk::Pose p;
         p.position = rng.uniformIn({sdk::Vec3(-1.5, -1.5, -1.5), sdk::Vec3(1.5, 1.5, 1.5)});
         p.orientation = rng.uniformRotation();
-        model_.bodies.push_back(makeTestBody("b" + std::to_string(i), sdk::makeBox(e), p, i % 3 == 0));
+        std::string name = std::to_string(i);
+        name.insert(0, 1, 'b');
+        model_.bodies.push_back(makeTestBody(name, sdk::makeBox(e), p, i % 3 == 0));
     }
     world();
     sdk::CollisionRequest all;
