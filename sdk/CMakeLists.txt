@@ -55,5 +55,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/protoplan_sdkConfig
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/protoplan_sdkConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/protoplan_sdkConfigVersion.cmake
-              cmake/ProtoplanPlugin.cmake cmake/abi_probe.cpp
+              cmake/ProtoplanPlugin.cmake cmake/abi_probe.cpp cmake/plugin_factory.h.in
         DESTINATION ${cmake_dest})

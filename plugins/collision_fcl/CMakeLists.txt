@@ -1,5 +1,6 @@
 protoplan_add_plugin(collision_fcl
-  FACTORY factory.h
   SOURCES fcl_provider.h fcl_world.h fcl_world.cpp fcl_provider.cpp
   PROVIDERS collision:fcl
+  PROVIDER_CLASSES protoplan::plugins::collision_fcl::FclCollisionProvider
+  PROVIDER_HEADERS fcl_provider.h
   LIBRARIES fcl ccd)

@@ -7,16 +7,6 @@
 #include <sstream>
 
 namespace protoplan::plugins::constraints_standard {
-namespace {
-
-sdk::Quat expMap(const sdk::Vec3& w, double dt) {
-    const double angle = w.norm() * dt;
-    if (angle < 1e-300) return sdk::Quat::Identity();
-    return sdk::Quat(Eigen::AngleAxisd(angle, w / w.norm()));
-}
-
-}  // namespace
-
 NonPenetration::NonPenetration(const sdk::SceneModel& model, const NonPenetrationOptions& options)
     : model_(model), options_(options), pairs_(model.collisionPairs) {
     dynamic_.resize(model.bodies.size());
@@ -69,7 +59,7 @@ void NonPenetration::fly(const sdk::ConstraintContext& ctx, const std::vector<sd
         const auto& body = model_.bodies[i];
         const auto& s = ctx.state.bodies[i];
         const sdk::Vec3 com = from[i].transformPoint(body.centerOfMass) + dt * s.linearVelocity;
-        to[i].orientation = (expMap(s.angularVelocity, dt) * from[i].orientation).normalized();
+        to[i].orientation = (sdk::rotationFromAngularVelocity(s.angularVelocity, dt) * from[i].orientation).normalized();
         to[i].position = com - to[i].orientation * body.centerOfMass;
     }
 }

@@ -1,4 +1,5 @@
 protoplan_add_plugin(dynamics_rigid
-  FACTORY factory.h
   SOURCES rigid_dynamics.h rigid_dynamics.cpp
-  PROVIDERS dynamics:rigid)
+  PROVIDERS dynamics:rigid
+  PROVIDER_CLASSES protoplan::plugins::dynamics_rigid::RigidDynamicsProvider
+  PROVIDER_HEADERS rigid_dynamics.h)

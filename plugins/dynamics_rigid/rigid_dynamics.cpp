@@ -1,16 +1,6 @@
 #include "rigid_dynamics.h"
 
 namespace protoplan::plugins::dynamics_rigid {
-namespace {
-
-sdk::Quat expMap(const sdk::Vec3& w, double h) {
-    const double angle = w.norm() * h;
-    if (angle < 1e-300) return sdk::Quat::Identity();
-    return sdk::Quat(Eigen::AngleAxisd(angle, w / w.norm()));
-}
-
-}  // namespace
-
 RigidDynamics::RigidDynamics(const sdk::SceneModel& model, const RigidOptions& options)
     : model_(model), options_(options) {
     for (const auto& r : model.robots)
@@ -55,7 +45,7 @@ void RigidDynamics::advance(const sdk::RunState& base, const sdk::RunState& rate
         const auto& r = rates.bodies[b];
         auto& s1 = out.bodies[b];
         const sdk::Vec3 com1 = s0.pose.transformPoint(body.centerOfMass) + h * r.linearVelocity;
-        s1.pose.orientation = (expMap(r.angularVelocity, h) * s0.pose.orientation).normalized();
+        s1.pose.orientation = (sdk::rotationFromAngularVelocity(r.angularVelocity, h) * s0.pose.orientation).normalized();
         s1.pose.position = com1 - s1.pose.orientation * body.centerOfMass;
         s1.linearVelocity = s0.linearVelocity + h * deriv_[b].acceleration;
         s1.angularVelocity = s0.angularVelocity + h * deriv_[b].angularAcceleration;

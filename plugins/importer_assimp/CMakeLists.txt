@@ -1,5 +1,6 @@
 protoplan_add_plugin(importer_assimp
-  FACTORY factory.h
   SOURCES assimp_importer.h assimp_importer.cpp
   PROVIDERS importer:assimp
+  PROVIDER_CLASSES protoplan::plugins::importer_assimp::AssimpImporterProvider
+  PROVIDER_HEADERS assimp_importer.h
   LIBRARIES assimp::assimp)

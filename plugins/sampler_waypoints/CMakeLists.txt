@@ -1,4 +1,5 @@
 protoplan_add_plugin(sampler_waypoints
-  FACTORY factory.h
   SOURCES waypoint_sampler.h waypoint_sampler.cpp
-  PROVIDERS sampler:waypoints)
+  PROVIDERS sampler:waypoints
+  PROVIDER_CLASSES protoplan::plugins::sampler_waypoints::WaypointSamplerProvider
+  PROVIDER_HEADERS waypoint_sampler.h)

@@ -1,18 +1,20 @@
 # protoplan_add_plugin(): builds a Protoplan plugin with generated metadata.
 #
 #   protoplan_add_plugin(<name>
-#       FACTORY <factory.h> [<factory.cpp>]   # the thin Qt factory class (Q_OBJECT)
-#       SOURCES <files...>                    # Qt-free algorithm code
-#       PROVIDERS <kind>:<provider> ...        # e.g. collision:fcl constraint:goal_attraction
-#       [VERSION <x.y.z>]                      # library version (default: PROJECT_VERSION)
-#       [LIBRARIES <targets...>]               # third-party libraries of the algorithm code
+#       SOURCES <files...>                     # Qt-free algorithm code
+#       PROVIDERS <kind>:<provider> ...         # e.g. collision:fcl constraint:goal_attraction
+#       PROVIDER_CLASSES <C++ classes...>       # the sdk::*Provider subclasses, in any order
+#       PROVIDER_HEADERS <headers...>           # where those classes are declared
+#       [VERSION <x.y.z>]                       # library version (default: PROJECT_VERSION)
+#       [LIBRARIES <targets...>]                # third-party libraries of the algorithm code
 #       [OUTPUT_DIRECTORY <dir>] [NO_INSTALL])
 #
 # Creates <name>_core (static, position-independent: the algorithm code, linkable by unit
-# tests without loading a plugin) and <name> (the MODULE library the host loads). The
-# metadata JSON embedded through Q_PLUGIN_METADATA(... FILE "protoplan_plugin_metadata.json")
-# is generated here: SDK major/minor, the ABI tag (from a probe compiled with this project's
-# flags), library name and version, and the providers. Nobody writes it by hand.
+# tests without loading a plugin) and <name> (the MODULE library the host loads). Both the
+# Qt factory class and the metadata JSON it embeds are generated here: the metadata holds the
+# SDK major/minor, the ABI tag (from a probe compiled with this project's flags), library name
+# and version, and PROVIDERS; the factory creates one object of each PROVIDER_CLASSES. Nobody
+# writes either by hand. The host checks that the providers the classes report match PROVIDERS.
 #
 # The TESTING_* options exist only so that the test suite can build deliberately broken
 # plugins (SDK or ABI mismatch in the metadata, metadata that lists providers the code does
@@ -52,10 +54,13 @@ endfunction()
 function(protoplan_add_plugin name)
   set(options NO_INSTALL TESTING_NO_DEFS)
   set(one VERSION OUTPUT_DIRECTORY TESTING_SDK_MAJOR TESTING_SDK_MINOR TESTING_ABI_TAG)
-  set(multi FACTORY SOURCES PROVIDERS LIBRARIES TESTING_EXTRA_PROVIDERS)
+  set(multi SOURCES PROVIDERS PROVIDER_CLASSES PROVIDER_HEADERS LIBRARIES TESTING_EXTRA_PROVIDERS)
   cmake_parse_arguments(PARSE_ARGV 1 arg "${options}" "${one}" "${multi}")
-  if(NOT arg_FACTORY)
-    message(FATAL_ERROR "protoplan_add_plugin(${name}): FACTORY is required")
+  if(NOT arg_PROVIDER_CLASSES OR NOT arg_PROVIDER_HEADERS)
+    message(FATAL_ERROR "protoplan_add_plugin(${name}): PROVIDER_CLASSES and PROVIDER_HEADERS are required")
+  endif()
+  if(NOT name MATCHES "^[A-Za-z_][A-Za-z0-9_]*$")
+    message(FATAL_ERROR "protoplan_add_plugin(${name}): the name must be a C identifier")
   endif()
   if(NOT arg_PROVIDERS)
     message(FATAL_ERROR "protoplan_add_plugin(${name}): PROVIDERS is required")
@@ -130,7 +135,17 @@ ${providers_json}
       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   endif()
 
-  add_library(${name} MODULE ${arg_FACTORY})
+  set(_pp_name ${name})
+  set(_pp_includes "")
+  foreach(h IN LISTS arg_PROVIDER_HEADERS)
+    string(APPEND _pp_includes "#include \"${h}\"\n")
+  endforeach()
+  list(JOIN arg_PROVIDER_CLASSES ", " _pp_classes)
+  configure_file("${CMAKE_CURRENT_FUNCTION_LIST_DIR}/plugin_factory.h.in"
+                 "${meta_dir}/protoplan_factory_${name}.h" @ONLY)
+  file(CONFIGURE OUTPUT "${meta_dir}/protoplan_factory_${name}.cpp" CONTENT
+       "#include \"protoplan_factory_${name}.h\"\n" @ONLY)
+  add_library(${name} MODULE "${meta_dir}/protoplan_factory_${name}.h" "${meta_dir}/protoplan_factory_${name}.cpp")
   set_target_properties(${name} PROPERTIES
     AUTOMOC ON
     PREFIX ""

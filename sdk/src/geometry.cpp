@@ -12,6 +12,12 @@ Pose interpolate(const Pose& a, const Pose& b, double s) {
     return p;
 }
 
+Quat rotationFromAngularVelocity(const Vec3& w, double dt) {
+    const double n = w.norm();
+    if (n * dt == 0) return Quat::Identity();
+    return Quat(Eigen::AngleAxisd(n * dt, w / n));
+}
+
 double angleBetween(const Quat& a, const Quat& b) {
     const double d = std::clamp(std::abs(a.normalized().dot(b.normalized())), 0.0, 1.0);
     return 2.0 * std::acos(d);

@@ -6,16 +6,6 @@
 #include <cmath>
 
 namespace protoplan::sdk {
-namespace {
-
-Quat rotationFromVector(const Vec3& w, double t) {
-    const double angle = w.norm() * t;
-    if (angle == 0) return Quat::Identity();
-    return Quat(Eigen::AngleAxisd(angle, w.normalized()));
-}
-
-}  // namespace
-
 Pose MotionScript::sample(const Pose& initial, double t) const {
     switch (type) {
         case Type::Static: return initial;
@@ -23,7 +13,7 @@ Pose MotionScript::sample(const Pose& initial, double t) const {
             const double tt = (loop && period > 0) ? std::fmod(t, period) : t;
             Pose p;
             p.position = initial.position + linearVelocity * tt;
-            p.orientation = (rotationFromVector(angularVelocity, tt) * initial.orientation).normalized();
+            p.orientation = (rotationFromAngularVelocity(angularVelocity, tt) * initial.orientation).normalized();
             return p;
         }
         case Type::Keyframes: {

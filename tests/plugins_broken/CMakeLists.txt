@@ -3,13 +3,16 @@ set(dir ${CMAKE_CURRENT_BINARY_DIR}/../broken_plugins)
 
 function(broken_plugin name provider)
   cmake_parse_arguments(arg "" "" "OPTIONS;DEFINES" ${ARGN})
-  protoplan_add_plugin(${name} FACTORY broken_factory.h
-    PROVIDERS sampler:${provider} OUTPUT_DIRECTORY ${dir} NO_INSTALL ${arg_OPTIONS})
+  protoplan_add_plugin(${name}
+    PROVIDERS sampler:${provider}
+    PROVIDER_CLASSES protoplan::tests::broken::BrokenSamplerProvider
+    PROVIDER_HEADERS broken_provider.h
+    OUTPUT_DIRECTORY ${dir} NO_INSTALL ${arg_OPTIONS})
   target_compile_definitions(${name} PRIVATE BROKEN_PROVIDER_NAME="${provider}" ${arg_DEFINES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endfunction()
 
-broken_plugin(broken_wrong_iid wrong_iid DEFINES BROKEN_IID="org.example.NotProtoplan/1")
+broken_plugin(broken_wrong_iid wrong_iid DEFINES PROTOPLAN_FACTORY_IID="org.example.NotProtoplan/1")
 broken_plugin(broken_sdk_major sdk_major OPTIONS TESTING_SDK_MAJOR 2)
 broken_plugin(broken_newer_minor newer_minor OPTIONS TESTING_SDK_MINOR 99)
 broken_plugin(broken_abi_tag abi_tag OPTIONS TESTING_ABI_TAG "msvc19-msvcrt-debug-eigen32")

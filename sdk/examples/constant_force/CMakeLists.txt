@@ -14,7 +14,8 @@ endif()
 find_package(protoplan_sdk 1.0 REQUIRED)
 
 protoplan_add_plugin(example_constant_force
-  FACTORY factory.h
   SOURCES constant_force.h constant_force.cpp
   PROVIDERS constraint:constant_force
+  PROVIDER_CLASSES example::ConstantForceProvider
+  PROVIDER_HEADERS constant_force.h
   OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

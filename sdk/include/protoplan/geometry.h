@@ -45,6 +45,10 @@ struct Pose {
 /// s in [0, 1]. Used wherever motion between two recorded states is sub-sampled.
 Pose interpolate(const Pose& a, const Pose& b, double s);
 
+/// The rotation of a body turning at angular velocity `w` (rad/s) for `dt` seconds (the
+/// exponential map); identity for a zero rotation.
+Quat rotationFromAngularVelocity(const Vec3& w, double dt);
+
 /// Angle in radians of the rotation between two orientations, in [0, pi].
 double angleBetween(const Quat& a, const Quat& b);
 
