@@ -2,7 +2,8 @@
 
 /// @file
 /// The only Qt-facing SDK header: declares PluginFactory as a Qt interface under
-/// PROTOPLAN_PLUGIN_IID. Include it from a plugin's factory header, and nowhere else:
+/// PROTOPLAN_PLUGIN_IID. protoplan_add_plugin() generates each plugin's factory header from
+/// sdk/cmake/plugin_factory.h.in, which includes this one; a hand-written factory looks so:
 ///
 ///     class Factory : public QObject, public protoplan::sdk::PluginFactory {
 ///         Q_OBJECT
