@@ -12,7 +12,6 @@ add_library(protoplan_host STATIC
   engine/engine.cpp
   engine/force_field.cpp
   plugins/plugin_registry.cpp
-  report/atomic_file.cpp
   report/metrics.cpp
   report/provenance.cpp
   report/run_log.cpp

@@ -9,8 +9,11 @@ add_library(protoplan_sdk SHARED
   src/geometry.cpp
   src/hash.cpp
   src/interfaces.cpp
+  src/io.cpp
   src/mesh.cpp
+  src/mesh_query.cpp
   src/params.cpp
+  src/point_system.cpp
   src/rng.cpp
   src/scene_model.cpp)
 add_library(protoplan::sdk ALIAS protoplan_sdk)

@@ -4,7 +4,7 @@
 #include "engine/components.h"
 #include "engine/engine.h"
 #include "plugins/plugin_registry.h"
-#include "report/atomic_file.h"
+#include "protoplan/io.h"
 #include "report/metrics.h"
 #include "report/provenance.h"
 #include "report/run_log.h"
@@ -150,7 +150,7 @@ int cmdRun(const QStringList& args) {
         RunResult failed;
         failed.status = "failed";
         failed.reason = why;
-        writeFileAtomically((std::filesystem::path(out) / "metrics.json").string(),
+        sdk::writeFileAtomically((std::filesystem::path(out) / "metrics.json").string(),
                             metricsJson(model, failed, prov, startup).dump(2) + "\n");
         log.write(logPath);
         return kExitInternal;
@@ -163,7 +163,7 @@ int cmdRun(const QStringList& args) {
     std::string err;
     auto write = [&](const std::string& name, const std::string& content) {
         if (!err.empty()) return;
-        err = writeFileAtomically((fs::path(out) / name).string(), content);
+        err = sdk::writeFileAtomically((fs::path(out) / name).string(), content);
     };
     write("trajectory.json", trajectoryJson(result.trajectory));
     if (model.outputs.value("trajectory_csv", true)) write("trajectory.csv", trajectoryCsv(result.trajectory));

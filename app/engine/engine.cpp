@@ -64,17 +64,32 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
     req.computeContacts = false;
     sdk::CollisionResult res;
     c_.collision->collide(req, res);
+    state_.suspendedPairs = model_.initialContactPairs;
+    for (const auto& [a, b] : model_.initialContactPairs) {
+        const bool touching = std::find(res.collidingPairs.begin(), res.collidingPairs.end(), std::pair{a, b}) != res.collidingPairs.end();
+        log.push_back("engine: \"" + model_.bodies[a].name + "\" and \"" + model_.bodies[b].name + "\" " +
+                      (touching ? "start in contact (allowed until they separate)" : "start apart; their contact allowance is not needed"));
+    }
     for (const auto& [a, b] : res.collidingPairs) {
+        if (std::find(model_.initialContactPairs.begin(), model_.initialContactPairs.end(), std::pair{a, b}) !=
+            model_.initialContactPairs.end())
+            continue;
         const int robotBody = model_.bodies[a].role == sdk::BodyRole::Robot ? a : b;
         const int other = robotBody == a ? b : a;
         const int r = model_.bodies[robotBody].robot;
         diag.error("/scene/robots/" + std::to_string(r) + "/start",
                    "robot \"" + model_.robots[r].name + "\" starts in collision with \"" +
-                       model_.bodies[other].name + "\"; move its start pose or list the pair in "
-                       "/scene/allow_contact");
+                       model_.bodies[other].name + "\"; move its start pose, or list the pair in "
+                       "/scene/allow_initial_contact (may touch until they separate) or /scene/allow_contact");
     }
     if (diag.hasErrors()) return false;
 
+    points_ = std::make_unique<sdk::PointSystem>(model_);
+    for (auto* c : c_.hard) c->registerPoints(*points_);
+    if (!points_->empty())
+        log.push_back("engine: point system of " + std::to_string(points_->size()) + " points, " +
+                      std::to_string(points_->structuredBodies().size()) + " rigid structures, " +
+                      std::to_string(points_->structureConstraintCount()) + " structure constraints");
     trackers_.assign(model_.robots.size(), Tracker{});
     const sdk::FlagOrDeadline termination(options_.stop);
     for (std::size_t r = 0; r < model_.robots.size(); ++r) {
@@ -100,6 +115,25 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
     return true;
 }
 
+void Engine::releaseInitialContacts(RunResult& result) {
+    if (state_.suspendedPairs.empty()) return;
+    sdk::CollisionRequest req;
+    req.pairs = state_.suspendedPairs;
+    req.computeContacts = false;
+    sdk::CollisionResult res;
+    state_.copyPoses(poses_);
+    c_.collision->update(poses_);
+    c_.collision->collide(req, res);
+    for (auto it = state_.suspendedPairs.begin(); it != state_.suspendedPairs.end();) {
+        if (std::find(res.collidingPairs.begin(), res.collidingPairs.end(), *it) == res.collidingPairs.end()) {
+            result.initialContactReleases.push_back({*it, state_.step});
+            it = state_.suspendedPairs.erase(it);
+        } else {
+            ++it;
+        }
+    }
+}
+
 void Engine::record(RunResult& result) {
     TrajectoryState s;
     s.step = state_.step;
@@ -113,6 +147,9 @@ void Engine::measureClearance(RunResult& result) {
     sdk::DistanceRequest req;
     req.nearestPoints = false;
     for (const auto& [a, b] : clearancePairs_) {
+        if (!state_.suspendedPairs.empty() &&
+            std::find(state_.suspendedPairs.begin(), state_.suspendedPairs.end(), std::pair{a, b}) != state_.suspendedPairs.end())
+            continue;
         const auto ba = model_.bodies[a].localBounds.transformed(state_.bodies[a].pose);
         const auto bb = model_.bodies[b].localBounds.transformed(state_.bodies[b].pose);
         // A box distance at or above the best clearance so far cannot lower it.
@@ -189,7 +226,7 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
     const double h = model_.simulation.timeStep;
     const std::int64_t clearanceEvery = model_.outputs.value("clearance_every", 1);
     SoftForceField forces(model_, *c_.collision, c_.soft);
-    sdk::ConstraintContext cctx{model_, previous_, state_, *c_.collision, h};
+    sdk::ConstraintContext cctx{model_, previous_, state_, *c_.collision, h, points_.get()};
     sdk::SolverContext sctx{cctx, c_.hard};
     std::string failure = prepareFailure_;
     std::int64_t capRun = 0;
@@ -251,6 +288,7 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
             c_.collision->collide(req, res);
             for (const auto& ct : res.contacts) result.maxPenetration = std::max(result.maxPenetration, ct.depth);
         }
+        releaseInitialContacts(result);
         if (clearanceEvery > 0 && state_.step % clearanceEvery == 0) measureClearance(result);
         updateRobots(failure);
         if (sr.status == sdk::SolverStatus::Infeasible && failure.empty())
@@ -289,6 +327,7 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
             lastStep = state_.step;
         }
     }
+    for (const auto& p : state_.suspendedPairs) result.initialContactReleases.push_back({p, -1});
     allReached = std::all_of(state_.robots.begin(), state_.robots.end(), [](const auto& r) { return r.reached; });
     if (!failure.empty()) {
         result.status = "failed";

@@ -7,6 +7,7 @@
 
 #include "engine/components.h"
 #include "report/trajectory.h"
+#include "protoplan/point_system.h"
 #include "protoplan/run_state.h"
 
 #include <atomic>
@@ -53,6 +54,12 @@ struct RunResult {
     std::int64_t cappedSteps = 0;
     std::int64_t contactSteps = 0;
     std::vector<RobotOutcome> robots;
+    /// Allowed initial contacts and the step at which each separated (-1: never).
+    struct Release {
+        sdk::BodyPair pair;
+        std::int64_t step;
+    };
+    std::vector<Release> initialContactReleases;
     Trajectory trajectory;
     std::uint64_t seed = 0;
 };
@@ -71,6 +78,7 @@ private:
     void updateRobots(std::string& failure);
     void measureClearance(RunResult& result);
     void record(RunResult& result);
+    void releaseInitialContacts(RunResult& result);
 
     const sdk::SceneModel& model_;
     RunComponents& c_;
@@ -87,6 +95,7 @@ private:
     std::vector<Tracker> trackers_;
     std::vector<sdk::BodyPair> clearancePairs_;
     std::vector<sdk::Pose> poses_;  ///< scratch
+    std::unique_ptr<sdk::PointSystem> points_;
 };
 
 }  // namespace protoplan::app

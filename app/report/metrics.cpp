@@ -24,6 +24,10 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
                           {"reached", o.reached},
                           {"final_distance_to_goal_m", o.finalDistance},
                           {"path_length_m", o.pathLength}});
+    nlohmann::json initial = nlohmann::json::array();
+    for (const auto& rel : r.initialContactReleases)
+        initial.push_back({{"bodies", {model.bodies[rel.pair.first].name, model.bodies[rel.pair.second].name}},
+                           {"released_at_step", rel.step >= 0 ? nlohmann::json(rel.step) : nlohmann::json(nullptr)}});
     const float maxMs = r.stepMs.empty() ? 0.0f : *std::max_element(r.stepMs.begin(), r.stepMs.end());
     return {{"status", r.status},
             {"reason", r.reason},
@@ -43,6 +47,7 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
             {"bodies", model.bodies.size()},
             {"constraints", model.constraints.size()},
             {"robots", robots},
+            {"initial_contacts", initial},
             {"provenance", provenance}};
 }
 

@@ -1,6 +1,6 @@
 #include "report/run_log.h"
 
-#include "report/atomic_file.h"
+#include "protoplan/io.h"
 
 namespace protoplan::app {
 
@@ -13,6 +13,6 @@ void RunLog::lines(const std::vector<std::string>& ts) {
     for (const auto& t : ts) line(t);
 }
 
-std::string RunLog::write(const std::string& path) const { return writeFileAtomically(path, text_); }
+std::string RunLog::write(const std::string& path) const { return sdk::writeFileAtomically(path, text_); }
 
 }  // namespace protoplan::app

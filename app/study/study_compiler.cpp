@@ -41,7 +41,9 @@ private:
     void scene(const nlohmann::json& j);
     void robot(const nlohmann::json& j, const std::string& ptr, std::size_t index);
     void obstacle(const nlohmann::json& j, const std::string& ptr);
-    void allowContact(const nlohmann::json& j, const std::string& ptr);
+    std::set<std::pair<std::string, std::string>> namePairs(const nlohmann::json& j, const std::string& ptr,
+                                                            const char* what);
+    void joints(const nlohmann::json& j, const std::string& ptr);
     std::shared_ptr<const sdk::Mesh> mesh(const nlohmann::json& j, const std::string& ptr,
                                           const std::string& owner, std::string& file);
     void massProperties(sdk::Body& body, const sdk::ParamValues& v, const std::string& ptr);
@@ -61,8 +63,8 @@ private:
     sdk::Diagnostics& diag_;
     std::unique_ptr<sdk::SceneModel> model_ = std::make_unique<sdk::SceneModel>();
     sdk::NameContext names_;
-    std::set<std::pair<std::string, std::string>> allowed_;
-    std::string allowPtr_;
+    std::set<std::pair<std::string, std::string>> allowed_, initialContact_;
+    std::string initialContactPtr_;
     std::map<std::string, std::shared_ptr<const sdk::Mesh>> meshCache_;
     std::vector<std::string> robotPointers_;
 };
@@ -118,6 +120,11 @@ void StudyCompiler::scene(const nlohmann::json& j) {
         param("obstacles", ParamType::Array, "static or scripted obstacles").withDefault(nlohmann::json::array()),
         param("allow_contact", ParamType::Array,
               "pairs of body names [a, b] that may touch or overlap (permeable to each other)")
+            .withDefault(nlohmann::json::array()),
+        param("allow_initial_contact", ParamType::Array,
+              "pairs [a, b] that may be in contact at the start (an interference fit) until they first separate")
+            .withDefault(nlohmann::json::array()),
+        param("joints", ParamType::Array, "joints between bodies (at position 0 in the start configuration)")
             .withDefault(nlohmann::json::array())};
     sdk::resolveParams(specs, j, "/scene", {}, nullptr, "scene", diag_);
     // Names first, so constraints and allow_contact can refer to any body.
@@ -134,7 +141,13 @@ void StudyCompiler::scene(const nlohmann::json& j) {
     if (j.contains("obstacles") && j["obstacles"].is_array())
         for (std::size_t i = 0; i < j["obstacles"].size(); ++i)
             obstacle(j["obstacles"][i], childPointer("/scene/obstacles", i));
-    if (j.contains("allow_contact") && j["allow_contact"].is_array()) allowContact(j["allow_contact"], "/scene/allow_contact");
+    if (j.contains("allow_contact") && j["allow_contact"].is_array())
+        allowed_ = namePairs(j["allow_contact"], "/scene/allow_contact", "allow_contact");
+    if (j.contains("allow_initial_contact") && j["allow_initial_contact"].is_array()) {
+        initialContact_ = namePairs(j["allow_initial_contact"], "/scene/allow_initial_contact", "allow_initial_contact");
+        initialContactPtr_ = "/scene/allow_initial_contact";
+    }
+    if (j.contains("joints") && j["joints"].is_array()) joints(j["joints"], "/scene/joints");
 }
 
 std::array<float, 4> StudyCompiler::color(const sdk::ParamValues& v, const std::string& ptr,
@@ -425,12 +438,14 @@ void StudyCompiler::obstacle(const nlohmann::json& j, const std::string& ptr) {
     model_->bodies.push_back(std::move(body));
 }
 
-void StudyCompiler::allowContact(const nlohmann::json& j, const std::string& ptr) {
+std::set<std::pair<std::string, std::string>> StudyCompiler::namePairs(const nlohmann::json& j, const std::string& ptr,
+                                                                       const char* what) {
+    std::set<std::pair<std::string, std::string>> out;
     for (std::size_t i = 0; i < j.size(); ++i) {
         const auto& e = j[i];
         const std::string ep = childPointer(ptr, i);
         if (!e.is_array() || e.size() != 2 || !e[0].is_string() || !e[1].is_string()) {
-            diag_.error(ep, "allow_contact entries must be pairs of body names [\"a\", \"b\"], got " + e.dump());
+            diag_.error(ep, std::string(what) + " entries must be pairs of body names [\"a\", \"b\"], got " + e.dump());
             continue;
         }
         for (int k = 0; k < 2; ++k) {
@@ -439,7 +454,62 @@ void StudyCompiler::allowContact(const nlohmann::json& j, const std::string& ptr
                 diag_.error(childPointer(ep, k), "no body named \"" + n + "\"; bodies in this study: " +
                                                      sdk::joinNames(names_.bodies));
         }
-        allowed_.insert(std::minmax(e[0].get<std::string>(), e[1].get<std::string>()));
+        out.insert(std::minmax(e[0].get<std::string>(), e[1].get<std::string>()));
+    }
+    return out;
+}
+
+void StudyCompiler::joints(const nlohmann::json& j, const std::string& ptr) {
+    const std::vector<sdk::ParamSpec> specs = {
+        param("name", ParamType::String, "unique joint name"),
+        param("type", ParamType::Enum, "joint type").oneOf({"ball", "revolute", "continuous", "fixed"}),
+        param("parent", ParamType::String, "parent body, or \"world\""),
+        param("child", ParamType::String, "child body (a robot)"),
+        param("anchor", ParamType::Vec3, "joint centre in the world at the start, m"),
+        param("axis", ParamType::Vec3, "revolute/continuous: rotation axis in the world at the start").withDefault({0, 0, 1}),
+        param("limits", ParamType::Array, "revolute: [lower, upper] joint angle, rad").optional()};
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < j.size(); ++i) {
+        const std::string jp = childPointer(ptr, i);
+        const int before = diag_.errorCount();
+        sdk::ParamValues v = sdk::resolveParams(specs, j[i], jp, {}, nullptr, "joint", diag_);
+        if (diag_.errorCount() != before) continue;
+        sdk::Joint joint;
+        joint.name = v.getString("name");
+        if (!seen.insert(joint.name).second) diag_.error(childPointer(jp, "name"), "duplicate joint name \"" + joint.name + "\"");
+        const std::string type = v.getString("type");
+        joint.type = type == "ball" ? sdk::JointType::Ball : type == "revolute" ? sdk::JointType::Revolute
+                   : type == "continuous" ? sdk::JointType::Continuous : sdk::JointType::Fixed;
+        const std::string parent = v.getString("parent"), child = v.getString("child");
+        joint.parent = parent == "world" ? -1 : model_->findBody(parent);
+        joint.child = model_->findBody(child);
+        if (parent != "world" && joint.parent < 0)
+            diag_.error(childPointer(jp, "parent"), "no body named \"" + parent + "\"; valid: world, " + sdk::joinNames(names_.bodies));
+        if (joint.child < 0 || model_->bodies[joint.child].role != sdk::BodyRole::Robot)
+            diag_.error(childPointer(jp, "child"), "the child must be a robot; robots in this study: " + sdk::joinNames(names_.robots));
+        if (joint.child >= 0 && joint.child == joint.parent)
+            diag_.error(childPointer(jp, "child"), "a joint needs two different bodies");
+        const sdk::Vec3 axis = v.getVec3("axis");
+        if (axis.norm() < 1e-12) diag_.error(childPointer(jp, "axis"), "the axis must not be zero");
+        if (v.has("limits")) {
+            const auto& l = v.get("limits");
+            if (joint.type != sdk::JointType::Revolute)
+                diag_.error(childPointer(jp, "limits"), "only revolute joints have limits");
+            else if (!l.is_array() || l.size() != 2 || !l[0].is_number() || !l[1].is_number() ||
+                     l[0].get<double>() > l[1].get<double>() || l[0].get<double>() < -M_PI || l[1].get<double>() > M_PI)
+                diag_.error(childPointer(jp, "limits"), "limits are [lower, upper] in radians within [-pi, pi], lower <= upper; got " + l.dump());
+            else {
+                joint.limited = true;
+                joint.lower = l[0].get<double>();
+                joint.upper = l[1].get<double>();
+            }
+        }
+        if (diag_.errorCount() != before) continue;
+        // The joint frame in the parent's mesh frame (world for the world), at the start.
+        const sdk::Pose parentPose = joint.parent >= 0 ? model_->bodies[joint.parent].initialPose : sdk::Pose{};
+        joint.origin.position = parentPose.inverseTransformPoint(v.getVec3("anchor"));
+        joint.axis = parentPose.orientation.conjugate() * axis.normalized();
+        model_->joints.push_back(joint);
     }
 }
 
@@ -567,8 +637,36 @@ void StudyCompiler::collisionPairs() {
             if (ba.role == sdk::BodyRole::Obstacle && bb.role == sdk::BodyRole::Obstacle) continue;
             if (ba.robot >= 0 && ba.robot == bb.robot) continue;
             if (allowed_.count(std::minmax(ba.name, bb.name))) continue;
+            const bool joined = std::any_of(m.joints.begin(), m.joints.end(), [&](const sdk::Joint& jt) {
+                return (jt.parent == int(a) && jt.child == int(b)) || (jt.parent == int(b) && jt.child == int(a));
+            });
+            if (joined) continue;  // bodies joined to each other touch at the joint
             m.collisionPairs.emplace_back(int(a), int(b));
+            if (initialContact_.count(std::minmax(ba.name, bb.name))) m.initialContactPairs.emplace_back(int(a), int(b));
         }
+    for (const auto& [x, y] : initialContact_) {
+        const int a = m.findBody(x), b = m.findBody(y);
+        if (a >= 0 && b >= 0 &&
+            std::find(m.collisionPairs.begin(), m.collisionPairs.end(), std::pair<int, int>(std::minmax(a, b))) == m.collisionPairs.end())
+            diag_.error(initialContactPtr_, "allow_initial_contact: \"" + x + "\" and \"" + y + "\" are not a collision pair "
+                                            "(two obstacles, a permeable body, or already in allow_contact)");
+    }
+    // The scene's joints are enforced by the "joints" constraint; add it when the study did not.
+    const bool hasJoints = std::any_of(m.constraints.begin(), m.constraints.end(),
+                                       [](const sdk::ConstraintSpec& c) { return c.type == "joints"; });
+    if (!m.joints.empty() && !hasJoints) {
+        const ProviderEntry* e = registry_.find(sdk::ProviderKind::Constraint, "joints");
+        if (!e) {
+            diag_.error("/scene/joints", "the scene has joints but no plugin provides the constraint type \"joints\"");
+        } else {
+            sdk::ConstraintSpec spec;
+            spec.type = "joints";
+            spec.pointer = "/scene/joints";
+            spec.params = sdk::resolveParams(e->info.parameters, nlohmann::json::object(), "/scene/joints", {}, &names_,
+                                             "constraint \"joints\"", diag_);
+            m.constraints.push_back(std::move(spec));
+        }
+    }
     // Robot types the chosen dynamics cannot simulate.
     if (const auto* d = registry_.get<sdk::DynamicsProvider>(sdk::ProviderKind::Dynamics, m.dynamics.name)) {
         const auto types = d->robotTypes();

@@ -47,33 +47,48 @@ VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
     req.computeContacts = false;
     sdk::CollisionResult res;
     std::vector<sdk::Pose> poses(model.bodies.size());
+    // Allowed initial contacts are exempt until the first recorded state where they are apart.
+    std::vector<sdk::BodyPair> suspended = model.initialContactPairs;
+    auto isSuspended = [&](const sdk::BodyPair& p) { return std::find(suspended.begin(), suspended.end(), p) != suspended.end(); };
+    std::vector<sdk::BodyPair> bad;
     auto check = [&](const std::vector<sdk::Pose>& p, const std::string& where) {
         ++rep.samples;
         world.update(p);
         world.collide(req, res);
-        if (res.colliding()) rep.violations.push_back(where + ": " + describePairs(model, res.collidingPairs) + " collide");
-        return res.colliding();
+        bad.clear();
+        for (const auto& pr : res.collidingPairs)
+            if (!isSuspended(pr)) bad.push_back(pr);
+        if (!bad.empty()) rep.violations.push_back(where + ": " + describePairs(model, bad) + " collide");
+        return !bad.empty();
+    };
+    auto release = [&] {
+        std::erase_if(suspended, [&](const sdk::BodyPair& p) {
+            return std::find(res.collidingPairs.begin(), res.collidingPairs.end(), p) == res.collidingPairs.end();
+        });
     };
     for (std::size_t k = 0; k < t.states.size(); ++k) {
         const auto& s = t.states[k];
+        if (k > 0) {
+            // The motion from the previous state, with the allowances that held there.
+            const auto& prev = t.states[k - 1];
+            ++rep.motions;
+            double motion = 0;
+            for (std::size_t i = 0; i < model.bodies.size(); ++i)
+                motion = std::max(motion, vertexMotion(model.bodies[i], prev.poses[i], s.poses[i]));
+            const int n = std::max(1, int(std::ceil(motion / rep.resolution)));
+            for (int j = 1; j < n; ++j) {
+                const double u = double(j) / n;
+                for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = sdk::interpolate(prev.poses[i], s.poses[i], u);
+                std::ostringstream w;
+                w << "between steps " << prev.step << " and " << s.step << " (fraction " << u << ")";
+                if (check(poses, w.str())) break;  // one report per motion
+            }
+        }
         std::ostringstream where;
         where << "step " << s.step << " (t = " << s.time << " s)";
         ++rep.states;
         check(s.poses, where.str());
-        if (k == 0) continue;
-        const auto& prev = t.states[k - 1];
-        ++rep.motions;
-        double motion = 0;
-        for (std::size_t i = 0; i < model.bodies.size(); ++i)
-            motion = std::max(motion, vertexMotion(model.bodies[i], prev.poses[i], s.poses[i]));
-        const int n = std::max(1, int(std::ceil(motion / rep.resolution)));
-        for (int j = 1; j < n; ++j) {
-            const double u = double(j) / n;
-            for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = sdk::interpolate(prev.poses[i], s.poses[i], u);
-            std::ostringstream w;
-            w << "between steps " << prev.step << " and " << s.step << " (fraction " << u << ")";
-            if (check(poses, w.str())) break;  // one report per motion
-        }
+        release();
     }
     return rep;
 }

@@ -2,7 +2,19 @@ protoplan_add_plugin(constraints_standard
   SOURCES goal_attraction.h goal_attraction.cpp
           non_penetration.h non_penetration.cpp
           motion.h motion.cpp
-  PROVIDERS constraint:goal_attraction constraint:non_penetration
+          point_constraints.h point_constraints.cpp
+          distance_field.h distance_field.cpp
+          surface_repulsion.h surface_repulsion.cpp
+          path_following.h path_following.cpp
+  PROVIDERS constraint:goal_attraction constraint:non_penetration constraint:point_distance
+            constraint:point_planar_angle constraint:joints constraint:surface_repulsion
+            constraint:path_following
   PROVIDER_CLASSES protoplan::plugins::constraints_standard::GoalAttractionProvider
                    protoplan::plugins::constraints_standard::NonPenetrationProvider
-  PROVIDER_HEADERS goal_attraction.h non_penetration.h)
+                   protoplan::plugins::constraints_standard::PointDistanceProvider
+                   protoplan::plugins::constraints_standard::PointPlanarAngleProvider
+                   protoplan::plugins::constraints_standard::JointsProvider
+                   protoplan::plugins::constraints_standard::SurfaceRepulsionProvider
+                   protoplan::plugins::constraints_standard::PathFollowingProvider
+  PROVIDER_HEADERS goal_attraction.h non_penetration.h point_constraints.h surface_repulsion.h
+                   path_following.h)

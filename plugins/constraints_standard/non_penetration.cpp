@@ -27,9 +27,19 @@ std::string NonPenetration::describe() const {
     return os.str();
 }
 
+const std::vector<sdk::BodyPair>& NonPenetration::activePairs(const sdk::ConstraintContext& ctx) {
+    if (ctx.state.suspendedPairs.empty()) return pairs_;
+    active_.clear();
+    for (const auto& p : pairs_)
+        if (std::find(ctx.state.suspendedPairs.begin(), ctx.state.suspendedPairs.end(), p) == ctx.state.suspendedPairs.end())
+            active_.push_back(p);
+    return active_;
+}
+
 int NonPenetration::discreteCollisions(sdk::ConstraintContext& ctx) {
     sdk::CollisionRequest req;
-    req.pairs = pairs_;
+    req.pairs = activePairs(ctx);
+    if (req.pairs.empty()) return 0;
     req.computeContacts = false;
     sdk::CollisionResult res;
     ctx.state.copyPoses(a_);
@@ -39,12 +49,12 @@ int NonPenetration::discreteCollisions(sdk::ConstraintContext& ctx) {
 }
 
 double NonPenetration::residual(sdk::ConstraintContext& ctx) {
-    if (pairs_.empty()) return 0;
+    if (activePairs(ctx).empty()) return 0;
     if (projectedStep_ == ctx.previous.step) return discreteCollisions(ctx);
     // Not yet projected this step: check the whole motion, not only where it ends.
     ctx.previous.copyPoses(a_);
     ctx.state.copyPoses(b_);
-    const FirstContact fc = findFirstContact(ctx.collision, a_, b_, pairs_, maxStep_, 0, scratch_);
+    const FirstContact fc = findFirstContact(ctx.collision, a_, b_, activePairs(ctx), maxStep_, 0, scratch_);
     return double(fc.pairs.size());
 }
 
@@ -171,13 +181,14 @@ void NonPenetration::applyImpulse(sdk::ConstraintContext& ctx, const sdk::BodyPa
 
 void NonPenetration::project(sdk::ConstraintContext& ctx) {
     projectedStep_ = ctx.previous.step;
-    if (pairs_.empty()) return;
+    const std::vector<sdk::BodyPair> pairs = activePairs(ctx);
+    if (pairs.empty()) return;
     ctx.previous.copyPoses(a_);
     ctx.state.copyPoses(b_);
     double elapsed = 0;  // fraction of the step already flown
     for (int event = 0; event < options_.maxEvents; ++event) {
         const FirstContact fc =
-            findFirstContact(ctx.collision, a_, b_, pairs_, maxStep_, options_.bisections, scratch_);
+            findFirstContact(ctx.collision, a_, b_, pairs, maxStep_, options_.bisections, scratch_);
         if (!fc.found) {
             for (std::size_t i = 0; i < b_.size(); ++i)
                 if (dynamic_[i]) ctx.state.bodies[i].pose = b_[i];

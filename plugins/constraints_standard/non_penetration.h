@@ -39,11 +39,13 @@ private:
     void fly(const sdk::ConstraintContext& ctx, const std::vector<sdk::Pose>& from, double dt,
              std::vector<sdk::Pose>& to) const;
     int discreteCollisions(sdk::ConstraintContext& ctx);
+    /// The collision pairs less those still suspended (initial contact not yet released).
+    const std::vector<sdk::BodyPair>& activePairs(const sdk::ConstraintContext& ctx);
 
     const sdk::SceneModel& model_;
     NonPenetrationOptions options_;
     double maxStep_ = 0;
-    std::vector<sdk::BodyPair> pairs_;
+    std::vector<sdk::BodyPair> pairs_, active_;
     std::vector<bool> dynamic_;
     std::int64_t projectedStep_ = -1;  ///< previous.step of the last project() call
     std::vector<sdk::Pose> a_, b_, scratch_, free_, hit_;

@@ -17,6 +17,8 @@ sdk::SolverResult GaussSeidel::relax(sdk::SolverContext& ctx) {
     for (auto* c : ctx.hard)
         (c->level() == sdk::ConstraintLevel::Point ? point_ : body_).push_back(c);
     auto& cc = ctx.constraints;
+    sdk::PointSystem& points = *cc.points;
+    auto pointResidual = [&] { return sumResidual(point_, cc) + points.structureResidual(); };
     sdk::SolverResult result;
     for (int it = 0;; ++it) {
         for (auto* c : ctx.hard) {
@@ -25,11 +27,12 @@ sdk::SolverResult GaussSeidel::relax(sdk::SolverContext& ctx) {
                 result.status = sdk::SolverStatus::Infeasible;
                 result.detail = c->describe() + ": " + why;
                 result.iterations = it;
-                result.residual = sumResidual(point_, cc) + sumResidual(body_, cc);
+                result.residual = pointResidual() + sumResidual(body_, cc);
                 return result;
             }
         }
-        double pointResidual = sumResidual(point_, cc);
+        if (!points.empty()) points.placeFromBodies(cc.state);
+        double pr = pointResidual();
         // Body residuals are evaluated one by one so that only violated ones are projected.
         double bodyResidual = 0;
         violated_.assign(body_.size(), 0);
@@ -38,7 +41,7 @@ sdk::SolverResult GaussSeidel::relax(sdk::SolverContext& ctx) {
             violated_[i] = r > o_.tolerance;
             bodyResidual += r;
         }
-        result.residual = pointResidual + bodyResidual;
+        result.residual = pr + bodyResidual;
         result.iterations = it;
         if (result.residual <= o_.tolerance) {
             result.status = sdk::SolverStatus::Converged;
@@ -48,11 +51,15 @@ sdk::SolverResult GaussSeidel::relax(sdk::SolverContext& ctx) {
             result.status = sdk::SolverStatus::IterationCap;
             return result;
         }
-        for (int inner = 0; inner < o_.innerIterations && pointResidual > o_.tolerance; ++inner) {
-            for (auto* c : point_) c->project(cc);
-            pointResidual = sumResidual(point_, cc);
+        if (pr > o_.tolerance) {
+            for (int inner = 0; inner < o_.innerIterations && pr > o_.tolerance; ++inner) {
+                for (auto* c : point_) c->project(cc);
+                points.projectStructures();
+                pr = pointResidual();
+                ++result.innerSweeps;
+            }
+            points.updateBodies(cc.state, cc.previous, cc.timeStep);
         }
-        for (auto* c : point_) c->afterPointRelaxation(cc);
         for (std::size_t i = 0; i < body_.size(); ++i)
             if (violated_[i]) body_[i]->project(cc);
     }

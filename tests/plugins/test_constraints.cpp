@@ -75,6 +75,7 @@ struct Sim {
     NonPenetration np;
     plugins::solver_gauss_seidel::GaussSeidel solver{{}};
     NoForces forces;
+    sdk::PointSystem points{s.model};
     double h = 0.002;
     Sim(Scene& scene, sdk::Vec3 gravity, NonPenetrationOptions o)
         : s(scene), dynamics(scene.model, [&] {
@@ -88,7 +89,7 @@ struct Sim {
         dynamics.step(s.state, forces, h);
         s.state.time += h;
         s.state.contacts.clear();
-        sdk::ConstraintContext cc{s.model, s.previous, s.state, *s.world, h};
+        sdk::ConstraintContext cc{s.model, s.previous, s.state, *s.world, h, &points};
         std::vector<sdk::HardConstraint*> hard{&np};
         sdk::SolverContext sc{cc, hard};
         auto r = solver.relax(sc);
@@ -164,7 +165,8 @@ TEST(NonPenetration, ResidualCountsCollidingPairsAlongTheMotion) {
     NonPenetration np(scene.model, {});
     scene.previous = scene.state;
     scene.state.bodies[0].pose.position.z() = -0.3;  // tunnelled through the 0.1 m floor
-    sdk::ConstraintContext cc{scene.model, scene.previous, scene.state, *scene.world, 0.002};
+    sdk::PointSystem points(scene.model);
+    sdk::ConstraintContext cc{scene.model, scene.previous, scene.state, *scene.world, 0.002, &points};
     EXPECT_FALSE(scene.collidingAt(scene.state.poses()));  // the end state alone looks fine
     EXPECT_EQ(np.residual(cc), 1.0);
     np.project(cc);

@@ -17,9 +17,8 @@ public:
         r_ *= rate_;
         ++projections;
     }
-    void afterPointRelaxation(sdk::ConstraintContext&) override { ++readbacks; }
     std::string infeasibility(sdk::ConstraintContext&) override { return infeasible; }
-    int projections = 0, readbacks = 0;
+    int projections = 0;
     std::string infeasible;
 
 private:
@@ -44,11 +43,12 @@ struct Fixture {
     sdk::SceneModel model;
     sdk::RunState a, b;
     EmptyWorld world{model};
+    sdk::PointSystem points{model};
 };
 
 sdk::SolverResult relax(std::vector<sdk::HardConstraint*> cs, plugins::solver_gauss_seidel::GaussSeidelOptions o) {
     Fixture f;
-    sdk::ConstraintContext cc{f.model, f.a, f.b, f.world, 0.01};
+    sdk::ConstraintContext cc{f.model, f.a, f.b, f.world, 0.01, &f.points};
     sdk::SolverContext sc{cc, cs};
     plugins::solver_gauss_seidel::GaussSeidel gs(o);
     return gs.relax(sc);
@@ -61,7 +61,7 @@ TEST(GaussSeidel, ConvergesOnAConsistentSystem) {
     EXPECT_LE(r.residual, 1e-9);
     EXPECT_EQ(r.iterations, 1);  // the inner loop drives the point residual below tolerance at once
     EXPECT_EQ(point.projections, 30);  // 0.5^30 < 1e-9 <= 0.5^29
-    EXPECT_EQ(point.readbacks, 1);
+    EXPECT_EQ(r.innerSweeps, 30);
     EXPECT_EQ(body.projections, 1);
 }
 

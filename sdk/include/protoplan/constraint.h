@@ -13,6 +13,7 @@
 #include "protoplan/collision.h"
 #include "protoplan/geometry.h"
 #include "protoplan/plugin.h"
+#include "protoplan/point_system.h"
 #include "protoplan/run_state.h"
 #include "protoplan/scene_model.h"
 
@@ -34,12 +35,14 @@ struct ForceContext {
 /// What a hard constraint sees during relaxation: the state at the start of the step
 /// (`previous`, which satisfied every hard constraint) and the tentative state it corrects.
 /// The collision world's poses are unspecified on entry; a constraint updates what it queries.
+/// `points` is the run's point system (never null; empty when no constraint uses points).
 struct ConstraintContext {
     const SceneModel& model;
     const RunState& previous;
     RunState& state;
     CollisionWorld& collision;
     double timeStep;
+    PointSystem* points;
 };
 
 class Constraint {
@@ -68,8 +71,9 @@ private:
 };
 
 /// Where a hard constraint sits in the relaxation loop of SPEC §1 (Algorithm 5.1): point
-/// constraints are relaxed in the inner loop, body-level constraints (non-penetration) after
-/// body poses have been read back from their points.
+/// constraints move points of the PointSystem and are relaxed in the inner loop; then body poses
+/// are read back from their rigid structures; then body-level constraints (non-penetration)
+/// move bodies.
 enum class ConstraintLevel { Point, Body };
 
 class HardConstraint : public Constraint {
@@ -81,9 +85,9 @@ public:
     /// One projection: modifies ctx.state to reduce the residual. Contacts it resolves are
     /// appended to ctx.state.contacts.
     virtual void project(ConstraintContext& ctx) = 0;
-    /// Point-level constraints only: called once after each inner point-relaxation loop, to
-    /// update body states from their points ("update rigid object states from points").
-    virtual void afterPointRelaxation(ConstraintContext& ctx) { (void)ctx; }
+    /// Point-level constraints: called once before the run to add the points they act on to
+    /// the run's point system (and remember their indices).
+    virtual void registerPoints(PointSystem& points) { (void)points; }
     /// Non-empty when the constraint knows it cannot be satisfied from this state (say why);
     /// the solver then reports Infeasible.
     virtual std::string infeasibility(ConstraintContext& ctx) {

@@ -57,6 +57,8 @@ struct RunState {
     std::vector<BodyState> bodies;   ///< one per SceneModel::bodies
     std::vector<RobotState> robots;  ///< one per SceneModel::robots
     std::vector<Contact> contacts;   ///< contacts resolved during the last step
+    /// SceneModel::initialContactPairs not yet separated (exempt from non-penetration).
+    std::vector<std::pair<int, int>> suspendedPairs;
     Rng rng;
 
     /// Every body's pose, indexed like SceneModel::bodies.

@@ -157,6 +157,9 @@ struct SceneModel {
     /// Pairs of body indices (first < second) that must never interpenetrate: every pair of
     /// solid bodies with at least one robot body, minus the study's allowed-contact pairs.
     std::vector<std::pair<int, int>> collisionPairs;
+    /// Collision pairs that may be in contact at the start (an interference fit as authored):
+    /// exempt from non-penetration until they first separate, enforced from then on.
+    std::vector<std::pair<int, int>> initialContactPairs;
 
     std::vector<ConstraintSpec> constraints;
     ComponentSpec dynamics, collision, solver, sampler;

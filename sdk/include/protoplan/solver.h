@@ -24,11 +24,15 @@ struct SolverResult {
     SolverStatus status = SolverStatus::Converged;
     double residual = 0;  ///< sum of hard residuals after relaxation
     int iterations = 0;   ///< outer relaxation iterations used
+    int innerSweeps = 0;  ///< point-constraint sweeps, over all outer iterations
     std::string detail;   ///< for Infeasible: which constraint and why
 };
 
+/// The relaxation's inputs. With point-level constraints the solver places the points from
+/// the bodies (constraints.points->placeFromBodies), relaxes them together with the rigid
+/// structures (projectStructures), and reads the bodies back (updateBodies).
 struct SolverContext {
-    ConstraintContext constraints;               ///< model, previous and tentative state
+    ConstraintContext constraints;               ///< model, previous and tentative state, points
     std::span<HardConstraint* const> hard;       ///< the run's hard constraints
 };
 

@@ -1,4 +1,4 @@
-#include "report/atomic_file.h"
+#include "protoplan/io.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using protoplan::app::writeFileAtomically;
+using protoplan::sdk::writeFileAtomically;
 
 std::string slurp(const fs::path& p) {
     std::ifstream in(p);

@@ -1,13 +1,14 @@
-#include "report/atomic_file.h"
+#include "protoplan/io.h"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <filesystem>
 #include <unistd.h>
 
-namespace protoplan::app {
+namespace protoplan::sdk {
 
 std::string writeFileAtomically(const std::string& path, std::string_view content) {
     namespace fs = std::filesystem;
@@ -47,4 +48,32 @@ std::string writeFileAtomically(const std::string& path, std::string_view conten
     return {};
 }
 
-}  // namespace protoplan::app
+std::optional<std::string> readFile(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) return std::nullopt;
+    std::string out;
+    char buf[65536];
+    for (;;) {
+        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            ::close(fd);
+            return std::nullopt;
+        }
+        if (n == 0) break;
+        out.append(buf, std::size_t(n));
+    }
+    ::close(fd);
+    return out;
+}
+
+std::string cacheDirectory() {
+    namespace fs = std::filesystem;
+    if (const char* d = std::getenv("PROTOPLAN_CACHE_DIR"); d && *d) return d;
+    if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return (fs::path(x) / "protoplan").string();
+    if (const char* h = std::getenv("HOME"); h && *h) return (fs::path(h) / ".cache" / "protoplan").string();
+    std::error_code ec;
+    return (fs::temp_directory_path(ec) / "protoplan-cache").string();
+}
+
+}  // namespace protoplan::sdk

@@ -1,0 +1,159 @@
+#include "distance_field.h"
+
+#include "protoplan/hash.h"
+#include "protoplan/io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace protoplan::plugins::constraints_standard {
+
+DistanceField DistanceField::build(const sdk::Mesh& mesh, double cell, double band) {
+    DistanceField f;
+    f.band_ = band;
+    const sdk::Aabb box = sdk::bounds(mesh).grown(band + 2 * cell);
+    f.cell_ = cell;
+    for (int a = 0; a < 3; ++a) f.n_[a] = std::max(2, int(std::ceil(box.extents()[a] / cell)) + 1);
+    f.origin_ = box.min;
+    f.values_.assign(std::size_t(f.n_[0]) * f.n_[1] * f.n_[2], float(band));
+    for (const auto& t : mesh.triangles) {
+        const sdk::Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+        sdk::Aabb tb;
+        tb.extend(a);
+        tb.extend(b);
+        tb.extend(c);
+        tb = tb.grown(band + cell);
+        int lo[3], hi[3];
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::clamp(int(std::floor((tb.min[k] - f.origin_[k]) / cell)), 0, f.n_[k] - 1);
+            hi[k] = std::clamp(int(std::ceil((tb.max[k] - f.origin_[k]) / cell)), 0, f.n_[k] - 1);
+        }
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x) {
+                    const sdk::Vec3 p = f.origin_ + cell * sdk::Vec3(x, y, z);
+                    const float d = float((sdk::closestPointOnTriangle(p, a, b, c) - p).norm());
+                    float& v = f.values_[(std::size_t(z) * f.n_[1] + y) * f.n_[0] + x];
+                    if (d < v) v = d;
+                }
+    }
+    return f;
+}
+
+std::optional<DistanceField::Sample> DistanceField::sample(const sdk::Vec3& p) const {
+    const sdk::Vec3 g = (p - origin_) / cell_;
+    int i[3];
+    double u[3];
+    for (int a = 0; a < 3; ++a) {
+        if (!(g[a] >= 0) || g[a] > n_[a] - 1) return std::nullopt;
+        i[a] = std::min(int(g[a]), n_[a] - 2);
+        u[a] = g[a] - i[a];
+    }
+    double c[2][2][2];
+    for (int dz = 0; dz < 2; ++dz)
+        for (int dy = 0; dy < 2; ++dy)
+            for (int dx = 0; dx < 2; ++dx) c[dz][dy][dx] = at(i[0] + dx, i[1] + dy, i[2] + dz);
+    auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
+    const double x00 = lerp(c[0][0][0], c[0][0][1], u[0]), x01 = lerp(c[0][1][0], c[0][1][1], u[0]);
+    const double x10 = lerp(c[1][0][0], c[1][0][1], u[0]), x11 = lerp(c[1][1][0], c[1][1][1], u[0]);
+    const double y0 = lerp(x00, x01, u[1]), y1 = lerp(x10, x11, u[1]);
+    Sample s;
+    s.distance = lerp(y0, y1, u[2]);
+    // Derivatives of the trilinear interpolant.
+    const double dx00 = c[0][0][1] - c[0][0][0], dx01 = c[0][1][1] - c[0][1][0];
+    const double dx10 = c[1][0][1] - c[1][0][0], dx11 = c[1][1][1] - c[1][1][0];
+    const double gx = lerp(lerp(dx00, dx01, u[1]), lerp(dx10, dx11, u[1]), u[2]);
+    const double gy = lerp(x01 - x00, x11 - x10, u[2]);
+    const double gz = y1 - y0;
+    s.gradient = sdk::Vec3(gx, gy, gz) / cell_;
+    return s;
+}
+
+namespace {
+constexpr char kMagic[8] = {'P', 'P', 'S', 'D', 'F', '0', '0', '1'};
+}
+
+std::string DistanceField::serialize() const {
+    std::string out(kMagic, 8);
+    auto put = [&](const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); };
+    put(n_.data(), sizeof(int) * 3);
+    put(origin_.data(), sizeof(double) * 3);
+    put(&cell_, sizeof cell_);
+    put(&band_, sizeof band_);
+    put(values_.data(), sizeof(float) * values_.size());
+    return out;
+}
+
+std::optional<DistanceField> DistanceField::deserialize(const std::string& bytes) {
+    const std::size_t header = 8 + sizeof(int) * 3 + sizeof(double) * 5;
+    if (bytes.size() < header || std::memcmp(bytes.data(), kMagic, 8) != 0) return std::nullopt;
+    DistanceField f;
+    const char* p = bytes.data() + 8;
+    std::memcpy(f.n_.data(), p, sizeof(int) * 3);
+    p += sizeof(int) * 3;
+    std::memcpy(f.origin_.data(), p, sizeof(double) * 3);
+    p += sizeof(double) * 3;
+    std::memcpy(&f.cell_, p, sizeof(double));
+    p += sizeof(double);
+    std::memcpy(&f.band_, p, sizeof(double));
+    p += sizeof(double);
+    if (f.n_[0] < 2 || f.n_[1] < 2 || f.n_[2] < 2) return std::nullopt;
+    const std::size_t count = std::size_t(f.n_[0]) * f.n_[1] * f.n_[2];
+    if (bytes.size() != header + count * sizeof(float)) return std::nullopt;
+    f.values_.resize(count);
+    std::memcpy(f.values_.data(), p, count * sizeof(float));
+    return f;
+}
+
+DistanceField DistanceField::cached(const sdk::Mesh& mesh, const std::string& meshHash, double cell, double band,
+                                    bool* fromCache) {
+    char key[160];
+    std::snprintf(key, sizeof key, "%s|%.17g|%.17g|v1", meshHash.c_str(), cell, band);
+    const std::string path = sdk::cacheDirectory() + "/distance_fields/" + sdk::sha256Hex(key) + ".sdf";
+    if (auto bytes = sdk::readFile(path))
+        if (auto f = deserialize(*bytes)) {
+            if (fromCache) *fromCache = true;
+            return *f;
+        }
+    DistanceField f = build(mesh, cell, band);
+    sdk::writeFileAtomically(path, f.serialize());  // a cache that cannot be written costs only time
+    if (fromCache) *fromCache = false;
+    return f;
+}
+
+SurfaceSamples sampleSurface(const sdk::Mesh& mesh, double spacing, std::size_t maxSamples) {
+    SurfaceSamples s;
+    double total = 0;
+    for (const auto& t : mesh.triangles)
+        total += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).norm();
+    // Coarsen until the estimate fits the budget.
+    while (total / (spacing * spacing) + double(mesh.vertices.size()) > double(maxSamples)) spacing *= 1.25;
+    std::vector<double> vertexArea(mesh.vertices.size(), 0.0);
+    for (const auto& t : mesh.triangles) {
+        const sdk::Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+        const double area = 0.5 * (b - a).cross(c - a).norm();
+        const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+        const int n = std::max(1, int(std::ceil(longest / spacing)));
+        if (n == 1) {
+            for (int k = 0; k < 3; ++k) vertexArea[t[k]] += area / 3;
+            continue;
+        }
+        // Regular barycentric pattern of n(n+1)/2 interior-ish points: centres of the n^2 sub-triangles' upright half.
+        const int count = n * (n + 1) / 2;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n - i; ++j) {
+                const double u = (i + 1.0 / 3) / n, v = (j + 1.0 / 3) / n;
+                s.points.push_back(a + u * (b - a) + v * (c - a));
+                s.areas.push_back(area / count);
+            }
+    }
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+        if (vertexArea[v] > 0) {
+            s.points.push_back(mesh.vertices[v]);
+            s.areas.push_back(vertexArea[v]);
+        }
+    return s;
+}
+
+}  // namespace protoplan::plugins::constraints_standard

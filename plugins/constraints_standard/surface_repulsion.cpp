@@ -1,0 +1,142 @@
+#include "surface_repulsion.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace protoplan::plugins::constraints_standard {
+namespace {
+
+// Closest approach we resolve: below it the force saturates rather than overflow.
+constexpr double kMinDistance = 1e-7;
+
+}  // namespace
+
+double SurfaceRepulsion::magnitude(double k, double area, double d, double r) {
+    if (d >= r) return 0;
+    return k * area * (1.0 / std::max(d, kMinDistance) - 1.0 / r);
+}
+
+SurfaceRepulsion::SurfaceRepulsion(const sdk::SceneModel& model, double priority, const RepulsionOptions& o)
+    : sdk::SoftConstraint(priority), model_(model), o_(o), body_(model.robots[o.robot].referenceBody) {
+    samples_ = sampleSurface(*model.bodies[body_].mesh, o.spacing);
+    for (int b : o.obstacles) {
+        Obstacle ob;
+        ob.body = b;
+        const auto& body = model.bodies[b];
+        if (o.exact) {
+            ob.exact = std::make_unique<sdk::MeshDistance>(*body.mesh);
+        } else {
+            // Cells of r/4, coarsened so that the grid holds at most about 8 million nodes.
+            const sdk::Vec3 e = body.localBounds.extents().array() + 2 * o.threshold;
+            double cell = o.fieldCell > 0 ? o.fieldCell : o.threshold / 4;
+            while (o.fieldCell <= 0 && (e / cell).prod() > 8e6) cell *= 1.25;
+            ob.field = std::make_unique<DistanceField>(
+                DistanceField::cached(*body.mesh, body.meshHash, cell, o.threshold, &ob.fromCache));
+        }
+        obstacles_.push_back(std::move(ob));
+    }
+}
+
+std::string SurfaceRepulsion::describe() const {
+    std::ostringstream os;
+    os << "surface_repulsion(" << model_.bodies[body_].name << ", r " << o_.threshold << " m, " << samples_.points.size()
+       << " samples";
+    for (const auto& ob : obstacles_) {
+        os << "; " << model_.bodies[ob.body].name;
+        if (ob.field)
+            os << ": field " << ob.field->dims()[0] << "x" << ob.field->dims()[1] << "x" << ob.field->dims()[2] << " cell "
+               << ob.field->cell() << " m" << (ob.fromCache ? " from cache" : " built");
+        else
+            os << ": exact";
+    }
+    os << ")";
+    return os.str();
+}
+
+void SurfaceRepulsion::computeForces(const sdk::ForceContext& ctx, std::span<sdk::Wrench> wrenches) {
+    const sdk::Body& robot = model_.bodies[body_];
+    const sdk::Pose& rp = ctx.state.bodies[body_].pose;
+    const sdk::Aabb rbox = robot.localBounds.transformed(rp);
+    const sdk::Vec3 com = rp.transformPoint(robot.centerOfMass);
+    for (const auto& ob : obstacles_) {
+        const sdk::Pose& op = ctx.state.bodies[ob.body].pose;
+        const sdk::Aabb obox = model_.bodies[ob.body].localBounds.transformed(op).grown(o_.threshold);
+        if (!obox.overlaps(rbox)) continue;  // quick reject
+        const sdk::Aabb region{obox.min.cwiseMax(rbox.min), obox.max.cwiseMin(rbox.max)};
+        const sdk::Pose inv = op.inverse();
+        for (std::size_t i = 0; i < samples_.points.size(); ++i) {
+            const sdk::Vec3 p = rp.transformPoint(samples_.points[i]);
+            if (!region.overlaps({p, p})) continue;
+            const sdk::Vec3 q = inv.transformPoint(p);
+            double d;
+            sdk::Vec3 dir;
+            if (ob.field) {
+                const auto s = ob.field->sample(q);
+                if (!s || s->distance >= o_.threshold || s->gradient.squaredNorm() < 1e-20) continue;
+                d = s->distance;
+                dir = s->gradient.normalized();
+            } else {
+                const auto c = ob.exact->closest(q, o_.threshold);
+                if (c.triangle < 0 || c.distance <= 0) continue;
+                d = c.distance;
+                dir = (q - c.point) / c.distance;
+            }
+            const sdk::Vec3 f = magnitude(o_.coefficient, samples_.areas[i], d, o_.threshold) * (op.orientation * dir);
+            wrenches[body_].force += f;
+            wrenches[body_].torque += (p - com).cross(f);
+        }
+    }
+}
+
+sdk::ProviderInfo SurfaceRepulsionProvider::info() const {
+    sdk::ProviderInfo i;
+    i.name = "surface_repulsion";
+    i.version = PROTOPLAN_PLUGIN_VERSION;
+    i.summary = "soft: pushes a robot's surface away from obstacles closer than r, k a (1/d - 1/r) per sample";
+    using sdk::ParamType;
+    i.parameters = {
+        sdk::param("robot", ParamType::RobotName, "the robot it pushes"),
+        sdk::param("obstacles", ParamType::StringList, "bodies it is repelled from; empty = every obstacle")
+            .withDefault(nlohmann::json::array()),
+        sdk::param("priority", ParamType::Double, "scales the force").withDefault(1.0).range(0, 1),
+        sdk::param("threshold", ParamType::Double, "r: no force at or beyond this distance").above(0).inUnit("m"),
+        sdk::param("coefficient", ParamType::Double, "k, per unit of the robot's surface area").withDefault(1.0).atLeast(0).inUnit("N/m"),
+        sdk::param("resolution", ParamType::Double, "spacing of the robot's surface samples").withDefault(0.002).above(0).inUnit("m"),
+        sdk::param("method", ParamType::Enum, "distance field (cached) or exact point-mesh distances")
+            .withDefault("field").oneOf({"field", "exact"}),
+        sdk::param("field_cell", ParamType::Double, "grid spacing of the field; 0 = r/4, coarsened to at most ~8M nodes")
+            .withDefault(0.0).atLeast(0).inUnit("m")};
+    i.capabilities = {"soft"};
+    return i;
+}
+
+std::unique_ptr<sdk::Constraint> SurfaceRepulsionProvider::create(const sdk::SceneModel& model, const sdk::ParamValues& params,
+                                                                  sdk::Diagnostics& diag) const {
+    RepulsionOptions o;
+    o.robot = model.findRobot(params.getString("robot"));
+    o.threshold = params.getDouble("threshold");
+    o.coefficient = params.getDouble("coefficient");
+    o.spacing = params.getDouble("resolution");
+    o.exact = params.getString("method") == "exact";
+    o.fieldCell = params.getDouble("field_cell");
+    const auto names = params.getStringList("obstacles");
+    if (names.empty()) {
+        for (std::size_t b = 0; b < model.bodies.size(); ++b)
+            if (model.bodies[b].role == sdk::BodyRole::Obstacle && model.bodies[b].solid) o.obstacles.push_back(int(b));
+    }
+    for (std::size_t k = 0; k < names.size(); ++k) {
+        const int b = model.findBody(names[k]);
+        if (b < 0 || b == model.robots[o.robot].referenceBody) {
+            std::vector<std::string> valid;
+            for (const auto& body : model.bodies)
+                if (body.name != params.getString("robot")) valid.push_back(body.name);
+            diag.error("/obstacles/" + std::to_string(k), "surface_repulsion: \"" + names[k] +
+                                                              "\" is not a body it can be repelled from; valid: " + sdk::joinNames(valid));
+            return nullptr;
+        }
+        o.obstacles.push_back(b);
+    }
+    return std::make_unique<SurfaceRepulsion>(model, params.getDouble("priority"), o);
+}
+
+}  // namespace protoplan::plugins::constraints_standard

@@ -1,0 +1,48 @@
+#pragma once
+
+/// @file
+/// Point queries against a triangle mesh: the closest surface point and its distance, through
+/// a bounding-volume hierarchy of axis-aligned boxes over the triangles. Built once; const
+/// queries are thread-safe. Used for distance fields, sphere-robot roadmaps and exact
+/// repulsion, where a query point is not a body (collision backends answer body queries).
+
+#include "protoplan/mesh.h"
+
+#include <limits>
+#include <vector>
+
+namespace protoplan::sdk {
+
+class MeshDistance {
+public:
+    /// Builds the hierarchy over a copy of the mesh's triangles (the mesh need not outlive it).
+    explicit MeshDistance(const Mesh& mesh);
+
+    struct Closest {
+        double distance = std::numeric_limits<double>::infinity();  ///< m; inf: nothing within the limit
+        Vec3 point = Vec3::Zero();  ///< closest surface point, mesh frame
+        int triangle = -1;
+    };
+    /// Closest surface point to `p` (mesh frame), looking no farther than `maxDistance`.
+    Closest closest(const Vec3& p, double maxDistance = std::numeric_limits<double>::infinity()) const;
+
+    const Aabb& bounds() const { return nodes_.front().box; }
+    std::size_t triangleCount() const { return tris_.size(); }
+
+private:
+    struct Node {
+        Aabb box;
+        int left = -1, right = -1;  ///< children; -1 for leaves
+        int first = 0, count = 0;   ///< leaf triangle range in tris_
+    };
+    struct Tri {
+        Vec3 a, b, c;
+    };
+    int build(int first, int count, std::vector<Vec3>& centroids);
+    void query(int node, const Vec3& p, Closest& best, double& best2) const;
+
+    std::vector<Tri> tris_;
+    std::vector<Node> nodes_;
+};
+
+}  // namespace protoplan::sdk
