@@ -16,8 +16,6 @@ add_library(protoplan_host STATIC
   report/provenance.cpp
   report/run_log.cpp
   report/trajectory.cpp
-  study/json_locator.cpp
-  study/pose_parsing.cpp
   study/study_compiler.cpp
   study/study_document.cpp
   verify/verifier.cpp)

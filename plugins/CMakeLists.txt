@@ -1,6 +1,7 @@
 # First-party plugins: each a shared library built with protoplan_add_plugin(), using only
 # the SDK (protoplan::sdk) and its own third-party libraries.
 add_subdirectory(importer_assimp)
+add_subdirectory(importer_procedural)
 add_subdirectory(collision_fcl)
 add_subdirectory(dynamics_rigid)
 add_subdirectory(constraints_standard)
@@ -8,5 +9,5 @@ add_subdirectory(solver_gauss_seidel)
 add_subdirectory(sampler_waypoints)
 
 # Everything the host loads, for tests that run the CLI.
-add_custom_target(protoplan_plugins_all DEPENDS importer_assimp collision_fcl dynamics_rigid
+add_custom_target(protoplan_plugins_all DEPENDS importer_assimp importer_procedural collision_fcl dynamics_rigid
                   constraints_standard solver_gauss_seidel sampler_waypoints)

@@ -10,10 +10,12 @@ add_library(protoplan_sdk SHARED
   src/hash.cpp
   src/interfaces.cpp
   src/io.cpp
+  src/json_locator.cpp
   src/mesh.cpp
   src/mesh_query.cpp
   src/params.cpp
   src/point_system.cpp
+  src/pose_params.cpp
   src/rng.cpp
   src/scene_model.cpp)
 add_library(protoplan::sdk ALIAS protoplan_sdk)

@@ -20,7 +20,8 @@ add_executable(test_sdk
   sdk/test_mesh.cpp
   sdk/test_params.cpp
   sdk/test_geometry.cpp
-  sdk/test_io.cpp)
+  sdk/test_io.cpp
+  sdk/test_json_locator.cpp)
 target_link_libraries(test_sdk PRIVATE protoplan::sdk GTest::gtest_main)
 gtest_discover_tests(test_sdk DISCOVERY_TIMEOUT 60)
 
@@ -30,14 +31,14 @@ add_executable(test_plugins
   plugins/test_dynamics_rigid.cpp
   plugins/test_constraints.cpp
   plugins/test_solver.cpp
-  plugins/test_point_constraints.cpp)
+  plugins/test_point_constraints.cpp
+  plugins/test_soft_constraints.cpp)
 target_compile_definitions(test_plugins PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_plugins PRIVATE collision_fcl_core importer_assimp_core dynamics_rigid_core
   constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core protoplan_sdk_testing GTest::gtest_main)
 gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60)
 
 add_executable(test_app
-  app/test_json_locator.cpp
   app/test_study_loader.cpp
   app/test_plugin_registry.cpp
   app/test_verifier.cpp)

@@ -1,6 +1,6 @@
 #include "report/trajectory.h"
 
-#include "study/json_locator.h"
+#include "protoplan/json_locator.h"
 
 #include <nlohmann/json.hpp>
 
@@ -67,7 +67,7 @@ std::optional<Trajectory> readTrajectory(const std::string& path, sdk::Diagnosti
     try {
         j = nlohmann::json::parse(text);
     } catch (const nlohmann::json::parse_error& e) {
-        const SourcePos p = JsonLocator::position(text, e.byte > 0 ? e.byte - 1 : 0);
+        const sdk::SourcePos p = sdk::JsonLocator::position(text, e.byte > 0 ? e.byte - 1 : 0);
         return fail("", std::string("not valid JSON: ") + e.what(), p.line, p.column);
     }
     if (!j.is_object() || j.value("format", "") != "protoplan-trajectory")

@@ -1,4 +1,4 @@
-#include "study/pose_parsing.h"
+#include "protoplan/pose_params.h"
 #include "study/study_document.h"
 #include "study/study_loader.h"
 
@@ -205,8 +205,12 @@ std::shared_ptr<const sdk::Mesh> StudyCompiler::mesh(const nlohmann::json& j, co
         }
         if (r.status != sdk::ImportStatus::Loaded) {
             for (auto d : r.diagnostics.items()) {
-                d.pointer = ptr;
-                d.message = owner + ": " + d.message + " (file \"" + file + "\", importer " + e->name + ")";
+                if (d.file.empty()) {
+                    d.pointer = ptr;  // about the file as a whole: placed at the study's mesh entry
+                    d.message = owner + ": " + d.message + " (file \"" + file + "\", importer " + e->name + ")";
+                } else {
+                    d.message = owner + " mesh (importer " + e->name + "): " + d.message;  // placed in that file
+                }
                 diag_.add(std::move(d));
             }
             if (!r.diagnostics.hasErrors())
@@ -306,7 +310,7 @@ void StudyCompiler::robot(const nlohmann::json& j, const std::string& ptr, std::
     body.role = sdk::BodyRole::Robot;
     body.robot = int(model_->robots.size());
     body.mesh = mesh(j["mesh"], childPointer(ptr, "mesh"), owner, body.meshFile);
-    robot.start = parsePose(v.get("start"), childPointer(ptr, "start"), owner + " start", {}, diag_);
+    robot.start = sdk::parsePose(v.get("start"), childPointer(ptr, "start"), owner + " start", {}, diag_);
     sdk::ParamValues gv;
     const std::vector<sdk::ParamSpec> goalExtra = {
         param("tolerance", ParamType::Double, "position tolerance").withDefault(1e-3).above(0).inUnit("m"),
@@ -315,10 +319,10 @@ void StudyCompiler::robot(const nlohmann::json& j, const std::string& ptr, std::
     if (!v.get("goal").contains("position"))
         diag_.error(gptr, owner + " goal is missing required key \"position\" ([x, y, z]: goal of the mesh-frame origin, m)");
     const int gbefore = diag_.errorCount();
-    const sdk::Pose goal = parsePose(v.get("goal"), gptr, owner + " goal", goalExtra, diag_, &gv);
+    const sdk::Pose goal = sdk::parsePose(v.get("goal"), gptr, owner + " goal", goalExtra, diag_, &gv);
     if (diag_.errorCount() == gbefore) {
         robot.goal.position = goal.position;
-        if (auto q = orientationFrom(gv, gptr, diag_)) {
+        if (auto q = sdk::orientationFrom(gv, gptr, diag_)) {
             robot.goal.hasOrientation = true;
             robot.goal.orientation = *q;
         }
@@ -386,7 +390,7 @@ sdk::MotionScript StudyCompiler::motion(const nlohmann::json& j, const std::stri
             sdk::ParamValues kv;
             const std::string kptr = childPointer(childPointer(ptr, "keyframes"), i);
             const int kb = diag_.errorCount();
-            const sdk::Pose pose = parsePose(kf[i], kptr, "keyframe", extra, diag_, &kv);
+            const sdk::Pose pose = sdk::parsePose(kf[i], kptr, "keyframe", extra, diag_, &kv);
             if (diag_.errorCount() != kb) continue;
             const double t = kv.getDouble("time");
             if (!m.keyframes.empty() && t <= m.keyframes.back().time)
@@ -420,7 +424,7 @@ void StudyCompiler::obstacle(const nlohmann::json& j, const std::string& ptr) {
     body.name = name;
     body.role = sdk::BodyRole::Obstacle;
     body.mesh = mesh(j["mesh"], childPointer(ptr, "mesh"), owner, body.meshFile);
-    body.initialPose = parsePose(v.get("pose"), childPointer(ptr, "pose"), owner + " pose", {}, diag_);
+    body.initialPose = sdk::parsePose(v.get("pose"), childPointer(ptr, "pose"), owner + " pose", {}, diag_);
     body.solid = v.getBool("solid");
     if (v.has("motion")) body.motion = motion(v.get("motion"), childPointer(ptr, "motion"));
     body.color = color(v, ptr, body.motion.isStatic() ? kObstacleColor : kMovingObstacleColor);

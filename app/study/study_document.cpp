@@ -15,7 +15,7 @@ void StudyDocument::locate(sdk::Diagnostics& diag, bool useKeyPositions) const {
         if (d.line > 0 || !locator) continue;
         // Unknown keys are reported at the key, everything else at its value.
         const bool atKey = useKeyPositions && d.message.rfind("unknown key", 0) == 0;
-        const SourcePos pos = atKey ? locator->key(d.pointer) : locator->value(d.pointer);
+        const sdk::SourcePos pos = atKey ? locator->key(d.pointer) : locator->value(d.pointer);
         d.line = pos.line;
         d.column = pos.column;
     }
@@ -45,7 +45,7 @@ std::optional<StudyDocument> readStudyDocument(const std::string& path, sdk::Dia
     try {
         doc.json = nlohmann::json::parse(doc.text);
     } catch (const nlohmann::json::parse_error& e) {
-        const SourcePos pos = JsonLocator::position(doc.text, e.byte > 0 ? e.byte - 1 : 0);
+        const sdk::SourcePos pos = sdk::JsonLocator::position(doc.text, e.byte > 0 ? e.byte - 1 : 0);
         // nlohmann's message carries its own prefix and position; keep only the reason.
         std::string what = e.what();
         const std::regex prefix(R"(^\[json\.exception\.[a-z_]+\.\d+\] (parse error( at line \d+, column \d+)?: )?)");
@@ -54,7 +54,7 @@ std::optional<StudyDocument> readStudyDocument(const std::string& path, sdk::Dia
     }
     if (!doc.json.is_object())
         return fail(1, 1, std::string("a study must be a JSON object, got ") + doc.json.type_name());
-    doc.locator = std::make_unique<JsonLocator>(doc.text);
+    doc.locator = std::make_unique<sdk::JsonLocator>(doc.text);
     return doc;
 }
 

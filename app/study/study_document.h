@@ -4,7 +4,7 @@
 // line:column. Reading never throws for bad input: problems become diagnostics.
 
 #include "protoplan/diagnostics.h"
-#include "study/json_locator.h"
+#include "protoplan/json_locator.h"
 
 #include <nlohmann/json.hpp>
 
@@ -20,7 +20,7 @@ struct StudyDocument {
     std::string text;
     std::string sha256;
     nlohmann::json json;
-    std::unique_ptr<JsonLocator> locator;
+    std::unique_ptr<sdk::JsonLocator> locator;
 
     /// Fills in file, line and column of every diagnostic from its JSON pointer.
     void locate(sdk::Diagnostics& diag, bool useKeyPositionsForUnknownKeys = true) const;

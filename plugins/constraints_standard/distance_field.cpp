@@ -122,38 +122,46 @@ DistanceField DistanceField::cached(const sdk::Mesh& mesh, const std::string& me
     return f;
 }
 
-SurfaceSamples sampleSurface(const sdk::Mesh& mesh, double spacing, std::size_t maxSamples) {
-    SurfaceSamples s;
-    double total = 0;
-    for (const auto& t : mesh.triangles)
-        total += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).norm();
-    // Coarsen until the estimate fits the budget.
-    while (total / (spacing * spacing) + double(mesh.vertices.size()) > double(maxSamples)) spacing *= 1.25;
-    std::vector<double> vertexArea(mesh.vertices.size(), 0.0);
-    for (const auto& t : mesh.triangles) {
-        const sdk::Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-        const double area = 0.5 * (b - a).cross(c - a).norm();
-        const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-        const int n = std::max(1, int(std::ceil(longest / spacing)));
-        if (n == 1) {
-            for (int k = 0; k < 3; ++k) vertexArea[t[k]] += area / 3;
-            continue;
-        }
-        // Regular barycentric pattern of n(n+1)/2 interior-ish points: centres of the n^2 sub-triangles' upright half.
-        const int count = n * (n + 1) / 2;
-        for (int i = 0; i < n; ++i)
-            for (int j = 0; j < n - i; ++j) {
-                const double u = (i + 1.0 / 3) / n, v = (j + 1.0 / 3) / n;
-                s.points.push_back(a + u * (b - a) + v * (c - a));
-                s.areas.push_back(area / count);
-            }
+namespace {
+
+// Splits a triangle at the midpoint of its longest edge until no edge is longer than the
+// spacing, and samples each piece at its centroid: slivers get samples along their length
+// only, as many as their length needs.
+void sampleTriangle(const sdk::Vec3& a, const sdk::Vec3& b, const sdk::Vec3& c, double spacing, SurfaceSamples& out) {
+    const double ab = (b - a).squaredNorm(), bc = (c - b).squaredNorm(), ca = (a - c).squaredNorm();
+    const double longest = std::max({ab, bc, ca});
+    if (longest <= spacing * spacing) {
+        out.points.push_back((a + b + c) / 3.0);
+        out.areas.push_back(0.5 * (b - a).cross(c - a).norm());
+        return;
     }
-    for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
-        if (vertexArea[v] > 0) {
-            s.points.push_back(mesh.vertices[v]);
-            s.areas.push_back(vertexArea[v]);
+    if (longest == ab) {
+        const sdk::Vec3 m = 0.5 * (a + b);
+        sampleTriangle(a, m, c, spacing, out);
+        sampleTriangle(m, b, c, spacing, out);
+    } else if (longest == bc) {
+        const sdk::Vec3 m = 0.5 * (b + c);
+        sampleTriangle(a, b, m, spacing, out);
+        sampleTriangle(a, m, c, spacing, out);
+    } else {
+        const sdk::Vec3 m = 0.5 * (c + a);
+        sampleTriangle(a, b, m, spacing, out);
+        sampleTriangle(m, b, c, spacing, out);
+    }
+}
+
+}  // namespace
+
+SurfaceSamples sampleSurface(const sdk::Mesh& mesh, double spacing, std::size_t maxSamples) {
+    for (;;) {
+        SurfaceSamples s;
+        for (const auto& t : mesh.triangles) {
+            sampleTriangle(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]], spacing, s);
+            if (s.points.size() > maxSamples) break;
         }
-    return s;
+        if (s.points.size() <= maxSamples) return s;
+        spacing *= 1.25;  // too many: coarsen
+    }
 }
 
 }  // namespace protoplan::plugins::constraints_standard

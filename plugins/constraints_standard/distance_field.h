@@ -45,9 +45,10 @@ private:
     std::vector<float> values_;
 };
 
-/// Points on a mesh surface at about `spacing` apart (every vertex, plus a regular barycentric
-/// pattern on triangles larger than spacing^2), each with the share of surface area it stands
-/// for. Deterministic.
+/// Points on a mesh surface about `spacing` apart: every triangle is split at the midpoint of
+/// its longest edge until no edge exceeds the spacing, and each piece is sampled at its
+/// centroid with its area. At most `maxSamples` (the spacing grows until they fit).
+/// Deterministic.
 struct SurfaceSamples {
     std::vector<sdk::Vec3> points;  ///< mesh frame
     std::vector<double> areas;      ///< m^2, sums to the surface area

@@ -12,18 +12,23 @@ NonPenetration::NonPenetration(const sdk::SceneModel& model, const NonPenetratio
     dynamic_.resize(model.bodies.size());
     for (std::size_t i = 0; i < model.bodies.size(); ++i)
         dynamic_[i] = model.bodies[i].role == sdk::BodyRole::Robot;
-    maxStep_ = options.maxSubstepMotion;
+}
+
+double NonPenetration::substepMotion() const {
+    if (maxStep_ > 0) return maxStep_;
+    maxStep_ = options_.maxSubstepMotion;
     if (maxStep_ <= 0) {
         double feature = std::numeric_limits<double>::infinity();
         for (const auto& [a, b] : pairs_)
-            feature = std::min({feature, model.bodies[a].featureSize, model.bodies[b].featureSize});
-        maxStep_ = std::isfinite(feature) && feature > 0 ? options.motionFraction * feature : 1e-3;
+            feature = std::min({feature, model_.bodies[a].featureSize, model_.bodies[b].featureSize});
+        maxStep_ = std::isfinite(feature) && feature > 0 ? options_.motionFraction * feature : 1e-3;
     }
+    return maxStep_;
 }
 
 std::string NonPenetration::describe() const {
     std::ostringstream os;
-    os << "non_penetration(" << pairs_.size() << " pairs, substep " << maxStep_ << " m)";
+    os << "non_penetration(" << pairs_.size() << " pairs, substep " << substepMotion() << " m)";
     return os.str();
 }
 
@@ -54,7 +59,7 @@ double NonPenetration::residual(sdk::ConstraintContext& ctx) {
     // Not yet projected this step: check the whole motion, not only where it ends.
     ctx.previous.copyPoses(a_);
     ctx.state.copyPoses(b_);
-    const FirstContact fc = findFirstContact(ctx.collision, a_, b_, activePairs(ctx), maxStep_, 0, scratch_);
+    const FirstContact fc = findFirstContact(ctx.collision, a_, b_, activePairs(ctx), substepMotion(), 0, scratch_);
     return double(fc.pairs.size());
 }
 
@@ -188,7 +193,7 @@ void NonPenetration::project(sdk::ConstraintContext& ctx) {
     double elapsed = 0;  // fraction of the step already flown
     for (int event = 0; event < options_.maxEvents; ++event) {
         const FirstContact fc =
-            findFirstContact(ctx.collision, a_, b_, pairs, maxStep_, options_.bisections, scratch_);
+            findFirstContact(ctx.collision, a_, b_, pairs, substepMotion(), options_.bisections, scratch_);
         if (!fc.found) {
             for (std::size_t i = 0; i < b_.size(); ++i)
                 if (dynamic_[i]) ctx.state.bodies[i].pose = b_[i];

@@ -31,7 +31,7 @@ public:
     void project(sdk::ConstraintContext& ctx) override;
 
     /// The motion resolution in use, m.
-    double substepMotion() const { return maxStep_; }
+    double substepMotion() const;
 
 private:
     void applyImpulse(sdk::ConstraintContext& ctx, const sdk::BodyPair& pair,
@@ -44,8 +44,9 @@ private:
 
     const sdk::SceneModel& model_;
     NonPenetrationOptions options_;
-    double maxStep_ = 0;
-    std::vector<sdk::BodyPair> pairs_, active_;
+    mutable double maxStep_ = 0;  ///< computed on first use
+    const std::vector<sdk::BodyPair>& pairs_;  ///< the model's collision pairs
+    std::vector<sdk::BodyPair> active_;
     std::vector<bool> dynamic_;
     std::int64_t projectedStep_ = -1;  ///< previous.step of the last project() call
     std::vector<sdk::Pose> a_, b_, scratch_, free_, hit_;

@@ -43,7 +43,9 @@ void PathFollowing::computeForces(const sdk::ForceContext& ctx, std::span<sdk::W
     };
     const int n = int(path.size()) + 1;
     if (n < 2) return;
-    // Nearest point on the remaining path; progress never goes back.
+    // A milestone within r counts as reached: head for the next one. Then the nearest point of
+    // the remaining path; progress never goes back.
+    while (segment_ < n - 2 && (point(segment_ + 1) - c).norm() < o_.threshold) ++segment_;
     int best = segment_;
     double bestD = std::numeric_limits<double>::infinity();
     sdk::Vec3 nearest = c;

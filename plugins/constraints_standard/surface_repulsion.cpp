@@ -62,11 +62,15 @@ void SurfaceRepulsion::computeForces(const sdk::ForceContext& ctx, std::span<sdk
         const sdk::Pose& op = ctx.state.bodies[ob.body].pose;
         const sdk::Aabb obox = model_.bodies[ob.body].localBounds.transformed(op).grown(o_.threshold);
         if (!obox.overlaps(rbox)) continue;  // quick reject
-        const sdk::Aabb region{obox.min.cwiseMax(rbox.min), obox.max.cwiseMin(rbox.max)};
+        // The overlap of the boxes, grown a hair: samples on a face that bounds the robot's box
+        // must not fall out of it by rounding.
+        const sdk::Aabb region = sdk::Aabb{obox.min.cwiseMax(rbox.min), obox.max.cwiseMin(rbox.max)}.grown(1e-9);
         const sdk::Pose inv = op.inverse();
+
         for (std::size_t i = 0; i < samples_.points.size(); ++i) {
             const sdk::Vec3 p = rp.transformPoint(samples_.points[i]);
             if (!region.overlaps({p, p})) continue;
+
             const sdk::Vec3 q = inv.transformPoint(p);
             double d;
             sdk::Vec3 dir;

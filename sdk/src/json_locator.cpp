@@ -1,10 +1,10 @@
-#include "study/json_locator.h"
+#include "protoplan/json_locator.h"
 
 #include "protoplan/params.h"
 
 #include <cctype>
 
-namespace protoplan::app {
+namespace protoplan::sdk {
 
 JsonLocator::JsonLocator(std::string_view text) : text_(text) {
     skipSpace();
@@ -97,4 +97,4 @@ SourcePos JsonLocator::key(const std::string& pointer) const {
     return value(pointer);
 }
 
-}  // namespace protoplan::app
+}  // namespace protoplan::sdk

@@ -1,10 +1,10 @@
-#include "study/json_locator.h"
+#include "protoplan/json_locator.h"
 
 #include <gtest/gtest.h>
 
 namespace {
 
-using protoplan::app::JsonLocator;
+using protoplan::sdk::JsonLocator;
 
 const char* kDoc = R"({
   "a": 1,

@@ -1,20 +1,24 @@
 #pragma once
 
-// Maps JSON pointers of a parsed document back to line and column in its text, so that
-// diagnostics can say `study.json:14:9`. nlohmann-json keeps no source positions, so the
-// text is scanned once more here (it has already been parsed successfully).
+/// @file
+/// Maps JSON pointers of a parsed document back to line and column in its text, so that
+/// diagnostics can say `study.json:14:9`. nlohmann-json keeps no source positions, so the
+/// text is scanned once more here (after it has been parsed successfully). Used by the host
+/// for study files and by plugins that read JSON resources of their own.
 
 #include <map>
 #include <string>
 #include <string_view>
 
-namespace protoplan::app {
+namespace protoplan::sdk {
 
+/// A place in a text file.
 struct SourcePos {
     int line = 0;    ///< 1-based, 0 = unknown
     int column = 0;  ///< 1-based, in bytes
 };
 
+/// Built once from the text; const methods are thread-safe.
 class JsonLocator {
 public:
     explicit JsonLocator(std::string_view text);
@@ -38,4 +42,4 @@ private:
     std::map<std::string, std::size_t> values_, keys_;
 };
 
-}  // namespace protoplan::app
+}  // namespace protoplan::sdk

@@ -1,0 +1,181 @@
+#include "procedural_importer.h"
+
+#include "shapes.h"
+
+#include "protoplan/io.h"
+#include "protoplan/json_locator.h"
+#include "protoplan/pose_params.h"
+
+#include <filesystem>
+#include <map>
+
+namespace protoplan::plugins::importer_procedural {
+namespace {
+
+using sdk::ParamType;
+using sdk::param;
+
+const std::map<std::string, std::vector<sdk::ParamSpec>>& kinds() {
+    static const std::map<std::string, std::vector<sdk::ParamSpec>> k = {
+        {"box", {param("size", ParamType::Vec3, "edge lengths, m")}},
+        {"cylinder",
+         {param("radius", ParamType::Double, "m").above(0), param("height", ParamType::Double, "m").above(0),
+          param("segments", ParamType::Int, "sides").withDefault(32).range(3, 4096)}},
+        {"tube",
+         {param("inner_radius", ParamType::Double, "m").above(0), param("outer_radius", ParamType::Double, "m").above(0),
+          param("height", ParamType::Double, "m").above(0), param("segments", ParamType::Int, "sides").withDefault(32).range(3, 4096)}},
+        {"hex_prism",
+         {param("across_flats", ParamType::Double, "width across flats, m").above(0),
+          param("height", ParamType::Double, "m").above(0)}},
+        {"plate_with_hole",
+         {param("size", ParamType::Array, "[x, y], m"), param("thickness", ParamType::Double, "m").above(0),
+          param("hole_radius", ParamType::Double, "m").above(0),
+          param("hole_center", ParamType::Array, "[x, y] in the plate, m").withDefault({0, 0}),
+          param("segments", ParamType::Int, "sides of the hole").withDefault(32).range(3, 4096)}},
+        {"sphere",
+         {param("radius", ParamType::Double, "m").above(0),
+          param("subdivisions", ParamType::Int, "icosahedron subdivisions").withDefault(2).range(0, 6)}}};
+    return k;
+}
+
+std::vector<std::string> kindNames() {
+    std::vector<std::string> out;
+    for (const auto& [k, v] : kinds()) out.push_back(k);
+    return out;
+}
+
+std::optional<Eigen::Vector2d> vec2(const nlohmann::json& j) {
+    if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) return std::nullopt;
+    return Eigen::Vector2d(j[0].get<double>(), j[1].get<double>());
+}
+
+std::optional<sdk::Mesh> part(const std::string& kind, const sdk::ParamValues& v, const std::string& ptr,
+                              sdk::Diagnostics& diag) {
+    if (kind == "box") return box(v.getVec3("size"));
+    if (kind == "cylinder") return cylinder(v.getDouble("radius"), v.getDouble("height"), int(v.getInt("segments")));
+    if (kind == "hex_prism") return hexPrism(v.getDouble("across_flats"), v.getDouble("height"));
+    if (kind == "sphere") return sphere(v.getDouble("radius"), int(v.getInt("subdivisions")));
+    if (kind == "tube") {
+        if (v.getDouble("inner_radius") >= v.getDouble("outer_radius")) {
+            diag.error(ptr + "/inner_radius", "tube: inner_radius must be smaller than outer_radius");
+            return std::nullopt;
+        }
+        return tube(v.getDouble("inner_radius"), v.getDouble("outer_radius"), v.getDouble("height"), int(v.getInt("segments")));
+    }
+    const auto size = vec2(v.get("size")), center = vec2(v.get("hole_center"));
+    if (!size || (size->array() <= 0).any()) {
+        diag.error(ptr + "/size", "plate_with_hole: size must be [x, y] with positive lengths, got " + v.get("size").dump());
+        return std::nullopt;
+    }
+    if (!center) {
+        diag.error(ptr + "/hole_center", "plate_with_hole: hole_center must be [x, y], got " + v.get("hole_center").dump());
+        return std::nullopt;
+    }
+    const double r = v.getDouble("hole_radius");
+    if ((center->array().abs() + r >= 0.5 * size->array()).any()) {
+        diag.error(ptr + "/hole_radius", "plate_with_hole: the hole must lie inside the plate (with its radius)");
+        return std::nullopt;
+    }
+    return plateWithHole(*size, v.getDouble("thickness"), r, *center, int(v.getInt("segments")));
+}
+
+}  // namespace
+
+bool ProceduralImporter::canImport(const sdk::ImportRequest& request) const {
+    const std::string name = request.file.filename().string();
+    return name.size() > 11 && name.compare(name.size() - 11, 11, ".shape.json") == 0;
+}
+
+std::optional<sdk::Mesh> ProceduralImporter::build(const nlohmann::json& j, sdk::Diagnostics& diag) {
+    const int before = diag.errorCount();
+    const std::vector<sdk::ParamSpec> rootSpecs = {param("protoplan_shape", ParamType::Int, "format version (1)").range(1, 1),
+                                                   param("description", ParamType::String, "what it is").withDefault(""),
+                                                   param("parts", ParamType::Array, "the parts")};
+    const sdk::ParamValues root = sdk::resolveParams(rootSpecs, j, "", {}, nullptr, "shape", diag);
+    if (diag.errorCount() != before) return std::nullopt;
+    const auto& parts = root.get("parts");
+    if (parts.empty()) diag.error("/parts", "a shape needs at least one part; kinds: " + sdk::joinNames(kindNames()));
+    sdk::Mesh mesh;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+        const std::string ptr = sdk::childPointer("/parts", i);
+        const auto& p = parts[i];
+        std::vector<std::string> found;
+        if (p.is_object())
+            for (const auto& [k, v] : kinds())
+                if (p.contains(k)) found.push_back(k);
+        if (found.size() != 1) {
+            diag.error(ptr, "a part names exactly one kind (" + sdk::joinNames(kindNames()) + ") besides its pose keys");
+            continue;
+        }
+        const std::string kind = found.front();
+        sdk::ParamValues pv;
+        const int pb = diag.errorCount();
+        const sdk::Pose pose = sdk::parsePose(p, ptr, "part", {param(kind, ParamType::Object, "dimensions")}, diag, &pv);
+        if (diag.errorCount() != pb) continue;
+        const sdk::ParamValues dims = sdk::resolveParams(kinds().at(kind), p[kind], ptr + "/" + kind, {}, nullptr, kind, diag);
+        if (diag.errorCount() != pb) continue;
+        if (auto m = part(kind, dims, ptr + "/" + kind, diag)) sdk::append(mesh, sdk::transformed(*m, pose));
+    }
+    if (diag.errorCount() != before) return std::nullopt;
+    return mesh;
+}
+
+sdk::ImportResult ProceduralImporter::import(const sdk::ImportRequest& request) const {
+    sdk::ImportResult result;
+    const std::string file = request.file.string();
+    if (!canImport(request)) return result;
+    const auto text = sdk::readFile(file);
+    if (!text) {
+        result.status = std::filesystem::exists(request.file) ? sdk::ImportStatus::Error : sdk::ImportStatus::NotFound;
+        result.diagnostics.error("", "shape file \"" + file + "\" " +
+                                         (result.status == sdk::ImportStatus::NotFound ? "does not exist" : "cannot be read"));
+        return result;
+    }
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(*text);
+    } catch (const nlohmann::json::parse_error& e) {
+        const auto pos = sdk::JsonLocator::position(*text, e.byte > 0 ? e.byte - 1 : 0);
+        result.status = sdk::ImportStatus::Error;
+        result.diagnostics.add({sdk::Severity::Error, file, pos.line, pos.column, "", std::string("not valid JSON: ") + e.what()});
+        return result;
+    }
+    sdk::Diagnostics diag;
+    auto mesh = build(j, diag);
+    if (!mesh) {
+        // Place the problems in the shape file itself.
+        const sdk::JsonLocator locator(*text);
+        for (auto d : diag.items()) {
+            const auto pos = locator.value(d.pointer);
+            d.file = file;
+            d.line = pos.line;
+            d.column = pos.column;
+            result.diagnostics.add(std::move(d));
+        }
+        result.status = sdk::ImportStatus::Error;
+        return result;
+    }
+    sdk::Pose up;
+    if (request.upAxis == sdk::UpAxis::Y) up.orientation = sdk::Quat(Eigen::AngleAxisd(M_PI / 2, sdk::Vec3::UnitX()));
+    sdk::ImportedBody body;
+    body.name = request.file.stem().stem().string();
+    body.mesh = sdk::transformed(*mesh, up, request.scale);
+    result.scene.bodies.push_back(std::move(body));
+    result.status = sdk::ImportStatus::Loaded;
+    return result;
+}
+
+sdk::ProviderInfo ProceduralImporterProvider::info() const {
+    sdk::ProviderInfo i;
+    i.name = "procedural";
+    i.version = PROTOPLAN_PLUGIN_VERSION;
+    i.summary = "closed meshes from *.shape.json part lists: box, cylinder, tube, hex_prism, plate_with_hole, sphere";
+    i.capabilities = {"shape.json"};
+    return i;
+}
+
+std::unique_ptr<sdk::Importer> ProceduralImporterProvider::create(const sdk::ParamValues&) const {
+    return std::make_unique<ProceduralImporter>();
+}
+
+}  // namespace protoplan::plugins::importer_procedural
