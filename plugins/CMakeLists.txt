@@ -7,7 +7,8 @@ add_subdirectory(dynamics_rigid)
 add_subdirectory(constraints_standard)
 add_subdirectory(solver_gauss_seidel)
 add_subdirectory(sampler_waypoints)
+add_subdirectory(sampler_prm)
 
 # Everything the host loads, for tests that run the CLI.
 add_custom_target(protoplan_plugins_all DEPENDS importer_assimp importer_procedural collision_fcl dynamics_rigid
-                  constraints_standard solver_gauss_seidel sampler_waypoints)
+                  constraints_standard solver_gauss_seidel sampler_waypoints sampler_prm)

@@ -32,10 +32,12 @@ add_executable(test_plugins
   plugins/test_constraints.cpp
   plugins/test_solver.cpp
   plugins/test_point_constraints.cpp
-  plugins/test_soft_constraints.cpp)
+  plugins/test_soft_constraints.cpp
+  plugins/test_prm.cpp)
 target_compile_definitions(test_plugins PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_plugins PRIVATE collision_fcl_core importer_assimp_core dynamics_rigid_core
-  constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core protoplan_sdk_testing GTest::gtest_main)
+  constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core sampler_prm_core importer_procedural_core
+  protoplan_sdk_testing GTest::gtest_main)
 gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60)
 
 add_executable(test_app
@@ -51,7 +53,8 @@ gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60)
 add_executable(test_integration
   integration/cli_runner.cpp
   integration/test_cli.cpp
-  integration/test_bad_input.cpp)
+  integration/test_bad_input.cpp
+  integration/test_scenes.cpp)
 target_compile_definitions(test_integration PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_integration PRIVATE Qt6::Core nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(test_integration protoplan protoplan_plugins_all broken_plugins_all)

@@ -107,7 +107,7 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
         rs.target = rs.guide.milestones.front();
         log.push_back("engine: robot \"" + model_.robots[r].name + "\": guiding path of " +
                       std::to_string(rs.guide.milestones.size()) + " milestones from sampler \"" +
-                      model_.sampler.name + "\"");
+                      model_.sampler.name + "\"" + (sr.message.empty() ? "" : " (" + sr.message + ")"));
         trackers_[r].best = std::numeric_limits<double>::infinity();
     }
     c_.collision->update(state_.poses());

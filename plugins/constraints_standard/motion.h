@@ -15,6 +15,9 @@ namespace protoplan::plugins::constraints_standard {
 /// interpolate(): |delta origin| + rotation angle * (max vertex distance from the origin).
 double maxVertexMotion(const sdk::Body& body, const sdk::Pose& a, const sdk::Pose& b);
 
+/// The largest vertex motion of any body between the two sets of poses (the bound above).
+double largestMotion(const sdk::SceneModel& model, std::span<const sdk::Pose> a, std::span<const sdk::Pose> b);
+
 /// Sub-samples so that no vertex of any body moves more than `maxStep` between samples.
 int subsampleCount(const sdk::SceneModel& model, std::span<const sdk::Pose> a,
                    std::span<const sdk::Pose> b, double maxStep);
@@ -27,10 +30,11 @@ struct FirstContact {
 };
 
 /// Walks the motion a -> b (all bodies interpolated together) and returns the first contact
-/// among `pairs`, refined by `bisections` halvings. Assumes a itself is free.
+/// among `pairs`, refined by halving until no vertex moves more than `tolerance` between the
+/// free and the colliding fraction (at most `bisections` halvings). Assumes a itself is free.
 FirstContact findFirstContact(sdk::CollisionWorld& world, std::span<const sdk::Pose> a,
                               std::span<const sdk::Pose> b, const std::vector<sdk::BodyPair>& pairs,
-                              double maxStep, int bisections, std::vector<sdk::Pose>& scratch);
+                              double maxStep, int bisections, double tolerance, std::vector<sdk::Pose>& scratch);
 
 void interpolateAll(std::span<const sdk::Pose> a, std::span<const sdk::Pose> b, double s,
                     std::vector<sdk::Pose>& out);

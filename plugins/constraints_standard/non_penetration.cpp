@@ -59,7 +59,7 @@ double NonPenetration::residual(sdk::ConstraintContext& ctx) {
     // Not yet projected this step: check the whole motion, not only where it ends.
     ctx.previous.copyPoses(a_);
     ctx.state.copyPoses(b_);
-    const FirstContact fc = findFirstContact(ctx.collision, a_, b_, activePairs(ctx), substepMotion(), 0, scratch_);
+    const FirstContact fc = findFirstContact(ctx.collision, a_, b_, activePairs(ctx), substepMotion(), 0, 0.0, scratch_);
     return double(fc.pairs.size());
 }
 
@@ -193,7 +193,7 @@ void NonPenetration::project(sdk::ConstraintContext& ctx) {
     double elapsed = 0;  // fraction of the step already flown
     for (int event = 0; event < options_.maxEvents; ++event) {
         const FirstContact fc =
-            findFirstContact(ctx.collision, a_, b_, pairs, substepMotion(), options_.bisections, scratch_);
+            findFirstContact(ctx.collision, a_, b_, pairs, substepMotion(), options_.bisections, options_.contactTolerance, scratch_);
         if (!fc.found) {
             for (std::size_t i = 0; i < b_.size(); ++i)
                 if (dynamic_[i]) ctx.state.bodies[i].pose = b_[i];
@@ -230,8 +230,12 @@ sdk::ProviderInfo NonPenetrationProvider::info() const {
         sdk::param("motion_fraction", ParamType::Double,
                    "fraction of the smallest feature a body may move between collision samples")
             .withDefault(0.1).range(1e-6, 1),
-        sdk::param("bisections", ParamType::Int, "halvings that locate the time of contact")
-            .withDefault(12).range(0, 60),
+        sdk::param("bisections", ParamType::Int, "at most this many halvings locate the time of contact")
+            .withDefault(20).range(0, 60),
+        sdk::param("contact_tolerance", ParamType::Double,
+                   "the time of contact is located until no vertex moves more than this between the last free "
+                   "and the first colliding sample")
+            .withDefault(2e-6).above(0).inUnit("m"),
         sdk::param("max_events", ParamType::Int, "contacts resolved per step and relaxation pass")
             .withDefault(8).range(1, 1000)};
     i.capabilities = {"hard", "body-level", "continuous"};
@@ -247,6 +251,7 @@ std::unique_ptr<sdk::Constraint> NonPenetrationProvider::create(const sdk::Scene
     o.maxSubstepMotion = params.getDouble("max_substep_motion");
     o.motionFraction = params.getDouble("motion_fraction");
     o.bisections = int(params.getInt("bisections"));
+    o.contactTolerance = params.getDouble("contact_tolerance");
     o.maxEvents = int(params.getInt("max_events"));
     return std::make_unique<NonPenetration>(model, o);
 }

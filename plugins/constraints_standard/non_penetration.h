@@ -17,7 +17,8 @@ struct NonPenetrationOptions {
     double friction = 0;
     double maxSubstepMotion = 0;  ///< m; 0: motionFraction x smallest feature
     double motionFraction = 0.1;
-    int bisections = 12;
+    int bisections = 20;
+    double contactTolerance = 2e-6;  ///< m
     int maxEvents = 8;
 };
 

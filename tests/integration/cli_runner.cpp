@@ -12,6 +12,11 @@ namespace protoplan::tests {
 
 CliResult runCli(const QStringList& args, const std::function<void(QProcess&)>& whileRunning, int timeoutMs) {
     QProcess p;
+    // A cache of this test process's own, so results never depend on an earlier run's.
+    static const std::string cache = freshDir("cache");
+    auto env = QProcessEnvironment::systemEnvironment();
+    env.insert("PROTOPLAN_CACHE_DIR", QString::fromStdString(cache));
+    p.setProcessEnvironment(env);
     p.start(PROTOPLAN_EXECUTABLE, args);
     CliResult r;
     if (!p.waitForStarted(20000)) {

@@ -81,6 +81,10 @@ mutations = {
     "priority above one": lambda d: d["constraints"][1].update({"priority": 1.5}),
     "bad motion type": lambda d: d["scene"]["obstacles"][0].update({"motion": {"type": "teleport"}}),
     "unknown output": lambda d: d["outputs"].update({"movie": True}),
+    "joint of an unknown type": lambda d: d["scene"].update({"joints": [{"name": "j", "type": "hinge", "parent": "world",
+                                                                          "child": "peg", "anchor": [0, 0, 0]}]}),
+    "joint without anchor": lambda d: d["scene"].update({"joints": [{"name": "j", "type": "ball", "parent": "world", "child": "peg"}]}),
+    "initial contact of one name": lambda d: d["scene"].update({"allow_initial_contact": [["peg"]]}),
 }
 with tempfile.TemporaryDirectory(dir=mesh_dir) as tmp:
     for name, f in mutations.items():
