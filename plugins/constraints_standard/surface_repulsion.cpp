@@ -19,6 +19,7 @@ double SurfaceRepulsion::magnitude(double k, double area, double d, double r) {
 SurfaceRepulsion::SurfaceRepulsion(const sdk::SceneModel& model, double priority, const RepulsionOptions& o)
     : sdk::SoftConstraint(priority), model_(model), o_(o), body_(model.robots[o.robot].referenceBody) {
     samples_ = sampleSurface(*model.bodies[body_].mesh, o.spacing);
+    clusterSamples();
     for (int b : o.obstacles) {
         Obstacle ob;
         ob.body = b;
@@ -30,11 +31,58 @@ SurfaceRepulsion::SurfaceRepulsion(const sdk::SceneModel& model, double priority
             const sdk::Vec3 e = body.localBounds.extents().array() + 2 * o.threshold;
             double cell = o.fieldCell > 0 ? o.fieldCell : o.threshold / 4;
             while (o.fieldCell <= 0 && (e / cell).prod() > 8e6) cell *= 1.25;
+            // The field holds distances up to 2r + 2 cells, so that clusters (radius <= r) can be
+            // culled with one lookup; the interpolation is off by less than a cell.
             ob.field = std::make_unique<DistanceField>(
-                DistanceField::cached(*body.mesh, body.meshHash, cell, o.threshold, &ob.fromCache));
+                DistanceField::cached(*body.mesh, body.meshHash, cell, 2 * o.threshold + 2 * cell, &ob.fromCache));
         }
         obstacles_.push_back(std::move(ob));
     }
+}
+
+void SurfaceRepulsion::clusterSamples() {
+    // Recursive median splits along the longest axis down to 32 samples a cluster, no wider
+    // than the threshold.
+    std::vector<int> order(samples_.points.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+    std::vector<std::pair<int, int>> todo{{0, int(order.size())}};
+    std::vector<std::pair<int, int>> leaves;
+    while (!todo.empty()) {
+        const auto [first, count] = todo.back();
+        todo.pop_back();
+        sdk::Aabb box;
+        for (int i = first; i < first + count; ++i) box.extend(samples_.points[order[i]]);
+        // Small enough in number and in size: a cluster's radius stays within r.
+        if (count == 1 || (count <= 32 && box.extents().norm() <= o_.threshold)) {
+            leaves.emplace_back(first, count);
+            continue;
+        }
+        int axis;
+        box.extents().maxCoeff(&axis);
+        const int half = count / 2;
+        std::nth_element(order.begin() + first, order.begin() + first + half, order.begin() + first + count,
+                         [&](int a, int b) { return samples_.points[a][axis] < samples_.points[b][axis]; });
+        todo.emplace_back(first, half);
+        todo.emplace_back(first + half, count - half);
+    }
+    std::sort(leaves.begin(), leaves.end());
+    SurfaceSamples sorted;
+    for (const auto& [first, count] : leaves) {
+        Cluster c;
+        c.first = int(sorted.points.size());
+        c.count = count;
+        sdk::Aabb box;
+        for (int i = first; i < first + count; ++i) box.extend(samples_.points[order[i]]);
+        c.center = box.center();
+        c.radius = 0;
+        for (int i = first; i < first + count; ++i) {
+            sorted.points.push_back(samples_.points[order[i]]);
+            sorted.areas.push_back(samples_.areas[order[i]]);
+            c.radius = std::max(c.radius, (sorted.points.back() - c.center).norm());
+        }
+        clusters_.push_back(c);
+    }
+    samples_ = std::move(sorted);
 }
 
 std::string SurfaceRepulsion::describe() const {
@@ -66,28 +114,37 @@ void SurfaceRepulsion::computeForces(const sdk::ForceContext& ctx, std::span<sdk
         // must not fall out of it by rounding.
         const sdk::Aabb region = sdk::Aabb{obox.min.cwiseMax(rbox.min), obox.max.cwiseMin(rbox.max)}.grown(1e-9);
         const sdk::Pose inv = op.inverse();
-
-        for (std::size_t i = 0; i < samples_.points.size(); ++i) {
-            const sdk::Vec3 p = rp.transformPoint(samples_.points[i]);
-            if (!region.overlaps({p, p})) continue;
-
-            const sdk::Vec3 q = inv.transformPoint(p);
-            double d;
-            sdk::Vec3 dir;
+        for (const auto& cl : clusters_) {
+            const sdk::Vec3 cw = rp.transformPoint(cl.center);
+            if (!region.grown(cl.radius).overlaps({cw, cw})) continue;
+            // The distance function is 1-Lipschitz: if the centre is at least r + radius away
+            // (as far as the field knows; the field is exact at its nodes and clamped to r),
+            // no sample of the cluster is nearer than r.
             if (ob.field) {
-                const auto s = ob.field->sample(q);
-                if (!s || s->distance >= o_.threshold || s->gradient.squaredNorm() < 1e-20) continue;
-                d = s->distance;
-                dir = s->gradient.normalized();
-            } else {
-                const auto c = ob.exact->closest(q, o_.threshold);
-                if (c.triangle < 0 || c.distance <= 0) continue;
-                d = c.distance;
-                dir = (q - c.point) / c.distance;
+                const auto s = ob.field->sample(inv.transformPoint(cw));
+                if (!s || s->distance >= o_.threshold + cl.radius + 2 * ob.field->cell()) continue;
             }
-            const sdk::Vec3 f = magnitude(o_.coefficient, samples_.areas[i], d, o_.threshold) * (op.orientation * dir);
-            wrenches[body_].force += f;
-            wrenches[body_].torque += (p - com).cross(f);
+            for (int i = cl.first; i < cl.first + cl.count; ++i) {
+                const sdk::Vec3 p = rp.transformPoint(samples_.points[i]);
+                if (!region.overlaps({p, p})) continue;
+                const sdk::Vec3 q = inv.transformPoint(p);
+                double d;
+                sdk::Vec3 dir;
+                if (ob.field) {
+                    const auto s = ob.field->sample(q);
+                    if (!s || s->distance >= o_.threshold || s->gradient.squaredNorm() < 1e-20) continue;
+                    d = s->distance;
+                    dir = s->gradient.normalized();
+                } else {
+                    const auto c = ob.exact->closest(q, o_.threshold);
+                    if (c.triangle < 0 || c.distance <= 0) continue;
+                    d = c.distance;
+                    dir = (q - c.point) / c.distance;
+                }
+                const sdk::Vec3 f = magnitude(o_.coefficient, samples_.areas[i], d, o_.threshold) * (op.orientation * dir);
+                wrenches[body_].force += f;
+                wrenches[body_].torque += (p - com).cross(f);
+            }
         }
     }
 }

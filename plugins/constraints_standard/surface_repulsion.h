@@ -42,6 +42,7 @@ protected:
     void computeForces(const sdk::ForceContext& ctx, std::span<sdk::Wrench> wrenches) override;
 
 private:
+    void clusterSamples();
     struct Obstacle {
         int body;
         std::unique_ptr<DistanceField> field;
@@ -51,7 +52,15 @@ private:
     const sdk::SceneModel& model_;
     RepulsionOptions o_;
     int body_;
-    SurfaceSamples samples_;
+    SurfaceSamples samples_;  ///< ordered by cluster
+    /// Samples in clusters with bounding spheres, so that a whole cluster farther than r is
+    /// skipped with one distance lookup at its centre.
+    struct Cluster {
+        sdk::Vec3 center;
+        double radius;
+        int first, count;
+    };
+    std::vector<Cluster> clusters_;
     std::vector<Obstacle> obstacles_;
 };
 
