@@ -164,4 +164,51 @@ SurfaceSamples sampleSurface(const sdk::Mesh& mesh, double spacing, std::size_t 
     }
 }
 
+std::vector<SampleCluster> clusterSamples(SurfaceSamples& samples_, double maxRadius) {
+    std::vector<SampleCluster> clusters;
+    // Recursive median splits along the longest axis down to 32 samples a cluster, no wider
+    // than the threshold.
+    std::vector<int> order(samples_.points.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+    std::vector<std::pair<int, int>> todo{{0, int(order.size())}};
+    std::vector<std::pair<int, int>> leaves;
+    while (!todo.empty()) {
+        const auto [first, count] = todo.back();
+        todo.pop_back();
+        sdk::Aabb box;
+        for (int i = first; i < first + count; ++i) box.extend(samples_.points[order[i]]);
+        // Small enough in number and in size: a cluster's radius stays within r.
+        if (count == 1 || (count <= 32 && box.extents().norm() <= maxRadius)) {
+            leaves.emplace_back(first, count);
+            continue;
+        }
+        int axis;
+        box.extents().maxCoeff(&axis);
+        const int half = count / 2;
+        std::nth_element(order.begin() + first, order.begin() + first + half, order.begin() + first + count,
+                         [&](int a, int b) { return samples_.points[a][axis] < samples_.points[b][axis]; });
+        todo.emplace_back(first, half);
+        todo.emplace_back(first + half, count - half);
+    }
+    std::sort(leaves.begin(), leaves.end());
+    SurfaceSamples sorted;
+    for (const auto& [first, count] : leaves) {
+        SampleCluster c;
+        c.first = int(sorted.points.size());
+        c.count = count;
+        sdk::Aabb box;
+        for (int i = first; i < first + count; ++i) box.extend(samples_.points[order[i]]);
+        c.center = box.center();
+        c.radius = 0;
+        for (int i = first; i < first + count; ++i) {
+            sorted.points.push_back(samples_.points[order[i]]);
+            sorted.areas.push_back(samples_.areas[order[i]]);
+            c.radius = std::max(c.radius, (sorted.points.back() - c.center).norm());
+        }
+        clusters.push_back(c);
+    }
+    samples_ = std::move(sorted);
+    return clusters;
+}
+
 }  // namespace protoplan::plugins::constraints_standard

@@ -55,4 +55,14 @@ struct SurfaceSamples {
 };
 SurfaceSamples sampleSurface(const sdk::Mesh& mesh, double spacing, std::size_t maxSamples = 20000);
 
+/// Samples grouped for culling: each cluster a run of consecutive samples inside a sphere.
+struct SampleCluster {
+    sdk::Vec3 center;
+    double radius;
+    int first, count;
+};
+/// Reorders `samples` into clusters of at most 32, each no wider than `maxRadius` across
+/// (recursive median splits along the longest axis). Deterministic.
+std::vector<SampleCluster> clusterSamples(SurfaceSamples& samples, double maxRadius);
+
 }  // namespace protoplan::plugins::constraints_standard

@@ -37,12 +37,13 @@ public:
     /// Force on one sample at distance d (the law, for tests and docs).
     static double magnitude(double k, double area, double d, double r);
     std::size_t sampleCount() const { return samples_.points.size(); }
+    const SurfaceSamples& samples() const { return samples_; }
+    const std::vector<SampleCluster>& clusters() const { return clusters_; }
 
 protected:
     void computeForces(const sdk::ForceContext& ctx, std::span<sdk::Wrench> wrenches) override;
 
 private:
-    void clusterSamples();
     struct Obstacle {
         int body;
         std::unique_ptr<DistanceField> field;
@@ -55,12 +56,7 @@ private:
     SurfaceSamples samples_;  ///< ordered by cluster
     /// Samples in clusters with bounding spheres, so that a whole cluster farther than r is
     /// skipped with one distance lookup at its centre.
-    struct Cluster {
-        sdk::Vec3 center;
-        double radius;
-        int first, count;
-    };
-    std::vector<Cluster> clusters_;
+    std::vector<SampleCluster> clusters_;
     std::vector<Obstacle> obstacles_;
 };
 

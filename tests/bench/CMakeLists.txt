@@ -4,3 +4,13 @@ add_executable(bench_collision bench_collision.cpp)
 target_compile_definitions(bench_collision PRIVATE PROTOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(bench_collision PRIVATE ${PROJECT_SOURCE_DIR}/sdk/testing/include)
 target_link_libraries(bench_collision PRIVATE collision_fcl_core importer_assimp_core benchmark::benchmark)
+
+add_executable(bench_repulsion bench_repulsion.cpp)
+target_compile_definitions(bench_repulsion PRIVATE PROTOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PROTOPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_include_directories(bench_repulsion PRIVATE ${PROJECT_SOURCE_DIR}/sdk/testing/include)
+target_link_libraries(bench_repulsion PRIVATE constraints_standard_core collision_fcl_core importer_procedural_core benchmark::benchmark)
+
+add_executable(bench_relaxation bench_relaxation.cpp)
+target_include_directories(bench_relaxation PRIVATE ${PROJECT_SOURCE_DIR}/sdk/testing/include ${PROJECT_SOURCE_DIR}/tests/plugins)
+target_link_libraries(bench_relaxation PRIVATE constraints_standard_core collision_fcl_core dynamics_rigid_core
+  solver_gauss_seidel_core benchmark::benchmark)

@@ -40,6 +40,11 @@ total = sum(med(lambda m, k=k: m['phase_ms'][k]) for k in m0['phase_ms'])
 for k in m0['phase_ms']:
     v = med(lambda m, k=k: m['phase_ms'][k])
     print(f"  phase {k:12s} {v:9.4f} ms/step  {100 * v / total:5.1f} %")
+planner = sum(med(lambda m, k=k: m['phase_ms'][k]) for k in ('forces', 'dynamics', 'constraints', 'collision'))
+raw = med(lambda m: m['phase_ms']['collision'])
+if raw > 0:
+    print(f"planner step (forces + dynamics + constraints + collision) / raw collision and distance queries: "
+          f"{planner:.4f} / {raw:.4f} ms = {planner / raw:.2f}x")
 for k in m0['startup_ms']:
     print(f"startup {k:10s} {med(lambda m, k=k: m['startup_ms'][k]):7.2f} ms")
 print(f"whole process with --max-steps 0: {statistics.median(process_ms):.1f} ms")
