@@ -14,6 +14,7 @@ int cmdVerify(const QStringList& args) {
     Options o("verify STUDY TRAJECTORY [--fraction F] [--resolution M] [--plugin-dir DIR]", {"STUDY", "TRAJECTORY"});
     o.add({"fraction", "Largest vertex motion between checks, as a fraction of the smallest feature (default 0.1).", "F"});
     o.add({"resolution", "Largest vertex motion between checks in metres (overrides --fraction).", "M"});
+    o.add({"joint-tolerance", "Radians beyond a joint limit still accepted (default 1e-4).", "RAD"});
     if (!o.parse(args)) return o.helped() ? kExitOk : kExitBadInput;
     VerifyOptions vo;
     bool ok = true;
@@ -25,6 +26,11 @@ int cmdVerify(const QStringList& args) {
     if (o.isSet("resolution")) vo.resolution = o.value("resolution").toDouble(&ok);
     if (!ok || vo.resolution < 0) {
         std::fprintf(stderr, "protoplan verify: --resolution must be a positive length in metres\n");
+        return kExitBadInput;
+    }
+    if (o.isSet("joint-tolerance")) vo.jointTolerance = o.value("joint-tolerance").toDouble(&ok);
+    if (!ok || vo.jointTolerance < 0) {
+        std::fprintf(stderr, "protoplan verify: --joint-tolerance must be a non-negative angle in radians\n");
         return kExitBadInput;
     }
     PluginRegistry registry;
@@ -51,7 +57,11 @@ int cmdVerify(const QStringList& args) {
     std::printf("checked %zu states and %zu motions (%zu collision checks, resolution %.3g m) with collision "
                 "backend \"%s\"\n",
                 rep.states, rep.motions, rep.samples, rep.resolution, model.collision.name.c_str());
-    std::printf("joint limits: %s\n", rep.jointsChecked ? "checked" : "none in this study");
+    if (rep.jointsChecked)
+        std::printf("joint limits: %zu limited joints checked at every state (tolerance %.3g rad), worst excursion %.3g rad\n",
+                    rep.jointsChecked, vo.jointTolerance, rep.worstJointExcess);
+    else
+        std::printf("joint limits: none in this study\n");
     if (rep.violations.empty()) {
         std::printf("valid: no collisions\n");
         return kExitOk;

@@ -18,14 +18,20 @@ namespace protoplan::app {
 struct VerifyOptions {
     double fraction = 0.1;  ///< of the smallest feature
     double resolution = 0;  ///< m; overrides fraction when > 0
+    double jointTolerance = 1e-4;  ///< rad beyond a limit that still counts as within it
 };
+
+/// Angle of a revolute joint (rad): the child's turn about the joint axis relative to the
+/// parent since the start configuration (joint position 0).
+double jointAngle(const sdk::SceneModel& model, const sdk::Joint& joint, const std::vector<sdk::Pose>& poses);
 
 struct VerifyReport {
     std::size_t states = 0;
     std::size_t motions = 0;
     std::size_t samples = 0;  ///< collision checks made
     double resolution = 0;    ///< m
-    std::size_t jointsChecked = 0;
+    std::size_t jointsChecked = 0;  ///< limited joints checked at every state
+    double worstJointExcess = 0;    ///< rad, largest excursion beyond a limit
     std::vector<std::string> violations;
     std::vector<std::string> errors;  ///< trajectory does not match the study
 };

@@ -2,6 +2,7 @@
 #include "cli_runner.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <gtest/gtest.h>
 
@@ -172,6 +173,32 @@ TEST(Cli, PluginPathEnvironmentVariable) {
     bool valid = false;
     for (const auto& e : j["providers"]) valid |= e["name"] == "valid_test_sampler";
     EXPECT_TRUE(valid);
+}
+
+}  // namespace
+
+namespace {
+
+// Scene joints end to end: parsed, enforced by the automatically added "joints" constraint,
+// and their limits re-checked by verify, which catches a state past a limit.
+TEST(Cli, JointsAreEnforcedAndTheirLimitsVerified) {
+    const std::string study = kSource + "/tests/data/studies/hinged_lid.json";
+    const std::string out = freshDir("hinged_lid");
+    const CliResult r = runCli({"run", QString::fromStdString(study), "--out", QString::fromStdString(out), "--quiet"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(readFile(out + "/run.log").find("engine: hard joints(1 joints, 4 point constraints)"), std::string::npos);
+    const CliResult v = runCli({"verify", QString::fromStdString(study), QString::fromStdString(out + "/trajectory.json")});
+    EXPECT_EQ(v.exitCode, 0) << v.out;
+    EXPECT_NE(v.out.find("joint limits: 1 limited joints checked"), std::string::npos) << v.out;
+    // Turn the lid to 1.2 rad about the hinge (its limit is 1.0) in one state.
+    auto t = readJson(out + "/trajectory.json");
+    const double a = 1.2, c = std::cos(a), s = std::sin(a);
+    t["states"][10]["poses"][0] = {0.0, 0.1 * c - 0.01 * s, 0.1 * s + 0.01 * c, std::cos(a / 2), std::sin(a / 2), 0.0, 0.0};
+    const std::string bad = freshDir("lid_tampered") + ".json";
+    std::ofstream(bad) << t.dump();
+    const CliResult b = runCli({"verify", QString::fromStdString(study), QString::fromStdString(bad)});
+    EXPECT_EQ(b.exitCode, 3) << b.out;
+    EXPECT_NE(b.out.find("joint \"hinge\" at 1.2 rad, outside [-0.1, 1] by 0.2 rad"), std::string::npos) << b.out;
 }
 
 }  // namespace
