@@ -28,7 +28,8 @@ def validate_cli(path):
 
 
 studies = sorted(glob.glob(os.path.join(src, "scenes", "*", "study.json")))
-studies += sorted(glob.glob(os.path.join(src, "tests", "data", "studies", "*.json")))
+studies += sorted(p for p in glob.glob(os.path.join(src, "tests", "data", "studies", "*.json"))
+                  if not p.endswith(".shape.json"))
 assert studies, "no studies found"
 for path in studies:
     doc = json.load(open(path))
