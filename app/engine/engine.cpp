@@ -134,10 +134,11 @@ void Engine::releaseInitialContacts(RunResult& result) {
     }
 }
 
-void Engine::record(RunResult& result) {
+void Engine::record(RunResult& result, double residual) {
     TrajectoryState s;
     s.step = state_.step;
     s.time = state_.time;
+    s.residual = residual;
     s.poses = state_.poses();
     result.trajectory.states.push_back(std::move(s));
 }
@@ -303,7 +304,7 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         // 6. record
         t = Clock::now();
         const bool done = std::all_of(state_.robots.begin(), state_.robots.end(), [](const auto& r) { return r.reached; });
-        if (state_.step % model_.simulation.recordEvery == 0 || done || !failure.empty()) record(result);
+        if (state_.step % model_.simulation.recordEvery == 0 || done || !failure.empty()) record(result, sr.residual);
         const double recordTime = since(t);
         result.phaseSeconds["forces"] += forceTime - collInForces;
         result.phaseSeconds["dynamics"] += dynTotal - forceTime;

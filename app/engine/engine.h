@@ -77,7 +77,7 @@ private:
     void sampleObstacles(double time);
     void updateRobots(std::string& failure);
     void measureClearance(RunResult& result);
-    void record(RunResult& result);
+    void record(RunResult& result, double residual = 0);
     void releaseInitialContacts(RunResult& result);
 
     const sdk::SceneModel& model_;

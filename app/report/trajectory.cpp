@@ -25,20 +25,20 @@ std::string trajectoryJson(const Trajectory& t) {
         for (const auto& p : s.poses)
             poses.push_back({p.position.x(), p.position.y(), p.position.z(), p.orientation.w(),
                              p.orientation.x(), p.orientation.y(), p.orientation.z()});
-        states.push_back({{"step", s.step}, {"time", s.time}, {"poses", std::move(poses)}});
+        states.push_back({{"step", s.step}, {"time", s.time}, {"residual", s.residual}, {"poses", std::move(poses)}});
     }
     return j.dump(1) + "\n";
 }
 
 std::string trajectoryCsv(const Trajectory& t) {
-    std::string out = "step,time";
+    std::string out = "step,time,hard_residual";
     for (const auto& b : t.bodies)
         for (const char* c : {"px", "py", "pz", "qw", "qx", "qy", "qz"}) out += "," + b + "." + c;
     out += "\n";
     char buf[64];
     for (const auto& s : t.states) {
         out += std::to_string(s.step);
-        std::snprintf(buf, sizeof buf, ",%.17g", s.time);
+        std::snprintf(buf, sizeof buf, ",%.17g,%.17g", s.time, s.residual);
         out += buf;
         for (const auto& p : s.poses) {
             const double v[7] = {p.position.x(), p.position.y(), p.position.z(), p.orientation.w(),
@@ -87,6 +87,7 @@ std::optional<Trajectory> readTrajectory(const std::string& path, sdk::Diagnosti
             TrajectoryState ts;
             ts.step = s.at("step").get<std::int64_t>();
             ts.time = s.at("time").get<double>();
+            ts.residual = s.value("residual", 0.0);
             const auto& poses = s.at("poses");
             if (poses.size() != t.bodies.size())
                 return fail("/states/" + std::to_string(i) + "/poses",

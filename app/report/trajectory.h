@@ -19,6 +19,7 @@ struct TrajectoryState {
     std::int64_t step = 0;
     double time = 0;
     std::vector<sdk::Pose> poses;  ///< one per body, in `Trajectory::bodies` order
+    double residual = 0;           ///< summed hard-constraint residual after the step's relaxation
 };
 
 struct Trajectory {

@@ -75,7 +75,8 @@ TEST_F(PegRun, TrajectoryFilesAgree) {
     EXPECT_EQ(states.back()["poses"][0][2].get<double>() >= 0.0595, true);
     const std::string csv = readFile(out_ + "/trajectory.csv");
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), long(states.size()) + 1);
-    EXPECT_EQ(csv.rfind("step,time,peg.px,peg.py,peg.pz,peg.qw,peg.qx,peg.qy,peg.qz,hole_block.px", 0), 0u);
+    EXPECT_EQ(csv.rfind("step,time,hard_residual,peg.px,peg.py,peg.pz,peg.qw,peg.qx,peg.qy,peg.qz,hole_block.px", 0), 0u);
+    for (const auto& s : states) EXPECT_LE(s["residual"].get<double>(), m["max_hard_residual"].get<double>());
 }
 
 TEST_F(PegRun, VerifyPassesAndCatchesATamperedTrajectory) {
