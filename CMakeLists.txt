@@ -42,6 +42,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(assimp 5.2 REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(PkgConfig REQUIRED)
+# Name the OpenCV components: plain ${OpenCV_LIBS} drags in highgui, Qt5 and libOpenGL.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 if(PROTOPLAN_BUILD_TESTS)
   find_package(GTest 1.10 REQUIRED)
 endif()

@@ -1,9 +1,37 @@
 # The host: libprotoplan_host (everything but main, linked by the tests) and `protoplan`.
 configure_file(build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.h @ONLY)
 
+# Rendering: the scene snapshot, frames and video (OpenCV: only the components it needs — never
+# highgui, which drags in libOpenGL; TOOLCHAIN.md, traps 1 and 7) and one renderer backend.
+add_library(protoplan_render STATIC render/render_scene.cpp render/frames.cpp render/image_io.cpp)
+target_include_directories(protoplan_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(protoplan_render PUBLIC protoplan::sdk PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+
+add_library(protoplan_renderer_none STATIC render/renderer_none.cpp)
+target_include_directories(protoplan_renderer_none PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(protoplan_renderer_none PUBLIC protoplan::sdk)
+
+option(PROTOPLAN_WITH_OSMESA "Render with OSMesa (off: every render request fails with a message)" ON)
+if(PROTOPLAN_WITH_OSMESA)
+  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+  if(NOT OSMESA_FOUND)
+    message(WARNING "OSMesa not found: building without rendering (install libosmesa6-dev)")
+    set(PROTOPLAN_WITH_OSMESA OFF)
+  endif()
+endif()
+if(PROTOPLAN_WITH_OSMESA)
+  add_library(protoplan_renderer STATIC render/renderer_osmesa.cpp)
+  target_include_directories(protoplan_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(protoplan_renderer PUBLIC protoplan::sdk PRIVATE PkgConfig::OSMESA)
+else()
+  add_library(protoplan_renderer ALIAS protoplan_renderer_none)
+endif()
+
 add_library(protoplan_host STATIC
   cli/cli.cpp
   cli/cmd_plugins.cpp
+  cli/cmd_render.cpp
+  cli/cmd_report.cpp
   cli/cmd_run.cpp
   cli/cmd_validate.cpp
   cli/cmd_verify.cpp
@@ -12,16 +40,19 @@ add_library(protoplan_host STATIC
   engine/engine.cpp
   engine/force_field.cpp
   plugins/plugin_registry.cpp
+  report/html_report.cpp
   report/metrics.cpp
   report/provenance.cpp
   report/run_log.cpp
+  report/series.cpp
+  report/svg_chart.cpp
   report/trajectory.cpp
   study/study_compiler.cpp
   study/study_document.cpp
   verify/verifier.cpp)
 target_include_directories(protoplan_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                  ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(protoplan_host PUBLIC protoplan::sdk Qt6::Core)
+target_link_libraries(protoplan_host PUBLIC protoplan::sdk Qt6::Core protoplan_render protoplan_renderer)
 
 add_executable(protoplan main.cpp)
 target_link_libraries(protoplan PRIVATE protoplan_host)

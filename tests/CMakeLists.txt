@@ -50,15 +50,31 @@ target_sources(test_app PRIVATE app/qt_main.cpp)
 add_dependencies(test_app protoplan_plugins_all broken_plugins_all)
 gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60)
 
+# The report is checked in Debian's headless Chromium.
+find_program(PROTOPLAN_CHROMIUM chromium)
+if(NOT PROTOPLAN_CHROMIUM)
+  message(FATAL_ERROR "tests need Debian's chromium (headless) to check report.html (see .ci/packages.txt)")
+endif()
+
 add_executable(test_integration
   integration/cli_runner.cpp
   integration/test_cli.cpp
   integration/test_bad_input.cpp
   integration/test_scenes.cpp)
-target_compile_definitions(test_integration PRIVATE ${PROTOPLAN_TEST_DEFINES})
-target_link_libraries(test_integration PRIVATE Qt6::Core nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_integration PRIVATE ${PROTOPLAN_TEST_DEFINES} PROTOPLAN_CHROMIUM="${PROTOPLAN_CHROMIUM}")
+target_link_libraries(test_integration PRIVATE Qt6::Core nlohmann_json::nlohmann_json GTest::gtest_main opencv_core opencv_imgcodecs)
 add_dependencies(test_integration protoplan protoplan_plugins_all broken_plugins_all)
 gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+add_executable(test_render render/test_render.cpp)
+target_compile_definitions(test_render PRIVATE ${PROTOPLAN_TEST_DEFINES})
+target_link_libraries(test_render PRIVATE protoplan_render protoplan_renderer protoplan_sdk_testing GTest::gtest_main
+  opencv_core opencv_videoio)
+gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
+
+add_executable(test_render_none render/test_render_none.cpp)
+target_link_libraries(test_render_none PRIVATE protoplan_render protoplan_renderer_none protoplan_sdk_testing GTest::gtest_main)
+gtest_discover_tests(test_render_none DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(plugins_broken)
 

@@ -24,6 +24,9 @@ void usage(std::FILE* out) {
                  "  validate STUDY         check a study file; print every problem found\n"
                  "  verify STUDY TRAJECTORY\n"
                  "                         re-check a saved trajectory for collisions and limits\n"
+                 "  render STUDY TRAJECTORY --out DIR [--view NAME] [--every N]\n"
+                 "                         re-render a saved trajectory into frames and video\n"
+                 "  report RUN_DIR         rebuild RUN_DIR/report.html from the run's files\n"
                  "  plugins [--json]       list accepted providers and rejected libraries\n"
                  "  --version              print program and SDK versions\n\n"
                  "every command takes --plugin-dir DIR (repeatable) and --help.\n"
@@ -51,7 +54,9 @@ int run(const QStringList& args) {
     if (cmd == "validate") return cmdValidate(rest);
     if (cmd == "run") return cmdRun(rest);
     if (cmd == "verify") return cmdVerify(rest);
-    std::fprintf(stderr, "protoplan: unknown command \"%s\"; commands: run, validate, verify, plugins, --version\n",
+    if (cmd == "render") return cmdRender(rest);
+    if (cmd == "report") return cmdReport(rest);
+    std::fprintf(stderr, "protoplan: unknown command \"%s\"; commands: run, validate, verify, render, report, plugins, --version\n",
                  qPrintable(cmd));
     return kExitBadInput;
 }

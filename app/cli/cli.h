@@ -25,6 +25,8 @@ int cmdPlugins(const QStringList& args);
 int cmdValidate(const QStringList& args);
 int cmdRun(const QStringList& args);
 int cmdVerify(const QStringList& args);
+int cmdRender(const QStringList& args);
+int cmdReport(const QStringList& args);
 
 std::string versionLine();
 

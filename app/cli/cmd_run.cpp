@@ -5,7 +5,10 @@
 #include "engine/engine.h"
 #include "plugins/plugin_registry.h"
 #include "protoplan/io.h"
+#include "render/frames.h"
+#include "report/html_report.h"
 #include "report/metrics.h"
+#include "report/series.h"
 #include "report/provenance.h"
 #include "report/run_log.h"
 #include "study/study_loader.h"
@@ -167,7 +170,30 @@ int cmdRun(const QStringList& args) {
     };
     write("trajectory.json", trajectoryJson(result.trajectory));
     if (model.outputs.value("trajectory_csv", true)) write("trajectory.csv", trajectoryCsv(result.trajectory));
-    write("metrics.json", metricsJson(model, result, prov, startup).dump(2) + "\n");
+    write("series.json", seriesJson(result).dump() + "\n");
+    // Pictures after planning, from the recorded trajectory (never from the physics state).
+    const PictureOutputs pictures = pictureOutputs(model.outputs);
+    nlohmann::json metrics = metricsJson(model, result, prov, startup);
+    if (err.empty() && (pictures.frames || pictures.video)) {
+        if (!quiet) std::fprintf(stderr, "rendering frames and video...\n");
+        const PictureResult pr = renderPictures(model, result.trajectory, pictures, out);
+        metrics["outputs"] = pictureJson(pr);
+        log.line("render: " + std::to_string(pr.rendered) + " images in " + std::to_string(pr.renderSeconds) + " s, encoding " +
+                 std::to_string(pr.encodeSeconds) + " s" + (pr.video.empty() ? "" : ", video " + pr.video + " (" + pr.codec + ")"));
+        if (!pr.error.empty()) {
+            std::fprintf(stderr, "protoplan: %s\n", pr.error.c_str());
+            log.line("render: " + pr.error);
+        }
+    }
+    write("metrics.json", metrics.dump(2) + "\n");
+    if (err.empty() && model.outputs.value("report", false)) {
+        if (const std::string e = writeReport(out); !e.empty()) {
+            std::fprintf(stderr, "protoplan: report: %s\n", e.c_str());
+            log.line("report: " + e);
+        } else {
+            log.line("report: wrote report.html");
+        }
+    }
     if (!err.empty()) {
         std::fprintf(stderr, "protoplan: %s\n", err.c_str());
         log.line("report: " + err);
@@ -175,7 +201,7 @@ int cmdRun(const QStringList& args) {
         return kExitInternal;
     }
     log.line("report: wrote trajectory.json" + std::string(model.outputs.value("trajectory_csv", true) ? ", trajectory.csv" : "") +
-             ", metrics.json to " + out);
+             ", series.json, metrics.json to " + out);
     if (const std::string e = log.write(logPath); !e.empty()) {
         std::fprintf(stderr, "protoplan: %s\n", e.c_str());
         return kExitInternal;

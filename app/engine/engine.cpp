@@ -139,6 +139,7 @@ void Engine::record(RunResult& result, double residual) {
     s.step = state_.step;
     s.time = state_.time;
     s.residual = residual;
+    for (const auto& c : state_.contacts) s.contacts.push_back(c.point);
     s.poses = state_.poses();
     result.trajectory.states.push_back(std::move(s));
 }
@@ -223,6 +224,7 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
     for (const char* p : {"forces", "dynamics", "constraints", "collision", "metrics", "record"})
         result.phaseSeconds[p] = 0;
     const auto runStart = Clock::now();
+    for (const auto& rs : state_.robots) result.trajectory.guides.push_back(rs.guide.milestones);
     record(result);
     const double h = model_.simulation.timeStep;
     const std::int64_t clearanceEvery = model_.outputs.value("clearance_every", 1);
@@ -313,6 +315,13 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         result.phaseSeconds["metrics"] += metricsTime;
         result.phaseSeconds["record"] += recordTime;
         result.stepMs.push_back(float(since(stepStart) * 1e3));
+        auto& se = result.series;
+        se.time.push_back(state_.time);
+        se.stepMs.push_back(result.stepMs.back());
+        se.distanceToGoal.push_back(goalDistance());
+        se.minClearance.push_back(result.minClearance);
+        se.residual.push_back(sr.residual);
+        se.contacts.push_back(int(state_.contacts.size()));
         if (progress && std::chrono::duration<double>(Clock::now() - lastReport).count() >= 0.5) {
             const double dt = std::chrono::duration<double>(Clock::now() - lastReport).count();
             Progress p;

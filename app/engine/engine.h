@@ -62,6 +62,11 @@ struct RunResult {
     std::vector<Release> initialContactReleases;
     Trajectory trajectory;
     std::uint64_t seed = 0;
+    /// Per-step series for plots (one entry per step, from step 1).
+    struct Series {
+        std::vector<double> time, stepMs, distanceToGoal, minClearance, residual;
+        std::vector<int> contacts;
+    } series;
 };
 
 class Engine {

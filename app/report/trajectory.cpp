@@ -19,13 +19,24 @@ std::string trajectoryJson(const Trajectory& t) {
     j["time_step"] = t.timeStep;
     j["bodies"] = t.bodies;
     j["pose_layout"] = {"px", "py", "pz", "qw", "qx", "qy", "qz"};
+    auto& guides = j["guides"] = nlohmann::json::array();
+    for (const auto& g : t.guides) {
+        nlohmann::json ms = nlohmann::json::array();
+        for (const auto& m : g) ms.push_back({m.x(), m.y(), m.z()});
+        guides.push_back(std::move(ms));
+    }
     auto& states = j["states"] = nlohmann::json::array();
     for (const auto& s : t.states) {
         nlohmann::json poses = nlohmann::json::array();
         for (const auto& p : s.poses)
             poses.push_back({p.position.x(), p.position.y(), p.position.z(), p.orientation.w(),
                              p.orientation.x(), p.orientation.y(), p.orientation.z()});
-        states.push_back({{"step", s.step}, {"time", s.time}, {"residual", s.residual}, {"poses", std::move(poses)}});
+        nlohmann::json st = {{"step", s.step}, {"time", s.time}, {"residual", s.residual}, {"poses", std::move(poses)}};
+        if (!s.contacts.empty()) {
+            auto& cs = st["contacts"] = nlohmann::json::array();
+            for (const auto& c : s.contacts) cs.push_back({c.x(), c.y(), c.z()});
+        }
+        states.push_back(std::move(st));
     }
     return j.dump(1) + "\n";
 }
@@ -81,6 +92,12 @@ std::optional<Trajectory> readTrajectory(const std::string& path, sdk::Diagnosti
         t.seed = j.at("seed").get<std::uint64_t>();
         t.timeStep = j.at("time_step").get<double>();
         t.bodies = j.at("bodies").get<std::vector<std::string>>();
+        if (j.contains("guides"))
+            for (const auto& g : j["guides"]) {
+                std::vector<sdk::Vec3> ms;
+                for (const auto& m : g) ms.emplace_back(m[0].get<double>(), m[1].get<double>(), m[2].get<double>());
+                t.guides.push_back(std::move(ms));
+            }
         const auto& states = j.at("states");
         for (std::size_t i = 0; i < states.size(); ++i) {
             const auto& s = states[i];
@@ -88,6 +105,8 @@ std::optional<Trajectory> readTrajectory(const std::string& path, sdk::Diagnosti
             ts.step = s.at("step").get<std::int64_t>();
             ts.time = s.at("time").get<double>();
             ts.residual = s.value("residual", 0.0);
+            if (s.contains("contacts"))
+                for (const auto& c : s["contacts"]) ts.contacts.emplace_back(c[0].get<double>(), c[1].get<double>(), c[2].get<double>());
             const auto& poses = s.at("poses");
             if (poses.size() != t.bodies.size())
                 return fail("/states/" + std::to_string(i) + "/poses",

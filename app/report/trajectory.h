@@ -20,6 +20,7 @@ struct TrajectoryState {
     double time = 0;
     std::vector<sdk::Pose> poses;  ///< one per body, in `Trajectory::bodies` order
     double residual = 0;           ///< summed hard-constraint residual after the step's relaxation
+    std::vector<sdk::Vec3> contacts;  ///< contact points resolved during the step (world)
 };
 
 struct Trajectory {
@@ -27,6 +28,7 @@ struct Trajectory {
     std::uint64_t seed = 0;
     double timeStep = 0;
     std::vector<std::string> bodies;
+    std::vector<std::vector<sdk::Vec3>> guides;  ///< each robot's guiding path (milestones)
     std::vector<TrajectoryState> states;
 };
 

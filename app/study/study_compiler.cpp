@@ -625,10 +625,67 @@ void StudyCompiler::simulation(const nlohmann::json& j) {
 void StudyCompiler::outputs(const nlohmann::json& j) {
     const std::vector<sdk::ParamSpec> specs = {
         param("trajectory_csv", ParamType::Bool, "also write trajectory.csv").withDefault(true),
-        param("clearance_every", ParamType::Int, "steps between minimum-clearance measurements (0 = never)").withDefault(1).range(0, 1e9)};
+        param("clearance_every", ParamType::Int, "steps between minimum-clearance measurements (0 = never)").withDefault(1).range(0, 1e9),
+        param("frames", ParamType::Object, "PNG frames: true, false or {\"every\": steps}").withDefault(false),
+        param("video", ParamType::Object, "MP4 video: true, false or {\"fps\", \"speed\", \"view\"}").withDefault(false),
+        param("report", ParamType::Bool, "write report.html").withDefault(false),
+        param("size", ParamType::Array, "[width, height] of frames and video, pixels").withDefault({1280, 720}),
+        param("antialiasing", ParamType::Int, "multisamples per pixel").withDefault(4).range(1, 16),
+        param("background", ParamType::Vec3, "linear RGB in [0, 1]").withDefault({0.97, 0.97, 0.96}),
+        param("grid", ParamType::Bool, "ground grid under the scene").withDefault(true),
+        param("traces", ParamType::Bool, "the path each robot's reference point has travelled").withDefault(true),
+        param("guides", ParamType::Bool, "each robot's guiding path and milestones").withDefault(true),
+        param("contacts", ParamType::Bool, "markers at the contacts of each frame's step").withDefault(true),
+        param("views", ParamType::Array, "named cameras [{name, eye, target, up, fov_deg}]; default: one framed automatically")
+            .withDefault(nlohmann::json::array())};
+    nlohmann::json shape = j.is_object() ? j : nlohmann::json::object();
+    for (const char* k : {"frames", "video"})
+        if (shape.contains(k) && shape[k].is_boolean()) shape[k] = nlohmann::json::object();
     const int before = diag_.errorCount();
-    sdk::ParamValues v = sdk::resolveParams(specs, j, "/outputs", {}, nullptr, "outputs", diag_);
-    if (diag_.errorCount() == before) model_->outputs = v.json();
+    sdk::ParamValues v = sdk::resolveParams(specs, j.is_object() ? shape : j, "/outputs", {}, nullptr, "outputs", diag_);
+    if (diag_.errorCount() != before) return;
+    nlohmann::json out = v.json();
+    for (const char* k : {"frames", "video"})
+        if (j.contains(k)) out[k] = j[k];
+    if (out["frames"].is_object())
+        sdk::resolveParams({param("every", ParamType::Int, "steps between frames").withDefault(100).range(1, 1e9)},
+                           out["frames"], "/outputs/frames", {}, nullptr, "outputs frames", diag_);
+    if (out["video"].is_object()) {
+        const auto vv = sdk::resolveParams(
+            {param("fps", ParamType::Double, "frames per second").withDefault(30.0).range(1, 240),
+             param("speed", ParamType::Double, "simulated seconds per second of video").withDefault(1.0).above(0),
+             param("view", ParamType::String, "which view; default the first").optional()},
+            out["video"], "/outputs/video", {}, nullptr, "outputs video", diag_);
+        out["video"] = vv.json();
+    }
+    const auto& size = out["size"];
+    if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer() ||
+        size[0].get<int>() < 16 || size[1].get<int>() < 16 || size[0].get<int>() > 8192 || size[1].get<int>() > 8192)
+        diag_.error("/outputs/size", "size must be [width, height], whole pixels in 16..8192, got " + size.dump());
+    const auto bg = v.getVec3("background");
+    if ((bg.array() < 0).any() || (bg.array() > 1).any())
+        diag_.error("/outputs/background", "colour components must be in [0, 1], got " + v.get("background").dump());
+    std::set<std::string> viewNames;
+    const auto& views = v.get("views");
+    for (std::size_t i = 0; i < views.size(); ++i) {
+        const std::string vp = childPointer("/outputs/views", i);
+        const auto cv = sdk::resolveParams(
+            {param("name", ParamType::String, "the view's name (frames/<name>/)"), param("eye", ParamType::Vec3, "camera position, m"),
+             param("target", ParamType::Vec3, "point looked at, m"), param("up", ParamType::Vec3, "up direction").withDefault({0, 0, 1}),
+             param("fov_deg", ParamType::Double, "vertical field of view").withDefault(40.0).range(1, 170).inUnit("deg")},
+            views[i], vp, {}, nullptr, "view", diag_);
+        if (cv.has("name") && cv.get("name").is_string()) {
+            const std::string n = cv.getString("name");
+            if (n.empty() || n.find_first_of("/\\ ") != std::string::npos)
+                diag_.error(childPointer(vp, "name"), "a view name is a non-empty word without slashes or spaces, got \"" + n + "\"");
+            if (!viewNames.insert(n).second) diag_.error(childPointer(vp, "name"), "duplicate view name \"" + n + "\"");
+        }
+    }
+    if (out["video"].is_object() && out["video"].contains("view") &&
+        !viewNames.count(out["video"]["view"].get<std::string>()))
+        diag_.error("/outputs/video/view", "no view named \"" + out["video"]["view"].get<std::string>() + "\"; views: " +
+                                               sdk::joinNames({viewNames.begin(), viewNames.end()}));
+    if (diag_.errorCount() == before) model_->outputs = out;
 }
 
 void StudyCompiler::collisionPairs() {

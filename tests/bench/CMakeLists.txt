@@ -14,3 +14,6 @@ add_executable(bench_relaxation bench_relaxation.cpp)
 target_include_directories(bench_relaxation PRIVATE ${PROJECT_SOURCE_DIR}/sdk/testing/include ${PROJECT_SOURCE_DIR}/tests/plugins)
 target_link_libraries(bench_relaxation PRIVATE constraints_standard_core collision_fcl_core dynamics_rigid_core
   solver_gauss_seidel_core benchmark::benchmark)
+
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE protoplan_render protoplan_renderer benchmark::benchmark)

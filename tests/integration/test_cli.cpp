@@ -32,7 +32,8 @@ CliResult PegRun::result_;
 
 TEST_F(PegRun, ReachesTheGoalAndWritesEveryOutput) {
     ASSERT_EQ(result_.exitCode, 0) << result_.err;
-    EXPECT_EQ(listDir(out_), (std::vector<std::string>{"metrics.json", "run.log", "trajectory.csv", "trajectory.json"}));
+    EXPECT_EQ(listDir(out_), (std::vector<std::string>{"frames", "metrics.json", "report.html", "run.log", "series.json",
+                                                        "trajectory.csv", "trajectory.json", "video.mp4"}));
     const auto m = readJson(out_ + "/metrics.json");
     EXPECT_EQ(m["status"], "reached_goal");
     EXPECT_GT(m["steps"].get<int>(), 100);
@@ -200,6 +201,81 @@ TEST(Cli, JointsAreEnforcedAndTheirLimitsVerified) {
     const CliResult b = runCli({"verify", QString::fromStdString(study), QString::fromStdString(bad)});
     EXPECT_EQ(b.exitCode, 3) << b.out;
     EXPECT_NE(b.out.find("joint \"hinge\" at 1.2 rad, outside [-0.1, 1] by 0.2 rad"), std::string::npos) << b.out;
+}
+
+}  // namespace
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+namespace {
+
+CliResult runChromium(const QStringList& extra, const std::string& page) {
+    QProcess p;
+    const std::string profile = freshDir("chromium_profile");
+    QStringList args{"--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                     "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                     "--user-data-dir=" + QString::fromStdString(profile)};
+    args << extra << QString::fromStdString("file://" + page);
+    p.start(PROTOPLAN_CHROMIUM, args);
+    CliResult r;
+    if (!p.waitForFinished(120000)) {
+        p.kill();
+        r.err = "chromium timed out";
+        return r;
+    }
+    r.exitCode = p.exitCode();
+    r.out = p.readAllStandardOutput().toStdString();
+    r.err = p.readAllStandardError().toStdString();
+    return r;
+}
+
+// The report opens in a browser: the DOM holds the outcome and every plot, and a screenshot of
+// it is not blank.
+TEST_F(PegRun, ReportOpensInHeadlessChromium) {
+    ASSERT_EQ(result_.exitCode, 0) << result_.err;
+    const std::string page = out_ + "/report.html";
+    const CliResult dom = runChromium({"--dump-dom"}, page);
+    ASSERT_EQ(dom.exitCode, 0) << dom.err;
+    EXPECT_NE(dom.out.find("id=\"outcome\" class=\"reached_goal\""), std::string::npos);
+    EXPECT_NE(dom.out.find("reached_goal: every robot reached its goal"), std::string::npos);
+    for (const char* id : {"plot-phases", "plot-distance", "plot-clearance", "plot-residual", "plot-step-time", "plot-contacts"})
+        EXPECT_NE(dom.out.find(std::string("<svg id=\"") + id + "\""), std::string::npos) << id;
+    EXPECT_NE(dom.out.find("<video id=\"video\" src=\"video.mp4\""), std::string::npos);
+    std::size_t images = 0;
+    for (std::size_t at = dom.out.find("src=\"data:image/png;base64,"); at != std::string::npos;
+         at = dom.out.find("src=\"data:image/png;base64,", at + 1))
+        ++images;
+    EXPECT_GE(images, 2u);
+    EXPECT_NE(dom.out.find("id=\"provenance\""), std::string::npos);
+    const std::string shot = freshDir("report_shot") + ".png";
+    const CliResult s = runChromium({"--screenshot=" + QString::fromStdString(shot), "--window-size=1200,2400", "--hide-scrollbars"}, page);
+    ASSERT_EQ(s.exitCode, 0) << s.err;
+    const cv::Mat img = cv::imread(shot);
+    ASSERT_FALSE(img.empty()) << shot;
+    EXPECT_EQ(img.cols, 1200);
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(img, mean, stddev);
+    EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 30.0) << "the screenshot is nearly uniform";
+}
+
+TEST_F(PegRun, ReportRebuildsFromTheRunDirectoryAndRenderReRenders) {
+    ASSERT_EQ(result_.exitCode, 0);
+    const std::string before = readFile(out_ + "/report.html");
+    std::filesystem::remove(out_ + "/report.html");
+    const CliResult r = runCli({"report", QString::fromStdString(out_)});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(readFile(out_ + "/report.html"), before);  // built from the files alone
+    EXPECT_EQ(runCli({"report", "/nonexistent/run"}).exitCode, 2);
+    const std::string again = freshDir("rerender");
+    const CliResult rr = runCli({"render", QString::fromStdString(kPegStudy), QString::fromStdString(out_ + "/trajectory.json"), "--out",
+                                 QString::fromStdString(again), "--every", "500", "--view", "main"});
+    ASSERT_EQ(rr.exitCode, 0) << rr.err;
+    EXPECT_EQ(listDir(again + "/frames/main"), (std::vector<std::string>{"step_000000.png", "step_000500.png", "step_001000.png", "step_001131.png"}));
+    // Same trajectory, same renderer: the frame equals the run's own.
+    EXPECT_EQ(readFile(again + "/frames/main/step_001000.png"), readFile(out_ + "/frames/main/step_001000.png"));
+    EXPECT_EQ(runCli({"render", QString::fromStdString(kPegStudy), QString::fromStdString(out_ + "/trajectory.json"), "--out",
+                      QString::fromStdString(again), "--view", "nope"}).exitCode, 2);
 }
 
 }  // namespace

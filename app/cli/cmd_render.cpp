@@ -1,0 +1,70 @@
+#include "cli/cli.h"
+#include "cli/options.h"
+
+#include "plugins/plugin_registry.h"
+#include "render/frames.h"
+#include "report/trajectory.h"
+#include "study/study_loader.h"
+
+#include <cstdio>
+
+namespace protoplan::app::cli {
+
+// protoplan render STUDY TRAJECTORY --out DIR [--view NAME] [--every N]: re-renders a saved
+// trajectory with the study's picture settings, without planning again.
+int cmdRender(const QStringList& args) {
+    Options o("render STUDY TRAJECTORY --out DIR [--view NAME] [--every N] [--plugin-dir DIR]", {"STUDY", "TRAJECTORY"});
+    o.add({"out", "Directory for frames/<view>/step_NNNNNN.png and video.mp4.", "DIR"});
+    o.add({"view", "Only this view (no video).", "NAME"});
+    o.add({"every", "Steps between frames (overrides outputs.frames.every; frames are made even if the study asks for none).", "N"});
+    if (!o.parse(args)) return o.helped() ? kExitOk : kExitBadInput;
+    if (!o.isSet("out") || o.value("out").isEmpty()) {
+        std::fprintf(stderr, "protoplan render: --out DIR is required\n");
+        return kExitBadInput;
+    }
+    std::optional<std::int64_t> every;
+    if (o.isSet("every")) {
+        bool ok = false;
+        const long long n = o.value("every").toLongLong(&ok);
+        if (!ok || n < 1) {
+            std::fprintf(stderr, "protoplan render: --every must be a positive number of steps, got \"%s\"\n", qPrintable(o.value("every")));
+            return kExitBadInput;
+        }
+        every = n;
+    }
+    PluginRegistry registry;
+    registry.loadDirectories(PluginRegistry::searchPath(o.pluginDirs()));
+    LoadedStudy study = loadStudy(o.positional(0), registry);
+    std::fputs(study.diagnostics.format().c_str(), stderr);
+    if (!study.ok()) return kExitBadInput;
+    sdk::Diagnostics diag;
+    auto trajectory = readTrajectory(o.positional(1), diag);
+    if (!trajectory) {
+        std::fputs(diag.format().c_str(), stderr);
+        return kExitBadInput;
+    }
+    if (trajectory->bodies.size() != study.model->bodies.size()) {
+        std::fprintf(stderr, "%s: error: the trajectory has %zu bodies, the study %zu\n", o.positional(1).c_str(),
+                     trajectory->bodies.size(), study.model->bodies.size());
+        return kExitBadInput;
+    }
+    PictureOutputs pictures = pictureOutputs(study.model->outputs);
+    if (every) pictures.frames = true;
+    std::optional<std::string> view;
+    if (o.isSet("view")) view = o.value("view").toStdString();
+    if (!pictures.frames && !pictures.video) {
+        std::fprintf(stderr, "protoplan render: the study asks for no frames or video; give --every N\n");
+        return kExitBadInput;
+    }
+    const PictureResult r = renderPictures(*study.model, *trajectory, pictures, o.value("out").toStdString(), view, every);
+    if (!r.error.empty()) {
+        std::fprintf(stderr, "protoplan render: %s\n", r.error.c_str());
+        return r.error.rfind("no view named", 0) == 0 ? kExitBadInput : kExitInternal;
+    }
+    std::printf("rendered %d images (%zu frames%s) in %.2f s, encoding %.2f s\n", r.rendered, r.frames.size(),
+                r.video.empty() ? "" : (", " + r.video + ", " + std::to_string(r.videoFrames) + " frames, " + r.codec).c_str(),
+                r.renderSeconds, r.encodeSeconds);
+    return kExitOk;
+}
+
+}  // namespace protoplan::app::cli

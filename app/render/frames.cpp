@@ -1,0 +1,180 @@
+#include "render/frames.h"
+
+#include "render/image_io.h"
+#include "render/renderer.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace protoplan::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+sdk::Vec3 vec(const nlohmann::json& j, const sdk::Vec3& d) {
+    auto v = sdk::vec3FromJson(j);
+    return v ? *v : d;
+}
+
+}  // namespace
+
+PictureOutputs pictureOutputs(const nlohmann::json& o) {
+    PictureOutputs p;
+    auto& s = p.settings;
+    if (o.contains("size")) {
+        s.width = o["size"][0].get<int>();
+        s.height = o["size"][1].get<int>();
+    }
+    s.samples = o.value("antialiasing", 4);
+    if (o.contains("background")) {
+        const sdk::Vec3 b = vec(o["background"], sdk::Vec3(1, 1, 1));
+        s.background = {float(b.x()), float(b.y()), float(b.z()), 1};
+    }
+    s.grid = o.value("grid", true);
+    s.traces = o.value("traces", true);
+    s.guides = o.value("guides", true);
+    s.contacts = o.value("contacts", true);
+    for (const auto& v : o.value("views", nlohmann::json::array())) {
+        Camera c;
+        c.name = v.at("name").get<std::string>();
+        c.eye = vec(v.at("eye"), c.eye);
+        c.target = vec(v.at("target"), c.target);
+        c.up = vec(v.value("up", nlohmann::json{0, 0, 1}), sdk::Vec3::UnitZ());
+        c.fovDeg = v.value("fov_deg", 40.0);
+        s.views.push_back(c);
+    }
+    const auto& f = o.value("frames", nlohmann::json(false));
+    p.frames = f.is_object() || (f.is_boolean() && f.get<bool>());
+    if (f.is_object()) p.every = f.value("every", std::int64_t(100));
+    const auto& v = o.value("video", nlohmann::json(false));
+    p.video = v.is_object() || (v.is_boolean() && v.get<bool>());
+    if (v.is_object()) {
+        p.fps = v.value("fps", 30.0);
+        p.speed = v.value("speed", 1.0);
+        p.videoView = v.value("view", std::string());
+    }
+    return p;
+}
+
+nlohmann::json pictureJson(const PictureResult& r) {
+    nlohmann::json j = {{"frames", r.frames}, {"frame_steps", r.frameSteps}, {"keyframes", r.keyframes},
+                        {"render_ms", r.renderSeconds * 1e3}, {"encode_ms", r.encodeSeconds * 1e3}, {"images_rendered", r.rendered}};
+    if (!r.video.empty()) {
+        j["video"] = r.video;
+        j["codec"] = r.codec;
+        j["video_frames"] = r.videoFrames;
+    }
+    if (!r.error.empty()) j["render_error"] = r.error;
+    return j;
+}
+
+std::vector<Camera> cameras(const RenderSettings& settings, const sdk::Aabb& bounds) {
+    if (!settings.views.empty()) return settings.views;
+    Camera c = autoCamera(bounds, double(settings.width) / settings.height);
+    c.name = "main";
+    return {c};
+}
+
+PictureResult renderPictures(const sdk::SceneModel& model, const Trajectory& t, const PictureOutputs& o,
+                             const std::string& outDir, const std::optional<std::string>& view,
+                             std::optional<std::int64_t> everyOverride) {
+    PictureResult r;
+    if ((!o.frames && !o.video && !everyOverride) || t.states.empty()) return r;
+    std::string error;
+    auto renderer = Renderer::create(o.settings.width, o.settings.height, o.settings.samples, error);
+    if (!renderer) {
+        r.error = error;
+        return r;
+    }
+    const sdk::Aabb bounds = sceneBounds(model, t);
+    std::vector<Camera> cams = cameras(o.settings, bounds);
+    if (view) {
+        std::erase_if(cams, [&](const Camera& c) { return c.name != *view; });
+        if (cams.empty()) {
+            r.error = "no view named \"" + *view + "\"";
+            return r;
+        }
+    }
+    Image image;
+    auto draw = [&](std::size_t index, const Camera& cam) {
+        const auto t0 = Clock::now();
+        const RenderScene scene = snapshot(model, t, index, o.settings, bounds);
+        const bool ok = renderer->render(scene, cam, image, error);
+        r.renderSeconds += since(t0);
+        ++r.rendered;
+        return ok;
+    };
+    namespace fs = std::filesystem;
+    if (o.frames || everyOverride) {
+        const std::int64_t every = std::max<std::int64_t>(1, everyOverride.value_or(o.every));
+        for (std::size_t i = 0; i < t.states.size(); ++i) {
+            const bool last = i + 1 == t.states.size();
+            if (t.states[i].step % every != 0 && !last) continue;
+            for (const auto& cam : cams) {
+                if (!draw(i, cam)) {
+                    r.error = error;
+                    return r;
+                }
+                char name[64];
+                std::snprintf(name, sizeof name, "step_%06lld.png", (long long)t.states[i].step);
+                const std::string rel = "frames/" + cam.name + "/" + name;
+                const auto t0 = Clock::now();
+                if (const std::string e = writePng((fs::path(outDir) / rel).string(), image); !e.empty()) {
+                    r.error = e;
+                    return r;
+                }
+                r.encodeSeconds += since(t0);
+                if (cam.name == cams.front().name) {
+                    r.frames.push_back(rel);
+                    r.frameSteps.push_back(t.states[i].step);
+                }
+            }
+        }
+        // Key frames: the first, the last and up to four between, evenly.
+        const std::size_t n = r.frames.size();
+        for (std::size_t k = 0; k < std::min<std::size_t>(n, 6); ++k) {
+            const std::size_t idx = n <= 6 ? k : std::size_t(std::llround(double(k) * double(n - 1) / 5.0));
+            r.keyframes.push_back(r.frames[idx]);
+        }
+    }
+    if (o.video && !view) {
+        const Camera* cam = &cams.front();
+        for (const auto& c : cams)
+            if (c.name == o.videoView) cam = &c;
+        const double dt = t.states.size() > 1 ? (t.states.back().time - t.states.front().time) / double(t.states.size() - 1) : 1.0;
+        // One video frame per `stride` recorded states: `speed` simulated seconds a second.
+        const std::size_t stride = std::max<std::size_t>(1, std::size_t(std::llround(o.speed / (o.fps * std::max(dt, 1e-12)))));
+        r.video = "video.mp4";
+        VideoWriter writer((fs::path(outDir) / r.video).string(), o.settings.width, o.settings.height, o.fps);
+        if (!writer.ok()) {
+            r.error = writer.error();
+            r.video.clear();
+            return r;
+        }
+        r.codec = writer.codec();
+        for (std::size_t i = 0; i < t.states.size(); i += stride) {
+            if (!draw(i, *cam)) {
+                r.error = error;
+                r.video.clear();
+                return r;
+            }
+            const auto t0 = Clock::now();
+            writer.write(image);
+            r.encodeSeconds += since(t0);
+        }
+        const auto t0 = Clock::now();
+        if (const std::string e = writer.close(); !e.empty()) {
+            r.error = e;
+            r.video.clear();
+            return r;
+        }
+        r.encodeSeconds += since(t0);
+        r.videoFrames = writer.frames();
+    }
+    return r;
+}
+
+}  // namespace protoplan::app

@@ -1,0 +1,110 @@
+#include "render/render_scene.h"
+
+#include <cmath>
+#include <map>
+
+namespace protoplan::app {
+
+sdk::Aabb sceneBounds(const sdk::SceneModel& model, const Trajectory& t) {
+    sdk::Aabb box;
+    for (const auto& s : t.states)
+        for (std::size_t i = 0; i < model.bodies.size() && i < s.poses.size(); ++i)
+            box.extend(model.bodies[i].localBounds.transformed(s.poses[i]));
+    if (box.empty())
+        for (const auto& b : model.bodies) box.extend(b.localBounds.transformed(b.initialPose));
+    return box;
+}
+
+Camera autoCamera(const sdk::Aabb& bounds, double aspect, double fovDeg) {
+    Camera c;
+    c.fovDeg = fovDeg;
+    c.target = bounds.center();
+    const sdk::Vec3 dir = sdk::Vec3(1.0, -1.6, 0.9).normalized();  // from the front right, above
+    const sdk::Vec3 f = -dir, side = f.cross(c.up).normalized(), up = side.cross(f);
+    const double tanV = std::tan(fovDeg * M_PI / 360.0) * 0.92, tanH = tanV * aspect;  // 8 % margin
+    // The nearest eye distance at which every corner of the box is inside the view.
+    auto fits = [&](double d) {
+        const sdk::Vec3 eye = c.target + dir * d;
+        for (int k = 0; k < 8; ++k) {
+            const sdk::Vec3 p((k & 1) ? bounds.max.x() : bounds.min.x(), (k & 2) ? bounds.max.y() : bounds.min.y(),
+                              (k & 4) ? bounds.max.z() : bounds.min.z());
+            const sdk::Vec3 v = p - eye;
+            const double depth = v.dot(f);
+            if (depth <= 0 || std::abs(v.dot(side)) > tanH * depth || std::abs(v.dot(up)) > tanV * depth) return false;
+        }
+        return true;
+    };
+    double lo = 0, hi = std::max(bounds.extents().norm(), 1e-6);
+    while (!fits(hi)) hi *= 2;
+    for (int i = 0; i < 60; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (fits(mid) ? hi : lo) = mid;
+    }
+    c.eye = c.target + dir * hi;
+    return c;
+}
+
+namespace {
+
+double niceStep(double span) {
+    const double raw = span / 16;
+    const double p = std::pow(10.0, std::floor(std::log10(raw)));
+    for (double m : {1.0, 2.0, 5.0, 10.0})
+        if (raw <= m * p) return m * p;
+    return 10 * p;
+}
+
+}  // namespace
+
+RenderScene snapshot(const sdk::SceneModel& model, const Trajectory& t, std::size_t index,
+                     const RenderSettings& settings, const sdk::Aabb& bounds) {
+    RenderScene scene;
+    scene.background = settings.background;
+    std::map<const sdk::Mesh*, int> meshIds;
+    const TrajectoryState& s = t.states.at(index);
+    for (std::size_t i = 0; i < model.bodies.size(); ++i) {
+        const auto& b = model.bodies[i];
+        auto [it, inserted] = meshIds.emplace(b.mesh.get(), int(scene.meshes.size()));
+        if (inserted) scene.meshes.push_back(b.mesh);
+        const bool still = b.role == sdk::BodyRole::Obstacle && b.motion.isStatic();
+        scene.objects.push_back({it->second, s.poses[i], b.color, still});
+    }
+    if (settings.grid && !bounds.empty()) {
+        const double step = niceStep(std::max(bounds.extents().x(), bounds.extents().y()) * 1.4);
+        const double z = bounds.min.z() - 1e-4 * bounds.extents().norm();
+        const sdk::Vec3 c = bounds.center();
+        const double half = step * 12;
+        Polyline grid;
+        grid.strip = false;
+        grid.color = {0.78f, 0.78f, 0.76f, 1};
+        const double x0 = std::round(c.x() / step) * step, y0 = std::round(c.y() / step) * step;
+        for (int k = -12; k <= 12; ++k) {
+            grid.points.push_back({x0 + k * step, y0 - half, z});
+            grid.points.push_back({x0 + k * step, y0 + half, z});
+            grid.points.push_back({x0 - half, y0 + k * step, z});
+            grid.points.push_back({x0 + half, y0 + k * step, z});
+        }
+        scene.lines.push_back(std::move(grid));
+    }
+    for (std::size_t r = 0; r < model.robots.size(); ++r) {
+        const int body = model.robots[r].referenceBody;
+        if (settings.traces) {
+            Polyline trace;
+            trace.color = {0.85f, 0.15f, 0.1f, 1};
+            for (std::size_t k = 0; k <= index; ++k) trace.points.push_back(t.states[k].poses[body].position);
+            if (trace.points.size() >= 2) scene.lines.push_back(std::move(trace));
+        }
+        if (settings.guides && r < t.guides.size() && !t.guides[r].empty()) {
+            Polyline guide;
+            guide.color = {0.15f, 0.45f, 0.85f, 1};
+            guide.points.push_back(model.robots[r].start.position);
+            for (const auto& m : t.guides[r]) guide.points.push_back(m);
+            scene.lines.push_back(guide);
+            scene.markers.push_back({t.guides[r], {0.15f, 0.45f, 0.85f, 1}, 7});
+        }
+    }
+    if (settings.contacts && !s.contacts.empty()) scene.markers.push_back({s.contacts, {0.95f, 0.1f, 0.6f, 1}, 8});
+    return scene;
+}
+
+}  // namespace protoplan::app

@@ -1,0 +1,78 @@
+#pragma once
+
+// The plain-data snapshot a frame is rendered from: meshes (shared by id), placed objects with
+// their colours, polylines (traces, guiding paths, the ground grid), point markers (milestones,
+// contacts) and the camera. Built from the model and a recorded trajectory state — never from
+// the physics state of a run — so a saved trajectory renders exactly as the live one.
+
+#include "report/trajectory.h"
+#include "protoplan/geometry.h"
+#include "protoplan/mesh.h"
+#include "protoplan/scene_model.h"
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace protoplan::app {
+
+using Rgba = std::array<float, 4>;
+
+struct Camera {
+    std::string name = "auto";
+    sdk::Vec3 eye = sdk::Vec3(1, -1, 1);
+    sdk::Vec3 target = sdk::Vec3::Zero();
+    sdk::Vec3 up = sdk::Vec3::UnitZ();
+    double fovDeg = 40;  ///< vertical field of view
+    double nearPlane = 0, farPlane = 0;  ///< 0: from the scene's size
+};
+
+struct RenderObject {
+    int mesh;  ///< index into RenderScene::meshes
+    sdk::Pose pose;
+    Rgba color;
+    bool still = false;  ///< the same in every frame (a static obstacle): drawn once and reused
+};
+
+struct Polyline {
+    std::vector<sdk::Vec3> points;
+    Rgba color;
+    bool strip = true;  ///< consecutive points joined; false: independent segments (pairs)
+};
+
+struct Markers {
+    std::vector<sdk::Vec3> points;
+    Rgba color;
+    float size = 6;  ///< pixels
+};
+
+struct RenderScene {
+    std::vector<std::shared_ptr<const sdk::Mesh>> meshes;
+    std::vector<RenderObject> objects;
+    std::vector<Polyline> lines;
+    std::vector<Markers> markers;
+    Rgba background{1, 1, 1, 1};
+};
+
+/// What a study's outputs say about pictures (docs/study_format.md, "outputs").
+struct RenderSettings {
+    int width = 1280, height = 720;
+    int samples = 4;  ///< multisample anti-aliasing
+    Rgba background{0.97f, 0.97f, 0.96f, 1};
+    bool grid = true, traces = true, guides = true, contacts = true;
+    std::vector<Camera> views;  ///< empty: one view framed automatically
+};
+
+/// The box the trajectory's bodies sweep (all states), for framing and the grid.
+sdk::Aabb sceneBounds(const sdk::SceneModel& model, const Trajectory& t);
+
+/// A camera looking at `bounds` from the front-right, above, so that it fills the frame.
+Camera autoCamera(const sdk::Aabb& bounds, double aspect, double fovDeg = 40);
+
+/// The snapshot of state `index` of the trajectory: bodies at their poses; each robot's trace up
+/// to that state and its guiding path; contacts of that state; a ground grid under `bounds`.
+RenderScene snapshot(const sdk::SceneModel& model, const Trajectory& t, std::size_t index,
+                     const RenderSettings& settings, const sdk::Aabb& bounds);
+
+}  // namespace protoplan::app

@@ -1,0 +1,180 @@
+#include "report/html_report.h"
+
+#include "report/svg_chart.h"
+#include "protoplan/io.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace protoplan::app {
+namespace {
+
+std::string fmt(const nlohmann::json& v, const char* unit = "") {
+    if (v.is_null()) return "—";
+    char b[64];
+    if (v.is_number_integer()) std::snprintf(b, sizeof b, "%lld", (long long)v.get<std::int64_t>());
+    else if (v.is_number()) std::snprintf(b, sizeof b, "%.4g", v.get<double>());
+    else return escapeHtml(v.is_string() ? v.get<std::string>() : v.dump());
+    return std::string(b) + (*unit ? std::string(" ") + unit : "");
+}
+
+std::vector<double> column(const nlohmann::json& series, const char* name) {
+    std::vector<double> out;
+    if (!series.contains("series") || !series["series"].contains(name)) return out;
+    for (const auto& v : series["series"][name]) out.push_back(v.is_number() ? v.get<double>() : std::nan(""));
+    return out;
+}
+
+const char* kStyle = R"(
+body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;margin:24px auto;max-width:1100px;color:#222;padding:0 16px}
+h1{font-size:1.5em;margin-bottom:4px} h2{font-size:1.15em;margin-top:28px;border-bottom:1px solid #ddd;padding-bottom:4px}
+#outcome{display:inline-block;padding:6px 12px;border-radius:4px;font-weight:600;margin:8px 0}
+#outcome.reached_goal{background:#dff3e1;color:#17621f} #outcome.failed{background:#fde2e0;color:#8a1c12}
+#outcome.interrupted{background:#fff2cc;color:#7a5b00}
+table{border-collapse:collapse;font-size:0.92em} td,th{border:1px solid #ddd;padding:4px 8px;text-align:left;vertical-align:top}
+th{background:#f4f4f4} .frames{display:flex;flex-wrap:wrap;gap:10px} .frames figure{margin:0}
+.frames img{width:340px;border:1px solid #ccc} figcaption{font-size:0.85em;color:#555}
+.chart{background:#fafafa;margin:6px 0;max-width:100%;height:auto} .chart-title{font-weight:600;font-size:13px}
+.tick{font-size:11px;fill:#444} .axis-label{font-size:12px;fill:#222} .legend{font-size:11px}
+pre{background:#f6f6f6;padding:10px;overflow:auto;font-size:0.8em;max-height:420px} .muted{color:#666}
+)";
+
+}  // namespace
+
+std::string base64(const std::string& in) {
+    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((in.size() + 2) / 3 * 4);
+    std::size_t i = 0;
+    for (; i + 2 < in.size(); i += 3) {
+        const unsigned v = (unsigned(std::uint8_t(in[i])) << 16) | (unsigned(std::uint8_t(in[i + 1])) << 8) | std::uint8_t(in[i + 2]);
+        out += t[v >> 18];
+        out += t[(v >> 12) & 63];
+        out += t[(v >> 6) & 63];
+        out += t[v & 63];
+    }
+    if (i < in.size()) {
+        unsigned v = unsigned(std::uint8_t(in[i])) << 16;
+        if (i + 1 < in.size()) v |= unsigned(std::uint8_t(in[i + 1])) << 8;
+        out += t[v >> 18];
+        out += t[(v >> 12) & 63];
+        out += i + 1 < in.size() ? t[(v >> 6) & 63] : '=';
+        out += '=';
+    }
+    return out;
+}
+
+std::string writeReport(const std::string& runDir) {
+    namespace fs = std::filesystem;
+    const std::string metricsPath = (fs::path(runDir) / "metrics.json").string();
+    const auto mtext = sdk::readFile(metricsPath);
+    if (!mtext) return metricsPath + ": cannot read (is this a run directory?)";
+    nlohmann::json m, series;
+    try {
+        m = nlohmann::json::parse(*mtext);
+    } catch (const nlohmann::json::exception& e) {
+        return metricsPath + ": not valid JSON: " + e.what();
+    }
+    const std::string seriesPath = (fs::path(runDir) / "series.json").string();
+    if (auto stext = sdk::readFile(seriesPath)) {
+        try {
+            series = nlohmann::json::parse(*stext);
+        } catch (const nlohmann::json::exception& e) {
+            return seriesPath + ": not valid JSON: " + e.what();
+        }
+    }
+    const std::string status = m.value("status", "unknown");
+    std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + escapeHtml(m.value("study", "study")) +
+                    " — Protoplan report</title><style>" + kStyle + "</style></head><body>\n";
+    h += "<h1 id=\"study\">" + escapeHtml(m.value("study", "")) + "</h1>\n";
+    h += "<div id=\"outcome\" class=\"" + escapeHtml(status) + "\" data-status=\"" + escapeHtml(status) + "\">" + escapeHtml(status) +
+         ": " + escapeHtml(m.value("reason", "")) + "</div>\n";
+    const auto& p = m.value("provenance", nlohmann::json::object());
+    h += "<p class=\"muted\">" + escapeHtml(p.value("study_file", "")) + " · seed " + fmt(p.value("seed", nlohmann::json())) + " · " +
+         escapeHtml(p.value("date", "")) + " · protoplan " + escapeHtml(p.value("program_version", "")) + " (git " +
+         escapeHtml(p.value("git_revision", "")) + ")</p>\n";
+
+    // The numbers.
+    const auto& sm = m.value("step_ms", nlohmann::json::object());
+    const auto& su = m.value("startup_ms", nlohmann::json::object());
+    const auto& out = m.value("outputs", nlohmann::json::object());
+    std::vector<std::pair<std::string, std::string>> rows = {
+        {"steps", fmt(m.value("steps", nlohmann::json()))},
+        {"simulated time", fmt(m.value("sim_time_s", nlohmann::json()), "s")},
+        {"wall time (planning loop)", fmt(m.value("wall_time_s", nlohmann::json()), "s")},
+        {"start-up (plugins, study, prepare)", fmt(su.value("total", nlohmann::json()), "ms")},
+        {"step time median / p95 / max", fmt(sm.value("median", nlohmann::json()), "ms") + " / " + fmt(sm.value("p95", nlohmann::json()), "ms") +
+                                             " / " + fmt(sm.value("max", nlohmann::json()), "ms")},
+        {"minimum clearance", fmt(m.value("min_clearance_m", nlohmann::json()), "m")},
+        {"maximum penetration", fmt(m.value("max_penetration_m", nlohmann::json()), "m")},
+        {"largest hard-constraint residual", fmt(m.value("max_hard_residual", nlohmann::json()))},
+        {"steps at the solver's iteration cap", fmt(m.value("iteration_capped_steps", nlohmann::json()))},
+        {"steps with contact", fmt(m.value("contact_steps", nlohmann::json()))},
+        {"joint-limit violations (largest)", m.contains("max_joint_limit_violation_rad") ? fmt(m["max_joint_limit_violation_rad"], "rad") : "none in this study"},
+        {"polygons / bodies / constraints", fmt(m.value("polygons", nlohmann::json())) + " / " + fmt(m.value("bodies", nlohmann::json())) +
+                                                " / " + fmt(m.value("constraints", nlohmann::json()))},
+        {"rendering (frames, video)", out.contains("render_ms") ? fmt(out["render_ms"], "ms") + " render, " + fmt(out.value("encode_ms", nlohmann::json()), "ms") + " encode" : "—"}};
+    h += "<h2>Numbers</h2><table id=\"numbers\">";
+    for (const auto& [k, v] : rows) h += "<tr><th>" + escapeHtml(k) + "</th><td>" + v + "</td></tr>";
+    h += "</table>\n";
+    h += "<h2>Robots</h2><table id=\"robots\"><tr><th>robot</th><th>reached</th><th>final distance to goal</th><th>path length</th></tr>";
+    for (const auto& r : m.value("robots", nlohmann::json::array()))
+        h += "<tr><td>" + escapeHtml(r.value("name", "")) + "</td><td>" + (r.value("reached", false) ? "yes" : "no") + "</td><td>" +
+             fmt(r.value("final_distance_to_goal_m", nlohmann::json()), "m") + "</td><td>" + fmt(r.value("path_length_m", nlohmann::json()), "m") +
+             "</td></tr>";
+    h += "</table>\n";
+    BarChart phases{"plot-phases", "Mean time per step by phase", "ms", {}, {}};
+    const nlohmann::json phaseMs = m.value("phase_ms", nlohmann::json::object());
+    for (auto it = phaseMs.begin(); it != phaseMs.end(); ++it) {
+        phases.labels.push_back(it.key());
+        phases.values.push_back(it.value().get<double>());
+    }
+    h += "<h2>Where a step goes</h2>" + svgBarChart(phases) + "\n";
+
+    // Pictures.
+    h += "<h2>Key frames</h2>";
+    const auto keyframes = out.value("keyframes", nlohmann::json::array());
+    if (keyframes.empty()) h += "<p class=\"muted\" id=\"no-frames\">" + escapeHtml(out.value("render_error", std::string("this study asks for no frames"))) + "</p>";
+    h += "<div class=\"frames\" id=\"keyframes\">";
+    for (const auto& k : keyframes) {
+        const std::string rel = k.get<std::string>();
+        const auto png = sdk::readFile((fs::path(runDir) / rel).string());
+        if (!png) return (fs::path(runDir) / rel).string() + ": key frame missing";
+        h += "<figure><img alt=\"" + escapeHtml(rel) + "\" src=\"data:image/png;base64," + base64(*png) + "\"><figcaption>" + escapeHtml(rel) +
+             "</figcaption></figure>";
+    }
+    h += "</div>\n";
+    if (out.contains("video") && out["video"].is_string()) {
+        const std::string v = out["video"].get<std::string>();
+        h += "<h2>Video</h2><video id=\"video\" src=\"" + escapeHtml(v) + "\" controls width=\"720\"></video><p class=\"muted\">" + escapeHtml(v) +
+             " beside this report · " + escapeHtml(out.value("codec", "")) + " · " + fmt(out.value("video_frames", nlohmann::json())) +
+             " frames</p>\n";
+    }
+
+    // Plots.
+    const auto t = column(series, "time");
+    h += "<h2>Over time</h2>";
+    auto chart = [&](const char* id, const char* title, const char* col, const char* ylabel, bool logY, const char* color) {
+        LineChart c{id, title, "simulated time (s)", ylabel, logY, {ChartLine{col, t, column(series, col), color}}};
+        h += svgLineChart(c) + "\n";
+    };
+    chart("plot-distance", "Distance to goal (farthest robot not yet there)", "distance_to_goal", "distance (m)", false, "#1f5fbf");
+    chart("plot-clearance", "Minimum clearance so far", "min_clearance", "clearance (m)", false, "#2a8a3e");
+    chart("plot-residual", "Hard-constraint residual after relaxation", "hard_residual", "residual (sum, m or 1 per colliding pair)", false, "#b5461b");
+    chart("plot-step-time", "Wall time per step", "step_ms", "step time (ms)", false, "#6b3fa0");
+    chart("plot-contacts", "Contacts resolved per step", "contacts", "contacts", false, "#8a6d00");
+
+    // Provenance.
+    h += "<h2>Provenance and parameters</h2><table id=\"components\"><tr><th>kind</th><th>name</th><th>version</th><th>parameters</th></tr>";
+    for (const auto& c : p.value("components", nlohmann::json::array()))
+        h += "<tr><td>" + escapeHtml(c.value("kind", "")) + "</td><td>" + escapeHtml(c.value("name", "")) + "</td><td>" +
+             escapeHtml(c.value("version", "")) + "</td><td><code>" + escapeHtml(c.value("parameters", nlohmann::json::object()).dump()) +
+             "</code></td></tr>";
+    h += "</table><pre id=\"provenance\">" + escapeHtml(p.dump(2)) + "</pre>\n</body></html>\n";
+    return sdk::writeFileAtomically((fs::path(runDir) / "report.html").string(), h);
+}
+
+}  // namespace protoplan::app
