@@ -66,8 +66,9 @@ RenderScene snapshot(const sdk::SceneModel& model, const Trajectory& t, std::siz
         const auto& b = model.bodies[i];
         auto [it, inserted] = meshIds.emplace(b.mesh.get(), int(scene.meshes.size()));
         if (inserted) scene.meshes.push_back(b.mesh);
-        const bool still = b.role == sdk::BodyRole::Obstacle && b.motion.isStatic();
-        scene.objects.push_back({it->second, s.poses[i], b.color, still});
+        if (b.color[3] <= 0) continue;
+        const bool still = b.role == sdk::BodyRole::Obstacle && b.motion.isStatic() && b.color[3] >= 1;
+        scene.objects.push_back({it->second, s.poses[i], b.color, b.material.specular, b.material.shininess, still});
     }
     if (settings.grid && !bounds.empty()) {
         const double step = niceStep(std::max(bounds.extents().x(), bounds.extents().y()) * 1.4);

@@ -31,8 +31,9 @@ struct Camera {
 struct RenderObject {
     int mesh;  ///< index into RenderScene::meshes
     sdk::Pose pose;
-    Rgba color;
-    bool still = false;  ///< the same in every frame (a static obstacle): drawn once and reused
+    Rgba color;  ///< alpha < 1: drawn see-through, after the opaque objects
+    float specular = 0.18f, shininess = 32;
+    bool still = false;  ///< the same in every frame (a static opaque obstacle): drawn once and reused
 };
 
 struct Polyline {

@@ -71,13 +71,14 @@ const char* kMeshFs = R"(#version 330 core
 in vec3 n;
 uniform vec4 color;
 uniform vec3 lightA, lightB, viewDir;
+uniform float specular, shininess;
 out vec4 frag;
 void main() {
   vec3 nn = normalize(n);
   if (dot(nn, viewDir) > 0.0) nn = -nn;  // meshes may be open or wound either way: light both sides
   float d = 0.62 * max(dot(nn, -lightA), 0.0) + 0.28 * max(dot(nn, -lightB), 0.0);
   vec3 h = normalize(-lightA - viewDir);
-  float s = 0.18 * pow(max(dot(nn, h), 0.0), 32.0);
+  float s = specular * pow(max(dot(nn, h), 0.0), shininess);
   frag = vec4(color.rgb * (0.30 + d) + vec3(s), color.a);
 })";
 
@@ -219,6 +220,7 @@ public:
         gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
         drawMeshes(scene, viewProj, viewDir, false);
         drawOverlays(scene, viewProj);
+        drawTransparent(scene, viewProj, viewDir, cam.eye);
         // Resolve the samples into OSMesa's buffer and hand it out as RGB.
         gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
         gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
@@ -246,8 +248,40 @@ public:
     }
 
 private:
-    // The meshes whose `still` flag equals `still`.
+    // The opaque meshes whose `still` flag equals `still`.
     void drawMeshes(const RenderScene& scene, const Mat4& viewProj, const Eigen::Vector3f& viewDir, bool still) {
+        beginMeshes(viewProj, viewDir);
+        for (const auto& o : scene.objects)
+            if (o.still == still && o.color[3] >= 1) drawObject(scene, o);
+        gl_.Disable(GL_POLYGON_OFFSET_FILL);
+    }
+
+    // See-through meshes, farthest first, blended over everything drawn before them.
+    void drawTransparent(const RenderScene& scene, const Mat4& viewProj, const Eigen::Vector3f& viewDir,
+                         const sdk::Vec3& eye) {
+        std::vector<std::pair<double, const RenderObject*>> order;
+        for (const auto& o : scene.objects)
+            if (o.color[3] < 1) order.emplace_back(-(o.pose.position - eye).squaredNorm(), &o);
+        if (order.empty()) return;
+        std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        beginMeshes(viewProj, viewDir);
+        // Each object shows its nearest surface only (a depth pass first), as CAD viewers do:
+        // its hidden walls and triangle order do not show through.
+        gl_.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        gl_.DepthFunc(GL_LEQUAL);
+        for (const auto& [d, o] : order) {
+            gl_.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+            drawObject(scene, *o);
+            gl_.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+            gl_.Enable(GL_BLEND);
+            drawObject(scene, *o);
+            gl_.Disable(GL_BLEND);
+        }
+        gl_.DepthFunc(GL_LESS);
+        gl_.Disable(GL_POLYGON_OFFSET_FILL);
+    }
+
+    void beginMeshes(const Mat4& viewProj, const Eigen::Vector3f& viewDir) {
         gl_.UseProgram(meshProgram_);
         const Eigen::Vector3f la = Eigen::Vector3f(-0.35f, 0.45f, -0.82f).normalized();
         const Eigen::Vector3f lb = Eigen::Vector3f(0.6f, -0.3f, -0.4f).normalized();
@@ -257,20 +291,21 @@ private:
         gl_.Uniform3fv(loc(meshProgram_, "viewDir"), 1, viewDir.data());
         gl_.Enable(GL_POLYGON_OFFSET_FILL);
         gl_.PolygonOffset(1.0f, 1.0f);  // lines drawn on surfaces stay visible
-        for (const auto& o : scene.objects) {
-            if (o.still != still) continue;
-            const MeshBuffers& mb = upload(scene.meshes[o.mesh]);
-            Mat4 model = Mat4::Identity();
-            const Eigen::Matrix3f r = o.pose.orientation.toRotationMatrix().cast<float>();
-            model.block<3, 3>(0, 0) = r;
-            model.block<3, 1>(0, 3) = o.pose.position.cast<float>();
-            gl_.UniformMatrix4fv(loc(meshProgram_, "model"), 1, GL_FALSE, model.data());
-            gl_.UniformMatrix3fv(loc(meshProgram_, "normalMatrix"), 1, GL_FALSE, r.data());
-            gl_.Uniform4fv(loc(meshProgram_, "color"), 1, o.color.data());
-            gl_.BindVertexArray(mb.vao);
-            gl_.DrawArrays(GL_TRIANGLES, 0, mb.count);
-        }
-        gl_.Disable(GL_POLYGON_OFFSET_FILL);
+    }
+
+    void drawObject(const RenderScene& scene, const RenderObject& o) {
+        const MeshBuffers& mb = upload(scene.meshes[o.mesh]);
+        Mat4 model = Mat4::Identity();
+        const Eigen::Matrix3f r = o.pose.orientation.toRotationMatrix().cast<float>();
+        model.block<3, 3>(0, 0) = r;
+        model.block<3, 1>(0, 3) = o.pose.position.cast<float>();
+        gl_.UniformMatrix4fv(loc(meshProgram_, "model"), 1, GL_FALSE, model.data());
+        gl_.UniformMatrix3fv(loc(meshProgram_, "normalMatrix"), 1, GL_FALSE, r.data());
+        gl_.Uniform4fv(loc(meshProgram_, "color"), 1, o.color.data());
+        gl_.Uniform1f(loc(meshProgram_, "specular"), o.specular);
+        gl_.Uniform1f(loc(meshProgram_, "shininess"), o.shininess);
+        gl_.BindVertexArray(mb.vao);
+        gl_.DrawArrays(GL_TRIANGLES, 0, mb.count);
     }
 
     void drawOverlays(const RenderScene& scene, const Mat4& viewProj) {
@@ -302,6 +337,8 @@ private:
             mix(o.pose.position.data(), sizeof(double) * 3);
             mix(o.pose.orientation.coeffs().data(), sizeof(double) * 4);
             mix(o.color.data(), sizeof(float) * 4);
+            mix(&o.specular, sizeof(float));
+            mix(&o.shininess, sizeof(float));
         }
         return h == 0 ? 1 : h;
     }

@@ -56,6 +56,7 @@ private:
     void outputs(const nlohmann::json& j);
     void collisionPairs();
     std::array<float, 4> color(const sdk::ParamValues& v, const std::string& ptr, std::array<float, 4> dflt);
+    void material(const sdk::ParamValues& v, const std::string& ptr, sdk::Body& body);
     void addName(const std::string& name, const std::string& ptr);
 
     const StudyDocument& doc_;
@@ -160,6 +161,20 @@ std::array<float, 4> StudyCompiler::color(const sdk::ParamValues& v, const std::
         return dflt;
     }
     return {float(c->x()), float(c->y()), float(c->z()), 1.0f};
+}
+
+void StudyCompiler::material(const sdk::ParamValues& v, const std::string& ptr, sdk::Body& body) {
+    if (!v.has("material") || !v.get("material").is_object()) return;
+    const int before = diag_.errorCount();
+    const auto m = sdk::resolveParams(
+        {param("specular", ParamType::Double, "highlight strength").withDefault(double(body.material.specular)).range(0, 1),
+         param("shininess", ParamType::Double, "highlight exponent: higher is sharper").withDefault(double(body.material.shininess)).range(1, 512),
+         param("opacity", ParamType::Double, "1 opaque, 0 invisible").withDefault(1.0).range(0, 1)},
+        v.get("material"), childPointer(ptr, "material"), {}, nullptr, "material", diag_);
+    if (diag_.errorCount() != before) return;
+    body.material.specular = float(m.getDouble("specular"));
+    body.material.shininess = float(m.getDouble("shininess"));
+    body.color[3] = float(m.getDouble("opacity"));
 }
 
 std::shared_ptr<const sdk::Mesh> StudyCompiler::mesh(const nlohmann::json& j, const std::string& ptr,
@@ -291,7 +306,8 @@ void StudyCompiler::robot(const nlohmann::json& j, const std::string& ptr, std::
         param("mass", ParamType::Double, "overrides the mass from density").optional().above(0).inUnit("kg"),
         param("inertia", ParamType::Array, "[ixx, iyy, izz(, ixy, ixz, iyz)] about the centre of mass").optional(),
         param("center_of_mass", ParamType::Vec3, "in the mesh frame, m").optional(),
-        param("color", ParamType::Vec3, "linear RGB in [0, 1]").optional()};
+        param("color", ParamType::Vec3, "linear RGB in [0, 1]").optional(),
+        param("material", ParamType::Object, "{specular, shininess, opacity} for pictures").optional()};
     std::string name = "robot " + std::to_string(index);
     if (j.is_object() && j.contains("name") && j["name"].is_string()) name = j["name"].get<std::string>();
     const std::string owner = "robot \"" + name + "\"";
@@ -335,6 +351,7 @@ void StudyCompiler::robot(const nlohmann::json& j, const std::string& ptr, std::
     body.closed = sdk::isClosed(*body.mesh);
     body.initialPose = robot.start;
     body.color = color(v, ptr, kRobotColor);
+    material(v, ptr, body);
     massProperties(body, v, ptr);
     body.localBounds = sdk::bounds(*body.mesh);
     body.featureSize = sdk::smallestExtent(*body.mesh);
@@ -410,7 +427,8 @@ void StudyCompiler::obstacle(const nlohmann::json& j, const std::string& ptr) {
         param("pose", ParamType::Object, "pose at t = 0").withDefault(nlohmann::json::object()),
         param("solid", ParamType::Bool, "false: permeable, never collides").withDefault(true),
         param("motion", ParamType::Object, "motion script").optional(),
-        param("color", ParamType::Vec3, "linear RGB in [0, 1]").optional()};
+        param("color", ParamType::Vec3, "linear RGB in [0, 1]").optional(),
+        param("material", ParamType::Object, "{specular, shininess, opacity} for pictures").optional()};
     std::string name = "obstacle";
     if (j.is_object() && j.contains("name") && j["name"].is_string()) name = j["name"].get<std::string>();
     const std::string owner = "obstacle \"" + name + "\"";
@@ -428,6 +446,7 @@ void StudyCompiler::obstacle(const nlohmann::json& j, const std::string& ptr) {
     body.solid = v.getBool("solid");
     if (v.has("motion")) body.motion = motion(v.get("motion"), childPointer(ptr, "motion"));
     body.color = color(v, ptr, body.motion.isStatic() ? kObstacleColor : kMovingObstacleColor);
+    material(v, ptr, body);
     if (!body.mesh) return;
     body.meshHash = sdk::contentHash(*body.mesh);
     body.closed = sdk::isClosed(*body.mesh);

@@ -117,6 +117,49 @@ TEST(Render, GoldenSceneSnapshot) {
     expectGolden("scene_snapshot", s, autoCamera(bounds, 160.0 / 120.0));
 }
 
+Image renderOne(const RenderScene& s, const Camera& cam, int w = 80, int h = 60) {
+    std::string error;
+    auto r = Renderer::create(w, h, 1, error);
+    EXPECT_TRUE(r) << error;
+    Image img;
+    if (r) EXPECT_TRUE(r->render(s, cam, img, error)) << error;
+    return img;
+}
+
+// Opacity a over a white background: every channel is a * opaque + (1 - a) * 255.
+TEST(Render, SeeThroughObjectsBlendOverWhatIsBehind) {
+    Camera cam;
+    cam.eye = {0, -3, 0};
+    RenderScene s = single(sdk::makeBox({1, 1, 1}), {}, {0.8f, 0.2f, 0.1f, 1});
+    const Image opaque = renderOne(s, cam);
+    s.objects[0].color[3] = 0.25f;
+    const Image seeThrough = renderOne(s, cam);
+    ASSERT_EQ(opaque.rgb.size(), seeThrough.rgb.size());
+    const std::size_t centre = (std::size_t(30) * 80 + 40) * 3;
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(seeThrough.rgb[centre + c], 0.25 * opaque.rgb[centre + c] + 0.75 * 255, 1.5) << c;  // 8-bit rounding
+    EXPECT_LT(opaque.rgb[centre + 2], 128);  // the box is really there
+}
+
+// A mirror-like highlight (specular 1, the half vector along the normal) brightens the face the
+// camera looks straight at; specular 0 leaves only the diffuse colour.
+TEST(Render, SpecularStrengthAndShininessShapeTheHighlight) {
+    Camera cam;
+    cam.eye = {0, -3, 0};
+    RenderScene s = single(sdk::makeBox({1, 1, 1}), {}, {0.3f, 0.3f, 0.3f, 1});
+    s.objects[0].specular = 0;
+    const Image matte = renderOne(s, cam);
+    s.objects[0].specular = 1;
+    s.objects[0].shininess = 1;
+    const Image broad = renderOne(s, cam);
+    s.objects[0].shininess = 512;
+    const Image sharp = renderOne(s, cam);
+    const std::size_t centre = (std::size_t(30) * 80 + 40) * 3;
+    EXPECT_GT(broad.rgb[centre], matte.rgb[centre] + 20);
+    // The face's normal is far from the half vector of the key light: a sharp highlight is gone.
+    EXPECT_NEAR(sharp.rgb[centre], matte.rgb[centre], 1.0);
+}
+
 // A sphere of radius R at distance D seen with vertical field of view fov covers a disc of
 // radius H/2 * tan(asin(R/D)) / tan(fov/2) pixels.
 TEST(Render, ProjectedSizeOfASphereMatchesTheCamera) {

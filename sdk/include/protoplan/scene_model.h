@@ -58,6 +58,12 @@ struct MotionScript {
 
 enum class BodyRole { Robot, Obstacle };
 
+/// Surface appearance beyond the colour: a Blinn-Phong highlight.
+struct Material {
+    float specular = 0.18f;  ///< highlight strength in [0, 1]
+    float shininess = 32;    ///< highlight exponent in [1, 512]: higher is smaller and sharper
+};
+
 /// A rigid body (or, for deformable robots, the rest shape of one). Mass properties are in the
 /// mesh frame: `centerOfMass` is a point of the mesh frame, `inertia` is about the centre of
 /// mass with mesh-frame axes.
@@ -75,7 +81,8 @@ struct Body {
     Vec3 centerOfMass = Vec3::Zero();
     Mat3 inertia = Mat3::Identity();
     MotionScript motion;  ///< obstacles only
-    std::array<float, 4> color{0.7f, 0.7f, 0.7f, 1.0f};  ///< linear RGBA in [0, 1]
+    std::array<float, 4> color{0.7f, 0.7f, 0.7f, 1.0f};  ///< linear RGBA in [0, 1]; alpha is the opacity
+    Material material;       ///< how the renderer shades it (colour aside)
     Aabb localBounds;        ///< of the mesh, mesh frame
     double featureSize = 0;  ///< smallestExtent(mesh), m
     double boundingRadius = 0;  ///< of the mesh about the centre of mass, m
