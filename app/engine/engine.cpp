@@ -228,6 +228,13 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
     record(result);
     const double h = model_.simulation.timeStep;
     const std::int64_t clearanceEvery = model_.outputs.value("clearance_every", 1);
+    RunResult::Series::Extra* jointSeries = nullptr;
+    if (std::any_of(model_.joints.begin(), model_.joints.end(),
+                    [](const sdk::Joint& j) { return j.type == sdk::JointType::Revolute && j.limited; })) {
+        result.maxJointLimitExcess = 0;
+        result.series.extra.push_back({"joint_limit_excess", "Largest joint-limit violation", "rad", {}});
+        jointSeries = &result.series.extra.back();
+    }
     SoftForceField forces(model_, *c_.collision, c_.soft);
     sdk::ConstraintContext cctx{model_, previous_, state_, *c_.collision, h, points_.get()};
     sdk::SolverContext sctx{cctx, c_.hard};
@@ -292,6 +299,13 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
             for (const auto& ct : res.contacts) result.maxPenetration = std::max(result.maxPenetration, ct.depth);
         }
         releaseInitialContacts(result);
+        if (jointSeries) {
+            state_.copyPoses(poses_);
+            double excess = 0;
+            for (const auto& j : model_.joints) excess = std::max(excess, model_.jointLimitExcess(j, poses_));
+            result.maxJointLimitExcess = std::max(result.maxJointLimitExcess, excess);
+            jointSeries->values.push_back(excess);
+        }
         if (clearanceEvery > 0 && state_.step % clearanceEvery == 0) measureClearance(result);
         updateRobots(failure);
         if (sr.status == sdk::SolverStatus::Infeasible && failure.empty())

@@ -51,6 +51,7 @@ struct RunResult {
     double minClearance = -1;  ///< -1: never measured
     double maxPenetration = 0;
     double maxHardResidual = 0;
+    double maxJointLimitExcess = -1;  ///< rad beyond a revolute joint's limits; -1: no limited joints
     std::int64_t cappedSteps = 0;
     std::int64_t contactSteps = 0;
     std::vector<RobotOutcome> robots;
@@ -66,6 +67,13 @@ struct RunResult {
     struct Series {
         std::vector<double> time, stepMs, distanceToGoal, minClearance, residual;
         std::vector<int> contacts;
+        /// Series a study has beyond the common ones (joint-limit excess where joints are
+        /// limited, ...): each plotted by the report under its title.
+        struct Extra {
+            std::string name, title, unit;
+            std::vector<double> values;
+        };
+        std::vector<Extra> extra;
     } series;
 };
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 namespace protoplan::app {
 namespace {
@@ -166,6 +167,16 @@ std::string writeReport(const std::string& runDir) {
     chart("plot-residual", "Hard-constraint residual after relaxation", "hard_residual", "residual (sum, m or 1 per colliding pair)", false, "#b5461b");
     chart("plot-step-time", "Wall time per step", "step_ms", "step time (ms)", false, "#6b3fa0");
     chart("plot-contacts", "Contacts resolved per step", "contacts", "contacts", false, "#8a6d00");
+    // The study's own series, each on a chart of its own.
+    const std::set<std::string> common = {"step", "time", "step_ms", "distance_to_goal", "min_clearance", "hard_residual", "contacts"};
+    const auto& all = series.value("series", nlohmann::json::object());
+    for (auto it = all.begin(); it != all.end(); ++it) {
+        if (common.count(it.key())) continue;
+        const std::string unit = series.value("units", nlohmann::json::object()).value(it.key(), "");
+        const std::string title = series.value("titles", nlohmann::json::object()).value(it.key(), it.key());
+        const std::string id = "plot-" + it.key(), label = it.key() + (unit.empty() ? "" : " (" + unit + ")");
+        chart(id.c_str(), title.c_str(), it.key().c_str(), label.c_str(), false, "#0f7c7c");
+    }
 
     // Provenance.
     h += "<h2>Provenance and parameters</h2><table id=\"components\"><tr><th>kind</th><th>name</th><th>version</th><th>parameters</th></tr>";

@@ -29,7 +29,7 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
         initial.push_back({{"bodies", {model.bodies[rel.pair.first].name, model.bodies[rel.pair.second].name}},
                            {"released_at_step", rel.step >= 0 ? nlohmann::json(rel.step) : nlohmann::json(nullptr)}});
     const float maxMs = r.stepMs.empty() ? 0.0f : *std::max_element(r.stepMs.begin(), r.stepMs.end());
-    return {{"status", r.status},
+    nlohmann::json out = {{"status", r.status},
             {"reason", r.reason},
             {"study", model.name},
             {"steps", r.steps},
@@ -49,6 +49,8 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
             {"robots", robots},
             {"initial_contacts", initial},
             {"provenance", provenance}};
+    if (r.maxJointLimitExcess >= 0) out["max_joint_limit_violation_rad"] = r.maxJointLimitExcess;
+    return out;
 }
 
 }  // namespace protoplan::app

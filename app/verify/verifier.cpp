@@ -22,27 +22,7 @@ double vertexMotion(const sdk::Body& body, const sdk::Pose& a, const sdk::Pose& 
     return (b.position - a.position).norm() + sdk::angleBetween(a.orientation, b.orientation) * reach;
 }
 
-sdk::Vec3 perpendicular(const sdk::Vec3& a) {
-    const sdk::Vec3 t = std::abs(a.x()) < 0.9 ? sdk::Vec3::UnitX() : sdk::Vec3::UnitY();
-    return a.cross(t).normalized();
-}
-
 }  // namespace
-
-double jointAngle(const sdk::SceneModel& model, const sdk::Joint& j, const std::vector<sdk::Pose>& poses) {
-    const sdk::Pose parentNow = j.parent >= 0 ? poses[j.parent] : sdk::Pose{};
-    const sdk::Pose parentStart = j.parent >= 0 ? model.bodies[j.parent].initialPose : sdk::Pose{};
-    // A direction normal to the axis, fixed in the parent and in the child at the start.
-    const sdk::Vec3 axisLocal = (j.origin.orientation * j.axis).normalized();  // parent frame
-    const sdk::Vec3 refParent = perpendicular(axisLocal);
-    const sdk::Vec3 refWorldStart = parentStart.orientation * refParent;
-    const sdk::Vec3 refChild = model.bodies[j.child].initialPose.orientation.conjugate() * refWorldStart;
-    const sdk::Vec3 a = parentNow.orientation * axisLocal;
-    sdk::Vec3 u1 = parentNow.orientation * refParent, u2 = poses[j.child].orientation * refChild;
-    u1 -= a * a.dot(u1);
-    u2 -= a * a.dot(u2);
-    return std::atan2(a.dot(u1.cross(u2)), u1.dot(u2));
-}
 
 VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
                               sdk::CollisionWorld& world, const VerifyOptions& options) {
@@ -112,7 +92,7 @@ VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
         release();
         for (const auto& j : model.joints) {
             if (j.type != sdk::JointType::Revolute || !j.limited) continue;
-            const double q = jointAngle(model, j, s.poses);
+            const double q = model.jointAngle(j, s.poses);
             const double excess = std::max(q - j.upper, j.lower - q);
             rep.worstJointExcess = std::max(rep.worstJointExcess, std::max(0.0, excess));
             if (excess > options.jointTolerance) {

@@ -21,10 +21,6 @@ struct VerifyOptions {
     double jointTolerance = 1e-4;  ///< rad beyond a limit that still counts as within it
 };
 
-/// Angle of a revolute joint (rad): the child's turn about the joint axis relative to the
-/// parent since the start configuration (joint position 0).
-double jointAngle(const sdk::SceneModel& model, const sdk::Joint& joint, const std::vector<sdk::Pose>& poses);
-
 struct VerifyReport {
     std::size_t states = 0;
     std::size_t motions = 0;

@@ -68,6 +68,27 @@ std::size_t SceneModel::triangleCount() const {
     return n;
 }
 
+double SceneModel::jointAngle(const Joint& j, const std::vector<Pose>& poses) const {
+    const Pose parentNow = j.parent >= 0 ? poses[j.parent] : Pose{};
+    const Pose parentStart = j.parent >= 0 ? bodies[j.parent].initialPose : Pose{};
+    // A direction normal to the axis, fixed in the parent and in the child at the start.
+    const Vec3 axisLocal = (j.origin.orientation * j.axis).normalized();  // parent frame
+    const Vec3 refParent = axisLocal.cross(std::abs(axisLocal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).normalized();
+    const Vec3 refWorldStart = parentStart.orientation * refParent;
+    const Vec3 refChild = bodies[j.child].initialPose.orientation.conjugate() * refWorldStart;
+    const Vec3 a = parentNow.orientation * axisLocal;
+    Vec3 u1 = parentNow.orientation * refParent, u2 = poses[j.child].orientation * refChild;
+    u1 -= a * a.dot(u1);
+    u2 -= a * a.dot(u2);
+    return std::atan2(a.dot(u1.cross(u2)), u1.dot(u2));
+}
+
+double SceneModel::jointLimitExcess(const Joint& j, const std::vector<Pose>& poses) const {
+    if (j.type != JointType::Revolute || !j.limited) return 0;
+    const double q = jointAngle(j, poses);
+    return std::max(0.0, std::max(q - j.upper, j.lower - q));
+}
+
 std::vector<Pose> RunState::poses() const {
     std::vector<Pose> out;
     copyPoses(out);

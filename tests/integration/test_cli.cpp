@@ -189,6 +189,15 @@ TEST(Cli, JointsAreEnforcedAndTheirLimitsVerified) {
     const CliResult r = runCli({"run", QString::fromStdString(study), "--out", QString::fromStdString(out), "--quiet"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(readFile(out + "/run.log").find("engine: hard joints(1 joints, 4 point constraints)"), std::string::npos);
+    // The joint-limit metric, its series and its plot.
+    const auto m = readJson(out + "/metrics.json");
+    ASSERT_TRUE(m.contains("max_joint_limit_violation_rad"));
+    EXPECT_LE(m["max_joint_limit_violation_rad"].get<double>(), 1e-4);  // verify's default tolerance
+    const auto series = readJson(out + "/series.json");
+    EXPECT_EQ(series["series"]["joint_limit_excess"].size(), m["steps"].get<std::size_t>());
+    EXPECT_EQ(series["units"]["joint_limit_excess"], "rad");
+    ASSERT_EQ(runCli({"report", QString::fromStdString(out)}).exitCode, 0);
+    EXPECT_NE(readFile(out + "/report.html").find("id=\"plot-joint_limit_excess\""), std::string::npos);
     const CliResult v = runCli({"verify", QString::fromStdString(study), QString::fromStdString(out + "/trajectory.json")});
     EXPECT_EQ(v.exitCode, 0) << v.out;
     EXPECT_NE(v.out.find("joint limits: 1 limited joints checked"), std::string::npos) << v.out;

@@ -122,7 +122,9 @@ Image renderOne(const RenderScene& s, const Camera& cam, int w = 80, int h = 60)
     auto r = Renderer::create(w, h, 1, error);
     EXPECT_TRUE(r) << error;
     Image img;
-    if (r) EXPECT_TRUE(r->render(s, cam, img, error)) << error;
+    if (r) {
+        EXPECT_TRUE(r->render(s, cam, img, error)) << error;
+    }
     return img;
 }
 

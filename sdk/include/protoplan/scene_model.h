@@ -182,6 +182,12 @@ struct SceneModel {
     std::vector<std::pair<int, int>> pairsOf(int body) const;
     /// Total triangle count of all bodies.
     std::size_t triangleCount() const;
+    /// The angle of a revolute or continuous joint in `poses` (one per body): the child's turn
+    /// about the joint axis relative to the parent since t = 0, in (-pi, pi], rad.
+    double jointAngle(const Joint& joint, const std::vector<Pose>& poses) const;
+    /// How far a limited revolute joint is outside its limits in `poses`, rad (0 within them
+    /// or for any other joint).
+    double jointLimitExcess(const Joint& joint, const std::vector<Pose>& poses) const;
 };
 
 }  // namespace protoplan::sdk
