@@ -2,12 +2,17 @@
 configure_file(build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.h @ONLY)
 
 # Rendering: the scene snapshot, frames and video (OpenCV: only the components it needs — never
-# highgui, which drags in libOpenGL; TOOLCHAIN.md, traps 1 and 7) and one renderer backend.
+# highgui, which drags in libOpenGL; TOOLCHAIN.md, traps 1 and 7) and one renderer backend. They
+# go into a module of their own, lib/protoplan/protoplan_render.so, that the host loads only
+# when pictures are asked for: OSMesa (LLVM) and OpenCV's codecs are ~230 shared libraries,
+# 80 ms of dynamic linking that every `protoplan` command would otherwise pay.
 add_library(protoplan_render STATIC render/render_scene.cpp render/frames.cpp render/image_io.cpp)
+set_target_properties(protoplan_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(protoplan_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(protoplan_render PUBLIC protoplan::sdk PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 
 add_library(protoplan_renderer_none STATIC render/renderer_none.cpp)
+set_target_properties(protoplan_renderer_none PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(protoplan_renderer_none PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(protoplan_renderer_none PUBLIC protoplan::sdk)
 
@@ -21,11 +26,22 @@ if(PROTOPLAN_WITH_OSMESA)
 endif()
 if(PROTOPLAN_WITH_OSMESA)
   add_library(protoplan_renderer STATIC render/renderer_osmesa.cpp)
+  set_target_properties(protoplan_renderer PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_include_directories(protoplan_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(protoplan_renderer PUBLIC protoplan::sdk PRIVATE PkgConfig::OSMESA)
 else()
   add_library(protoplan_renderer ALIAS protoplan_renderer_none)
 endif()
+
+add_library(protoplan_render_module MODULE render/render_module_entry.cpp)
+target_include_directories(protoplan_render_module PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(protoplan_render_module PRIVATE protoplan_render protoplan_renderer)
+set_target_properties(protoplan_render_module PROPERTIES
+  OUTPUT_NAME protoplan_render PREFIX ""
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY}/protoplan
+  CXX_VISIBILITY_PRESET hidden
+  INSTALL_RPATH "$ORIGIN/..")
+install(TARGETS protoplan_render_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/protoplan)
 
 add_library(protoplan_host STATIC
   cli/cli.cpp
@@ -47,14 +63,18 @@ add_library(protoplan_host STATIC
   report/series.cpp
   report/svg_chart.cpp
   report/trajectory.cpp
+  render/pictures.cpp
+  render/render_module.cpp
   study/study_compiler.cpp
   study/study_document.cpp
   verify/verifier.cpp)
 target_include_directories(protoplan_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                  ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(protoplan_host PUBLIC protoplan::sdk Qt6::Core protoplan_render protoplan_renderer)
+target_link_libraries(protoplan_host PUBLIC protoplan::sdk Qt6::Core)
+target_compile_definitions(protoplan_host PRIVATE PROTOPLAN_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 
 add_executable(protoplan main.cpp)
 target_link_libraries(protoplan PRIVATE protoplan_host)
+add_dependencies(protoplan protoplan_render_module)
 set_target_properties(protoplan PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS protoplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,7 +2,7 @@
 #include "cli/options.h"
 
 #include "plugins/plugin_registry.h"
-#include "render/frames.h"
+#include "render/render_module.h"
 #include "report/trajectory.h"
 #include "study/study_loader.h"
 
@@ -56,7 +56,7 @@ int cmdRender(const QStringList& args) {
         std::fprintf(stderr, "protoplan render: the study asks for no frames or video; give --every N\n");
         return kExitBadInput;
     }
-    const PictureResult r = renderPictures(*study.model, *trajectory, pictures, o.value("out").toStdString(), view, every);
+    const PictureResult r = renderPicturesInModule({*study.model, *trajectory, pictures, o.value("out").toStdString(), view, every});
     if (!r.error.empty()) {
         std::fprintf(stderr, "protoplan render: %s\n", r.error.c_str());
         return r.error.rfind("no view named", 0) == 0 ? kExitBadInput : kExitInternal;

@@ -5,7 +5,7 @@
 #include "engine/engine.h"
 #include "plugins/plugin_registry.h"
 #include "protoplan/io.h"
-#include "render/frames.h"
+#include "render/render_module.h"
 #include "report/html_report.h"
 #include "report/metrics.h"
 #include "report/series.h"
@@ -176,7 +176,7 @@ int cmdRun(const QStringList& args) {
     nlohmann::json metrics = metricsJson(model, result, prov, startup);
     if (err.empty() && (pictures.frames || pictures.video)) {
         if (!quiet) std::fprintf(stderr, "rendering frames and video...\n");
-        const PictureResult pr = renderPictures(model, result.trajectory, pictures, out);
+        const PictureResult pr = renderPicturesInModule({model, result.trajectory, pictures, out, std::nullopt, std::nullopt});
         metrics["outputs"] = pictureJson(pr);
         log.line("render: " + std::to_string(pr.rendered) + " images in " + std::to_string(pr.renderSeconds) + " s, encoding " +
                  std::to_string(pr.encodeSeconds) + " s" + (pr.video.empty() ? "" : ", video " + pr.video + " (" + pr.codec + ")"));

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Runs a study N times and prints the medians of its metrics: start-up (plugin discovery,
 study load, prepare, and the whole process for --max-steps 0), per-step time and the phase
-breakdown. Used for docs/benchmarks.md.
+breakdown, and the share of the whole run's wall time spent making pictures (rendering and
+encoding the frames and video the study asks for). Used for docs/benchmarks.md.
 
 usage: study_figures.py PROTOPLAN STUDY [N]
 """
@@ -14,14 +15,16 @@ import time
 
 exe, study = sys.argv[1], sys.argv[2]
 n = int(sys.argv[3]) if len(sys.argv) > 3 else 5
-runs, process_ms = [], []
+runs, process_ms, run_ms = [], [], []
 with tempfile.TemporaryDirectory() as tmp:
     for i in range(n):
         t0 = time.perf_counter()
         subprocess.run([exe, "run", study, "--out", f"{tmp}/zero{i}", "--quiet", "--max-steps", "0"],
                        check=False, capture_output=True)
         process_ms.append((time.perf_counter() - t0) * 1e3)
+        t0 = time.perf_counter()
         subprocess.run([exe, "run", study, "--out", f"{tmp}/run{i}", "--quiet"], check=True)
+        run_ms.append((time.perf_counter() - t0) * 1e3)
         runs.append(json.load(open(f"{tmp}/run{i}/metrics.json")))
 
 
@@ -48,3 +51,12 @@ if raw > 0:
 for k in m0['startup_ms']:
     print(f"startup {k:10s} {med(lambda m, k=k: m['startup_ms'][k]):7.2f} ms")
 print(f"whole process with --max-steps 0: {statistics.median(process_ms):.1f} ms")
+print(f"whole run (exec to exit, every output): {statistics.median(run_ms):.0f} ms")
+if 'outputs' in m0:
+    o = m0['outputs']
+    pics = [m['outputs']['render_ms'] + m['outputs']['encode_ms'] for m in runs]
+    share = statistics.median(100 * p / w for p, w in zip(pics, run_ms))
+    print(f"pictures: {o['images_rendered']} images ({len(o['frames'])} frames, {o.get('video_frames', 0)} video frames, "
+          f"{o.get('codec', 'no video')}); render {med(lambda m: m['outputs']['render_ms']):.0f} ms "
+          f"({med(lambda m: m['outputs']['render_ms']) / o['images_rendered']:.1f} ms/image), "
+          f"encode {med(lambda m: m['outputs']['encode_ms']):.0f} ms; share of the whole run: {share:.1f} %")

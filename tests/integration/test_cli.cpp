@@ -287,4 +287,21 @@ TEST_F(PegRun, ReportRebuildsFromTheRunDirectoryAndRenderReRenders) {
                       QString::fromStdString(again), "--view", "nope"}).exitCode, 2);
 }
 
+// Without its rendering module protoplan still plans and writes everything else, and says why
+// the pictures are missing (metrics.json, stderr) — the exit code stays the planning's.
+TEST(Cli, AMissingRenderingModuleCostsOnlyThePictures) {
+    const std::string out = freshDir("no_render_module");
+    qputenv("PROTOPLAN_RENDER_MODULE", "/nonexistent/protoplan_render.so");
+    const CliResult r = runCli({"run", QString::fromStdString(kPegStudy), "--out", QString::fromStdString(out), "--quiet"});
+    qunsetenv("PROTOPLAN_RENDER_MODULE");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const std::string why = "the rendering module could not be loaded: /nonexistent/protoplan_render.so (missing)";
+    EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+    const auto m = readJson(out + "/metrics.json");
+    EXPECT_EQ(m["status"], "reached_goal");
+    EXPECT_EQ(m["outputs"]["render_error"], why);
+    EXPECT_EQ(listDir(out), (std::vector<std::string>{"metrics.json", "report.html", "run.log", "series.json", "trajectory.csv", "trajectory.json"}));
+    EXPECT_NE(readFile(out + "/report.html").find(why), std::string::npos);
+}
+
 }  // namespace

@@ -1,0 +1,24 @@
+// The rendering module's entry points (render_module.h).
+#include "render/frames.h"
+#include "render/render_module.h"
+
+#include <exception>
+
+extern "C" {
+
+__attribute__((visibility("default"))) const char* protoplan_render_build() {
+    static const std::string id = protoplan::app::renderBuildIdentity();
+    return id.c_str();
+}
+
+__attribute__((visibility("default"))) void protoplan_render_pictures(const protoplan::app::RenderRequest& q,
+                                                                      protoplan::app::PictureResult& out) {
+    try {
+        out = protoplan::app::renderPictures(q.model, q.trajectory, q.outputs, q.outDir, q.view, q.every);
+    } catch (const std::exception& e) {
+        out = {};
+        out.error = std::string("rendering failed: ") + e.what();
+    }
+}
+
+}  // extern "C"
