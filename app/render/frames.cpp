@@ -17,10 +17,13 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 }  // namespace
 
 std::vector<Camera> cameras(const RenderSettings& settings, const sdk::Aabb& bounds) {
-    if (!settings.views.empty()) return settings.views;
-    Camera c = autoCamera(bounds, double(settings.width) / settings.height);
-    c.name = "main";
-    return {c};
+    std::vector<Camera> out = settings.views;
+    if (out.empty()) {
+        out.push_back(autoCamera(bounds, double(settings.width) / settings.height));
+        out.back().name = "main";
+    }
+    for (auto& c : out) setClipPlanes(c, bounds);
+    return out;
 }
 
 PictureResult renderPictures(const sdk::SceneModel& model, const Trajectory& t, const PictureOutputs& o,

@@ -1,6 +1,7 @@
 #include "render/render_scene.h"
 
 #include <cmath>
+#include <limits>
 #include <map>
 
 namespace protoplan::app {
@@ -56,6 +57,36 @@ double niceStep(double span) {
 
 }  // namespace
 
+GridLayout gridLayout(const sdk::Aabb& bounds) {
+    GridLayout g;
+    g.step = niceStep(std::max(bounds.extents().x(), bounds.extents().y()) * 1.4);
+    g.half = g.step * 12;
+    g.z = bounds.min.z() - 1e-4 * bounds.extents().norm();
+    const sdk::Vec3 c = bounds.center();
+    g.x0 = std::round(c.x() / g.step) * g.step;
+    g.y0 = std::round(c.y() / g.step) * g.step;
+    return g;
+}
+
+void setClipPlanes(Camera& cam, const sdk::Aabb& bounds) {
+    if (bounds.empty()) return;
+    sdk::Aabb all = bounds;
+    const GridLayout g = gridLayout(bounds);
+    all.extend(sdk::Vec3(g.x0 - g.half, g.y0 - g.half, g.z));
+    all.extend(sdk::Vec3(g.x0 + g.half, g.y0 + g.half, g.z));
+    const sdk::Vec3 f = (cam.target - cam.eye).normalized();
+    double lo = std::numeric_limits<double>::infinity(), hi = 0;
+    for (int k = 0; k < 8; ++k) {
+        const sdk::Vec3 p((k & 1) ? all.max.x() : all.min.x(), (k & 2) ? all.max.y() : all.min.y(),
+                          (k & 4) ? all.max.z() : all.min.z());
+        const double depth = (p - cam.eye).dot(f);
+        lo = std::min(lo, depth);
+        hi = std::max(hi, depth);
+    }
+    cam.farPlane = std::max(hi, 1e-6) * 1.05;
+    cam.nearPlane = std::max(lo * 0.95, cam.farPlane * 1e-4);
+}
+
 RenderScene snapshot(const sdk::SceneModel& model, const Trajectory& t, std::size_t index,
                      const RenderSettings& settings, const sdk::Aabb& bounds) {
     RenderScene scene;
@@ -71,14 +102,11 @@ RenderScene snapshot(const sdk::SceneModel& model, const Trajectory& t, std::siz
         scene.objects.push_back({it->second, s.poses[i], b.color, b.material.specular, b.material.shininess, still});
     }
     if (settings.grid && !bounds.empty()) {
-        const double step = niceStep(std::max(bounds.extents().x(), bounds.extents().y()) * 1.4);
-        const double z = bounds.min.z() - 1e-4 * bounds.extents().norm();
-        const sdk::Vec3 c = bounds.center();
-        const double half = step * 12;
+        const GridLayout g = gridLayout(bounds);
+        const double step = g.step, half = g.half, z = g.z, x0 = g.x0, y0 = g.y0;
         Polyline grid;
         grid.strip = false;
         grid.color = {0.78f, 0.78f, 0.76f, 1};
-        const double x0 = std::round(c.x() / step) * step, y0 = std::round(c.y() / step) * step;
         for (int k = -12; k <= 12; ++k) {
             grid.points.push_back({x0 + k * step, y0 - half, z});
             grid.points.push_back({x0 + k * step, y0 + half, z});

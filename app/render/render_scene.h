@@ -25,7 +25,7 @@ struct Camera {
     sdk::Vec3 target = sdk::Vec3::Zero();
     sdk::Vec3 up = sdk::Vec3::UnitZ();
     double fovDeg = 40;  ///< vertical field of view
-    double nearPlane = 0, farPlane = 0;  ///< 0: from the scene's size
+    double nearPlane = 0, farPlane = 0;  ///< 0: from the objects of each frame
 };
 
 struct RenderObject {
@@ -70,6 +70,16 @@ sdk::Aabb sceneBounds(const sdk::SceneModel& model, const Trajectory& t);
 
 /// A camera looking at `bounds` from the front-right, above, so that it fills the frame.
 Camera autoCamera(const sdk::Aabb& bounds, double aspect, double fovDeg = 40);
+
+/// The ground grid under `bounds`: 25 lines each way, `step` apart, centred near the box.
+struct GridLayout {
+    double step = 0, half = 0, z = 0, x0 = 0, y0 = 0;
+};
+GridLayout gridLayout(const sdk::Aabb& bounds);
+
+/// Near and far planes that hold everything a trajectory with these bounds can show (its
+/// bodies and the grid), the same for every frame so the still layer is reused.
+void setClipPlanes(Camera& camera, const sdk::Aabb& bounds);
 
 /// The snapshot of state `index` of the trajectory: bodies at their poses; each robot's trace up
 /// to that state and its guiding path; contacts of that state; a ground grid under `bounds`.

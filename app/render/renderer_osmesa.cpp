@@ -5,6 +5,7 @@
 #include <GL/osmesa.h>
 #include <GL/glcorearb.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -206,18 +207,24 @@ public:
         gl_.Enable(GL_PROGRAM_POINT_SIZE);
         // Objects that are the same in every frame are drawn once into a layer of their own
         // (colour and depth) and copied in for the next frames with the same camera.
-        const std::size_t key = stillKey(scene, cam, viewProj);
-        if (key != stillKey_) {
-            gl_.BindFramebuffer(GL_FRAMEBUFFER, stillFbo_);
-            gl_.ClearColor(scene.background[0], scene.background[1], scene.background[2], 1);
+        // (Frames of one camera share their clip planes — setClipPlanes() — or the key changes.)
+        gl_.ClearColor(scene.background[0], scene.background[1], scene.background[2], 1);
+        if (std::any_of(scene.objects.begin(), scene.objects.end(), [](const RenderObject& o) { return o.still; })) {
+            const std::size_t key = stillKey(scene, cam, viewProj);
+            if (key != stillKey_) {
+                gl_.BindFramebuffer(GL_FRAMEBUFFER, stillFbo_);
+                gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+                drawMeshes(scene, viewProj, viewDir, true);
+                stillKey_ = key;
+            }
+            gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, stillFbo_);
+            gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_);
+            gl_.BlitFramebuffer(0, 0, w_, h_, 0, 0, w_, h_, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+            gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+        } else {
+            gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
             gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-            drawMeshes(scene, viewProj, viewDir, true);
-            stillKey_ = key;
         }
-        gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, stillFbo_);
-        gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_);
-        gl_.BlitFramebuffer(0, 0, w_, h_, 0, 0, w_, h_, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
-        gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
         drawMeshes(scene, viewProj, viewDir, false);
         drawOverlays(scene, viewProj);
         drawTransparent(scene, viewProj, viewDir, cam.eye);
