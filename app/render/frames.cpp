@@ -32,7 +32,9 @@ PictureResult renderPictures(const sdk::SceneModel& model, const Trajectory& t, 
     PictureResult r;
     if ((!o.frames && !o.video && !everyOverride) || t.states.empty()) return r;
     std::string error;
+    const auto setup = Clock::now();
     auto renderer = Renderer::create(o.settings.width, o.settings.height, o.settings.samples, error);
+    r.setupSeconds = since(setup);
     if (!renderer) {
         r.error = error;
         return r;

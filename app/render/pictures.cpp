@@ -52,7 +52,7 @@ PictureOutputs pictureOutputs(const nlohmann::json& o) {
 
 nlohmann::json pictureJson(const PictureResult& r) {
     nlohmann::json j = {{"frames", r.frames}, {"frame_steps", r.frameSteps}, {"keyframes", r.keyframes},
-                        {"render_ms", r.renderSeconds * 1e3}, {"encode_ms", r.encodeSeconds * 1e3}, {"images_rendered", r.rendered}};
+                        {"setup_ms", r.setupSeconds * 1e3}, {"render_ms", r.renderSeconds * 1e3}, {"encode_ms", r.encodeSeconds * 1e3}, {"images_rendered", r.rendered}};
     if (!r.video.empty()) {
         j["video"] = r.video;
         j["codec"] = r.codec;

@@ -35,6 +35,7 @@ struct PictureResult {
     std::string codec;
     int videoFrames = 0;
     double renderSeconds = 0, encodeSeconds = 0;
+    double setupSeconds = 0;  ///< loading the module and creating the renderer
     int rendered = 0;  ///< images rendered (frames and video)
     std::string error;  ///< why pictures are missing, empty when all were made
 };

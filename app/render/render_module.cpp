@@ -4,6 +4,8 @@
 #include <QFileInfo>
 #include <QLibrary>
 
+#include <chrono>
+
 namespace protoplan::app {
 
 std::vector<std::string> renderModuleCandidates() {
@@ -25,6 +27,7 @@ PictureResult renderPicturesInModule(const RenderRequest& request) {
     static RenderPicturesFn render = nullptr;
     static std::string loadError;
     PictureResult result;
+    const auto start = std::chrono::steady_clock::now();
     if (!render && loadError.empty()) {
         std::string tried;
         for (const auto& path : renderModuleCandidates()) {
@@ -56,7 +59,9 @@ PictureResult renderPicturesInModule(const RenderRequest& request) {
         result.error = loadError;
         return result;
     }
+    const double load = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     render(request, result);
+    result.setupSeconds += load;
     return result;
 }
 

@@ -117,7 +117,7 @@ std::string writeReport(const std::string& runDir) {
         {"joint-limit violations (largest)", m.contains("max_joint_limit_violation_rad") ? fmt(m["max_joint_limit_violation_rad"], "rad") : "none in this study"},
         {"polygons / bodies / constraints", fmt(m.value("polygons", nlohmann::json())) + " / " + fmt(m.value("bodies", nlohmann::json())) +
                                                 " / " + fmt(m.value("constraints", nlohmann::json()))},
-        {"rendering (frames, video)", out.contains("render_ms") ? fmt(out["render_ms"], "ms") + " render, " + fmt(out.value("encode_ms", nlohmann::json()), "ms") + " encode" : "—"}};
+        {"rendering (frames, video)", out.contains("render_ms") ? fmt(out.value("setup_ms", nlohmann::json()), "ms") + " set-up, " + fmt(out["render_ms"], "ms") + " render, " + fmt(out.value("encode_ms", nlohmann::json()), "ms") + " encode" : "—"}};
     h += "<h2>Numbers</h2><table id=\"numbers\">";
     for (const auto& [k, v] : rows) h += "<tr><th>" + escapeHtml(k) + "</th><td>" + v + "</td></tr>";
     h += "</table>\n";

@@ -54,9 +54,10 @@ print(f"whole process with --max-steps 0: {statistics.median(process_ms):.1f} ms
 print(f"whole run (exec to exit, every output): {statistics.median(run_ms):.0f} ms")
 if 'outputs' in m0:
     o = m0['outputs']
-    pics = [m['outputs']['render_ms'] + m['outputs']['encode_ms'] for m in runs]
+    pics = [m['outputs'].get('setup_ms', 0) + m['outputs']['render_ms'] + m['outputs']['encode_ms'] for m in runs]
     share = statistics.median(100 * p / w for p, w in zip(pics, run_ms))
     print(f"pictures: {o['images_rendered']} images ({len(o['frames'])} frames, {o.get('video_frames', 0)} video frames, "
           f"{o.get('codec', 'no video')}); render {med(lambda m: m['outputs']['render_ms']):.0f} ms "
           f"({med(lambda m: m['outputs']['render_ms']) / o['images_rendered']:.1f} ms/image), "
-          f"encode {med(lambda m: m['outputs']['encode_ms']):.0f} ms; share of the whole run: {share:.1f} %")
+          f"encode {med(lambda m: m['outputs']['encode_ms']):.0f} ms, setup (module, context) "
+          f"{med(lambda m: m['outputs'].get('setup_ms', 0)):.0f} ms; share of the whole run: {share:.1f} %")
