@@ -52,6 +52,7 @@ add_library(protoplan_host STATIC
   cli/cmd_validate.cpp
   cli/cmd_verify.cpp
   cli/options.cpp
+  cli/saved_run.cpp
   engine/components.cpp
   engine/engine.cpp
   engine/force_field.cpp

@@ -1,10 +1,8 @@
 #include "cli/cli.h"
 #include "cli/options.h"
+#include "cli/saved_run.h"
 
-#include "plugins/plugin_registry.h"
 #include "render/render_module.h"
-#include "report/trajectory.h"
-#include "study/study_loader.h"
 
 #include <cstdio>
 
@@ -32,22 +30,10 @@ int cmdRender(const QStringList& args) {
         }
         every = n;
     }
-    PluginRegistry registry;
-    registry.loadDirectories(PluginRegistry::searchPath(o.pluginDirs()));
-    LoadedStudy study = loadStudy(o.positional(0), registry);
-    std::fputs(study.diagnostics.format().c_str(), stderr);
-    if (!study.ok()) return kExitBadInput;
-    sdk::Diagnostics diag;
-    auto trajectory = readTrajectory(o.positional(1), diag);
-    if (!trajectory) {
-        std::fputs(diag.format().c_str(), stderr);
-        return kExitBadInput;
-    }
-    if (trajectory->bodies.size() != study.model->bodies.size()) {
-        std::fprintf(stderr, "%s: error: the trajectory has %zu bodies, the study %zu\n", o.positional(1).c_str(),
-                     trajectory->bodies.size(), study.model->bodies.size());
-        return kExitBadInput;
-    }
+    SavedRun saved;
+    if (!loadSavedRun(o.positional(0), o.positional(1), o.pluginDirs(), saved)) return kExitBadInput;
+    const auto& study = saved.study;
+    const auto& trajectory = saved.trajectory;
     PictureOutputs pictures = pictureOutputs(study.model->outputs);
     if (every) pictures.frames = true;
     std::optional<std::string> view;

@@ -1,9 +1,7 @@
 #include "cli/cli.h"
 #include "cli/options.h"
+#include "cli/saved_run.h"
 
-#include "plugins/plugin_registry.h"
-#include "report/trajectory.h"
-#include "study/study_loader.h"
 #include "verify/verifier.h"
 
 #include <cstdio>
@@ -33,19 +31,12 @@ int cmdVerify(const QStringList& args) {
         std::fprintf(stderr, "protoplan verify: --joint-tolerance must be a non-negative angle in radians\n");
         return kExitBadInput;
     }
-    PluginRegistry registry;
-    registry.loadDirectories(PluginRegistry::searchPath(o.pluginDirs()));
-    LoadedStudy study = loadStudy(o.positional(0), registry);
-    std::fputs(study.diagnostics.format().c_str(), stderr);
-    if (!study.ok()) return kExitBadInput;
+    SavedRun saved;
+    if (!loadSavedRun(o.positional(0), o.positional(1), o.pluginDirs(), saved)) return kExitBadInput;
+    const auto& trajectory = saved.trajectory;
     sdk::Diagnostics diag;
-    auto trajectory = readTrajectory(o.positional(1), diag);
-    if (!trajectory) {
-        std::fputs(diag.format().c_str(), stderr);
-        return kExitBadInput;
-    }
-    const auto& model = *study.model;
-    auto* provider = registry.get<sdk::CollisionProvider>(sdk::ProviderKind::Collision, model.collision.name);
+    const auto& model = *saved.study.model;
+    auto* provider = saved.registry.get<sdk::CollisionProvider>(sdk::ProviderKind::Collision, model.collision.name);
     auto world = provider ? provider->createWorld(model, model.collision.params, diag) : nullptr;
     if (!world) {
         std::fputs(diag.format().c_str(), stderr);

@@ -146,35 +146,9 @@ public:
         GLint maxSamples = 0;
         gl_.GetIntegerv(GL_MAX_SAMPLES, &maxSamples);
         samples_ = std::max(1, std::min(samples, int(maxSamples)));
-        gl_.GenFramebuffers(1, &fbo_);
-        gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
-        gl_.GenRenderbuffers(1, &color_);
-        gl_.BindRenderbuffer(GL_RENDERBUFFER, color_);
-        gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_RGBA8, w, h);
-        gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_);
-        gl_.GenRenderbuffers(1, &depth_);
-        gl_.BindRenderbuffer(GL_RENDERBUFFER, depth_);
-        gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_DEPTH_COMPONENT24, w, h);
-        gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
-        if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-            error = "the multisampled framebuffer is incomplete";
-            return false;
-        }
-        // The layer of still objects, alike.
-        gl_.GenFramebuffers(1, &stillFbo_);
-        gl_.BindFramebuffer(GL_FRAMEBUFFER, stillFbo_);
-        gl_.GenRenderbuffers(1, &stillColor_);
-        gl_.BindRenderbuffer(GL_RENDERBUFFER, stillColor_);
-        gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_RGBA8, w, h);
-        gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, stillColor_);
-        gl_.GenRenderbuffers(1, &stillDepth_);
-        gl_.BindRenderbuffer(GL_RENDERBUFFER, stillDepth_);
-        gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_DEPTH_COMPONENT24, w, h);
-        gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, stillDepth_);
-        if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-            error = "the framebuffer of still objects is incomplete";
-            return false;
-        }
+        // The frame's target and the layer of still objects: colour and depth, multisampled.
+        if (!target(fbo_, color_, depth_, "the multisampled framebuffer", error)) return false;
+        if (!target(stillFbo_, stillColor_, stillDepth_, "the framebuffer of still objects", error)) return false;
         gl_.GenVertexArrays(1, &lineVao_);
         gl_.GenBuffers(1, &lineVbo_);
         return true;
@@ -348,6 +322,22 @@ private:
             mix(&o.shininess, sizeof(float));
         }
         return h == 0 ? 1 : h;
+    }
+
+    bool target(GLuint& fbo, GLuint& color, GLuint& depth, const char* what, std::string& error) {
+        gl_.GenFramebuffers(1, &fbo);
+        gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+        gl_.GenRenderbuffers(1, &color);
+        gl_.BindRenderbuffer(GL_RENDERBUFFER, color);
+        gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_RGBA8, w_, h_);
+        gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+        gl_.GenRenderbuffers(1, &depth);
+        gl_.BindRenderbuffer(GL_RENDERBUFFER, depth);
+        gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_DEPTH_COMPONENT24, w_, h_);
+        gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+        if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE) return true;
+        error = std::string(what) + " is incomplete";
+        return false;
     }
 
     struct MeshBuffers {
