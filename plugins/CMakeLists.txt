@@ -2,6 +2,7 @@
 # the SDK (protoplan::sdk) and its own third-party libraries.
 add_subdirectory(importer_assimp)
 add_subdirectory(importer_procedural)
+add_subdirectory(importer_urdf)
 add_subdirectory(collision_fcl)
 add_subdirectory(dynamics_rigid)
 add_subdirectory(constraints_standard)
@@ -10,5 +11,5 @@ add_subdirectory(sampler_waypoints)
 add_subdirectory(sampler_prm)
 
 # Everything the host loads, for tests that run the CLI.
-add_custom_target(protoplan_plugins_all DEPENDS importer_assimp importer_procedural collision_fcl dynamics_rigid
+add_custom_target(protoplan_plugins_all DEPENDS importer_assimp importer_procedural importer_urdf collision_fcl dynamics_rigid
                   constraints_standard solver_gauss_seidel sampler_waypoints sampler_prm)

@@ -485,12 +485,12 @@ std::set<std::pair<std::string, std::string>> StudyCompiler::namePairs(const nlo
 void StudyCompiler::joints(const nlohmann::json& j, const std::string& ptr) {
     const std::vector<sdk::ParamSpec> specs = {
         param("name", ParamType::String, "unique joint name"),
-        param("type", ParamType::Enum, "joint type").oneOf({"ball", "revolute", "continuous", "fixed"}),
+        param("type", ParamType::Enum, "joint type").oneOf({"ball", "revolute", "continuous", "prismatic", "fixed"}),
         param("parent", ParamType::String, "parent body, or \"world\""),
         param("child", ParamType::String, "child body (a robot)"),
         param("anchor", ParamType::Vec3, "joint centre in the world at the start, m"),
-        param("axis", ParamType::Vec3, "revolute/continuous: rotation axis in the world at the start").withDefault({0, 0, 1}),
-        param("limits", ParamType::Array, "revolute: [lower, upper] joint angle, rad").optional()};
+        param("axis", ParamType::Vec3, "revolute/continuous: rotation axis, prismatic: sliding direction, in the world at the start").withDefault({0, 0, 1}),
+        param("limits", ParamType::Array, "revolute: [lower, upper] joint angle, rad; prismatic: [lower, upper] slide, m").optional()};
     std::set<std::string> seen;
     for (std::size_t i = 0; i < j.size(); ++i) {
         const std::string jp = childPointer(ptr, i);
@@ -502,7 +502,8 @@ void StudyCompiler::joints(const nlohmann::json& j, const std::string& ptr) {
         if (!seen.insert(joint.name).second) diag_.error(childPointer(jp, "name"), "duplicate joint name \"" + joint.name + "\"");
         const std::string type = v.getString("type");
         joint.type = type == "ball" ? sdk::JointType::Ball : type == "revolute" ? sdk::JointType::Revolute
-                   : type == "continuous" ? sdk::JointType::Continuous : sdk::JointType::Fixed;
+                   : type == "continuous" ? sdk::JointType::Continuous : type == "prismatic" ? sdk::JointType::Prismatic
+                   : sdk::JointType::Fixed;
         const std::string parent = v.getString("parent"), child = v.getString("child");
         joint.parent = parent == "world" ? -1 : model_->findBody(parent);
         joint.child = model_->findBody(child);
@@ -516,11 +517,13 @@ void StudyCompiler::joints(const nlohmann::json& j, const std::string& ptr) {
         if (axis.norm() < 1e-12) diag_.error(childPointer(jp, "axis"), "the axis must not be zero");
         if (v.has("limits")) {
             const auto& l = v.get("limits");
-            if (joint.type != sdk::JointType::Revolute)
-                diag_.error(childPointer(jp, "limits"), "only revolute joints have limits");
+            const bool slide = joint.type == sdk::JointType::Prismatic;
+            if (joint.type != sdk::JointType::Revolute && !slide)
+                diag_.error(childPointer(jp, "limits"), "only revolute and prismatic joints have limits");
             else if (!l.is_array() || l.size() != 2 || !l[0].is_number() || !l[1].is_number() ||
-                     l[0].get<double>() > l[1].get<double>() || l[0].get<double>() < -M_PI || l[1].get<double>() > M_PI)
-                diag_.error(childPointer(jp, "limits"), "limits are [lower, upper] in radians within [-pi, pi], lower <= upper; got " + l.dump());
+                     l[0].get<double>() > l[1].get<double>() || (!slide && (l[0].get<double>() < -M_PI || l[1].get<double>() > M_PI)))
+                diag_.error(childPointer(jp, "limits"), slide ? "limits are [lower, upper] in metres, lower <= upper; got " + l.dump()
+                                                              : "limits are [lower, upper] in radians within [-pi, pi], lower <= upper; got " + l.dump());
             else {
                 joint.limited = true;
                 joint.lower = l[0].get<double>();

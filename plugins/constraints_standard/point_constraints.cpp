@@ -56,24 +56,71 @@ double planarAngle(const sdk::Vec3& u1in, const sdk::Vec3& u2in, const sdk::Vec3
 double PointConstraintSet::angleOf(const sdk::PointSystem& ps, const Angle& a) {
     const sdk::Vec3 axis = (ps.position(a.axisB) - ps.position(a.axisA)).normalized();
     const sdk::Vec3& o = ps.position(a.origin);
-    return planarAngle(ps.position(a.p1) - o, ps.position(a.p2) - o, axis);
+    const double raw = planarAngle(ps.position(a.p1) - o, ps.position(a.p2) - o, axis);
+    return a.offset == 0 ? raw : std::remainder(raw + a.offset, 2 * M_PI);
 }
+
+double PointConstraintSet::angleExcess(const sdk::PointSystem& ps, const Angle& a) {
+    const double th = angleOf(ps, a);
+    if (th >= a.lo && th <= a.hi) return 0;
+    // Outside: the nearer limit around the circle.
+    auto around = [](double x) { return x < 0 ? x + 2 * M_PI : x; };
+    const double overHi = around(std::remainder(th - a.hi, 2 * M_PI));
+    const double underLo = around(std::remainder(a.lo - th, 2 * M_PI));
+    return overHi <= underLo ? overHi : -underLo;
+}
+
+namespace {
+
+// Shares of a correction between a point and a line (its two points moving together).
+std::pair<double, double> shares(const sdk::PointSystem& ps, int q, int a, int b) {
+    const double wq = ps.weight(q), wl = 0.5 * (ps.weight(a) + ps.weight(b));
+    if (wq + wl == 0) return {0, 0};
+    return {wq / (wq + wl), wl / (wq + wl)};
+}
+
+}  // namespace
 
 double PointConstraintSet::residual(const sdk::PointSystem& ps) const {
     double r = 0;
     for (const auto& d : distances_) r += ps.distanceResidual(d.a, d.b, d.d);
-    for (const auto& a : angles_) {
-        const double th = angleOf(ps, a);
-        r += std::max(0.0, th - a.hi) + std::max(0.0, a.lo - th);
+    for (const auto& a : angles_) r += std::abs(angleExcess(ps, a));
+    for (const auto& l : lines_) {
+        const sdk::Vec3 u = (ps.position(l.b) - ps.position(l.a)).normalized();
+        const sdk::Vec3 e = ps.position(l.q) - ps.position(l.a);
+        r += (e - u * u.dot(e)).norm();
+    }
+    for (const auto& x : axials_) {
+        const sdk::Vec3 u = (ps.position(x.b) - ps.position(x.a)).normalized();
+        const double t = u.dot(ps.position(x.q) - ps.position(x.a));
+        r += std::max(0.0, t - x.hi) + std::max(0.0, x.lo - t);
     }
     return r;
 }
 
 void PointConstraintSet::project(sdk::PointSystem& ps) const {
     for (const auto& d : distances_) ps.projectDistance(d.a, d.b, d.d);
+    for (const auto& l : lines_) {
+        const sdk::Vec3 u = (ps.position(l.b) - ps.position(l.a)).normalized();
+        const sdk::Vec3 d = ps.position(l.q) - ps.position(l.a);
+        const sdk::Vec3 e = d - u * u.dot(d);  // from the line to q
+        const auto [sq, sl] = shares(ps, l.q, l.a, l.b);
+        ps.position(l.q) -= e * sq;
+        ps.position(l.a) += e * sl;
+        ps.position(l.b) += e * sl;
+    }
+    for (const auto& x : axials_) {
+        const sdk::Vec3 u = (ps.position(x.b) - ps.position(x.a)).normalized();
+        const double t = u.dot(ps.position(x.q) - ps.position(x.a));
+        const double excess = t > x.hi ? t - x.hi : t < x.lo ? t - x.lo : 0.0;
+        if (excess == 0) continue;
+        const auto [sq, sl] = shares(ps, x.q, x.a, x.b);
+        ps.position(x.q) -= u * (excess * sq);
+        ps.position(x.a) += u * (excess * sl);
+        ps.position(x.b) += u * (excess * sl);
+    }
     for (const auto& a : angles_) {
-        const double th = angleOf(ps, a);
-        const double excess = th > a.hi ? th - a.hi : th < a.lo ? th - a.lo : 0.0;
+        const double excess = angleExcess(ps, a);
         if (excess == 0) continue;
         const double w1 = ps.weight(a.p1), w2 = ps.weight(a.p2);
         if (w1 + w2 == 0) continue;
@@ -106,6 +153,8 @@ void Joints::registerPoints(sdk::PointSystem& ps) {
         const sdk::Vec3 a = (w.orientation * j.axis).normalized();
         const sdk::Vec3 c = w.position;
         const double s = span_ > 0 ? span_ : std::max(1e-3, 0.5 * model_.bodies[j.child].boundingRadius);
+        // Limits of a revolute joint that span a full turn do not limit it.
+        const bool limitedTurn = j.limited && j.upper - j.lower < 2 * M_PI - 1e-9;
         auto pair = [&](const sdk::Vec3& at) {
             const int p = attach(ps, model_, j.parent, at), q = attach(ps, model_, j.child, at);
             set_.addDistance(p, q, 0.0);
@@ -119,12 +168,24 @@ void Joints::registerPoints(sdk::PointSystem& ps) {
                 const auto [p2, q2] = pair(c + 0.5 * s * a);
                 set_.addDistance(p1, q2, s);  // the redundant distance between the two centres
                 (void)q1;
-                if (j.type == sdk::JointType::Revolute && j.limited) {
+                if (j.type == sdk::JointType::Revolute && limitedTurn) {
                     const sdk::Vec3 ref = c + s * anyPerpendicular(a);
                     const int r1 = attach(ps, model_, j.parent, ref), r2 = attach(ps, model_, j.child, ref);
                     const int o = attach(ps, model_, j.parent, c);
-                    set_.addAngle(r1, r2, o, p1, p2, j.lower, j.upper);
+                    set_.addAngle(r1, r2, o, p1, p2, j.lower, j.upper, j.initialPosition);
                 }
+                break;
+            }
+            case sdk::JointType::Prismatic: {
+                // The parent's axis line through the joint frame; two child points ride on it.
+                const int la = attach(ps, model_, j.parent, c), lb = attach(ps, model_, j.parent, c + s * a);
+                const int q1 = attach(ps, model_, j.child, c), q2 = attach(ps, model_, j.child, c + s * a);
+                set_.addOnLine(q1, la, lb);
+                set_.addOnLine(q2, la, lb);
+                const sdk::Vec3 ref = c + s * anyPerpendicular(a);
+                const int r1 = attach(ps, model_, j.parent, ref), r2 = attach(ps, model_, j.child, ref);
+                set_.addAngle(r1, r2, la, la, lb, 0.0, 0.0);  // no turn about the axis
+                if (j.limited) set_.addAxialRange(q1, la, lb, j.lower - j.initialPosition, j.upper - j.initialPosition);
                 break;
             }
             case sdk::JointType::Fixed:
@@ -132,7 +193,6 @@ void Joints::registerPoints(sdk::PointSystem& ps) {
                 pair(c + s * sdk::Vec3::UnitX());
                 pair(c + s * sdk::Vec3::UnitY());
                 break;
-            case sdk::JointType::Prismatic: break;  // refused in create()
         }
     }
 }
@@ -189,7 +249,7 @@ sdk::ProviderInfo JointsProvider::info() const {
     sdk::ProviderInfo i;
     i.name = "joints";
     i.version = PROTOPLAN_PLUGIN_VERSION;
-    i.summary = "hard: the scene's joints (ball, revolute with limits, continuous, fixed) as point constraints";
+    i.summary = "hard: the scene's joints (ball, revolute with limits, continuous, prismatic with limits, fixed) as point constraints";
     i.parameters = {sdk::param("axis_span", sdk::ParamType::Double,
                                "distance between the two ball joints of a revolute joint; 0 = half the child's "
                                "bounding radius")
@@ -199,13 +259,7 @@ sdk::ProviderInfo JointsProvider::info() const {
 }
 
 std::unique_ptr<sdk::Constraint> JointsProvider::create(const sdk::SceneModel& model, const sdk::ParamValues& params,
-                                                        sdk::Diagnostics& diag) const {
-    for (std::size_t k = 0; k < model.joints.size(); ++k)
-        if (model.joints[k].type == sdk::JointType::Prismatic) {
-            diag.error("", "joints: joint \"" + model.joints[k].name +
-                               "\" is prismatic; the point-constraint joints support ball, revolute, continuous and fixed");
-            return nullptr;
-        }
+                                                        sdk::Diagnostics&) const {
     return std::make_unique<Joints>(model, params.getDouble("axis_span"));
 }
 

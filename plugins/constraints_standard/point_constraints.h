@@ -9,7 +9,9 @@
 //                       by -delta/2 about the axis through o.
 //   joints              every joint of the scene built from those: ball = coincident points;
 //                       revolute = two ball joints on the axis plus the redundant distance
-//                       between their centres, limits as a planar angle; fixed = three.
+//                       between their centres, limits as a planar angle; fixed = three;
+//                       prismatic = two child points on the parent's axis line, a planar
+//                       angle held at 0 against turning about it, limits as a range along it.
 
 #include "protoplan/constraint.h"
 
@@ -35,13 +37,18 @@ double planarAngle(const sdk::Vec3& u1, const sdk::Vec3& u2, const sdk::Vec3& ax
 class PointConstraintSet {
 public:
     void addDistance(int a, int b, double d) { distances_.push_back({a, b, d}); }
-    /// Angle of p2 relative to p1 about the axis axisA -> axisB through `origin`.
-    void addAngle(int p1, int p2, int origin, int axisA, int axisB, double lo, double hi) {
-        angles_.push_back({p1, p2, origin, axisA, axisB, lo, hi});
+    /// Angle of p2 relative to p1 about the axis axisA -> axisB through `origin`, plus `offset`
+    /// (wrapped to (-pi, pi]), within [lo, hi]; outside, it is turned to the nearer limit.
+    void addAngle(int p1, int p2, int origin, int axisA, int axisB, double lo, double hi, double offset = 0) {
+        angles_.push_back({p1, p2, origin, axisA, axisB, lo, hi, offset});
     }
+    /// Point q on the line through a and b.
+    void addOnLine(int q, int a, int b) { lines_.push_back({q, a, b}); }
+    /// The distance of q along the direction a -> b, measured from a, within [lo, hi].
+    void addAxialRange(int q, int a, int b, double lo, double hi) { axials_.push_back({q, a, b, lo, hi}); }
     double residual(const sdk::PointSystem& ps) const;
     void project(sdk::PointSystem& ps) const;
-    std::size_t size() const { return distances_.size() + angles_.size(); }
+    std::size_t size() const { return distances_.size() + angles_.size() + lines_.size() + axials_.size(); }
 
 private:
     struct Distance {
@@ -50,11 +57,22 @@ private:
     };
     struct Angle {
         int p1, p2, origin, axisA, axisB;
+        double lo, hi, offset;
+    };
+    struct OnLine {
+        int q, a, b;
+    };
+    struct Axial {
+        int q, a, b;
         double lo, hi;
     };
     static double angleOf(const sdk::PointSystem& ps, const Angle& a);
+    /// Signed turn that brings the angle back to its nearer limit (0 inside).
+    static double angleExcess(const sdk::PointSystem& ps, const Angle& a);
     std::vector<Distance> distances_;
     std::vector<Angle> angles_;
+    std::vector<OnLine> lines_;
+    std::vector<Axial> axials_;
 };
 
 class PointDistance final : public sdk::HardConstraint {

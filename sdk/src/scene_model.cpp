@@ -80,12 +80,31 @@ double SceneModel::jointAngle(const Joint& j, const std::vector<Pose>& poses) co
     Vec3 u1 = parentNow.orientation * refParent, u2 = poses[j.child].orientation * refChild;
     u1 -= a * a.dot(u1);
     u2 -= a * a.dot(u2);
-    return std::atan2(a.dot(u1.cross(u2)), u1.dot(u2));
+    const double q = j.initialPosition + std::atan2(a.dot(u1.cross(u2)), u1.dot(u2));
+    return std::remainder(q, 2 * M_PI);  // (-pi, pi]
+}
+
+double SceneModel::jointPosition(const Joint& j, const std::vector<Pose>& poses) const {
+    switch (j.type) {
+        case JointType::Revolute:
+        case JointType::Continuous: return jointAngle(j, poses);
+        case JointType::Prismatic: {
+            const Pose parentNow = j.parent >= 0 ? poses[j.parent] : Pose{};
+            const Pose parentStart = j.parent >= 0 ? bodies[j.parent].initialPose : Pose{};
+            // The joint frame's origin as carried by the child, against where the parent holds it.
+            const Vec3 anchorStart = (parentStart * j.origin).position;
+            const Vec3 inChild = bodies[j.child].initialPose.inverseTransformPoint(anchorStart);
+            const Vec3 carried = poses[j.child].transformPoint(inChild);
+            const Vec3 a = parentNow.orientation * (j.origin.orientation * j.axis).normalized();
+            return j.initialPosition + a.dot(carried - parentNow.transformPoint(parentStart.inverseTransformPoint(anchorStart)));
+        }
+        default: return 0;
+    }
 }
 
 double SceneModel::jointLimitExcess(const Joint& j, const std::vector<Pose>& poses) const {
-    if (j.type != JointType::Revolute || !j.limited) return 0;
-    const double q = jointAngle(j, poses);
+    if ((j.type != JointType::Revolute && j.type != JointType::Prismatic) || !j.limited) return 0;
+    const double q = jointPosition(j, poses);
     return std::max(0.0, std::max(q - j.upper, j.lower - q));
 }
 

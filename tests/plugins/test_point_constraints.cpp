@@ -102,6 +102,75 @@ TEST(Joints, AngleLimitsHoldUnderTorque) {
     EXPECT_GE(lo, -0.3 - 1e-7);
 }
 
+// A slider on a prismatic joint along (1, 1, 0)/sqrt2 pushed along, across and about its axis:
+// it stays on the axis without turning and stops at its limits.
+TEST(Joints, PrismaticSlidesOnItsAxisWithinItsLimits) {
+    Harness h;
+    const sdk::Vec3 axis = sdk::Vec3(1, 1, 0).normalized();
+    const int link = h.addRobot("slider", sdk::makeBox({0.1, 0.04, 0.04}), at(0.2, 0.1, 0.3));
+    sdk::Joint j = makeJoint(sdk::JointType::Prismatic, -1, link, {0.2, 0.1, 0.3}, axis, h.model);
+    j.limited = true;
+    j.initialPosition = 0.05;  // the study's coordinates: it starts 5 cm along
+    j.lower = -0.05;
+    j.upper = 0.15;
+    h.model.joints.push_back(j);
+    h.hard.push_back(std::make_unique<Joints>(h.model, 0.0));
+    h.dynamicsOptions.linearDamping = 2.0;
+    h.dynamicsOptions.angularDamping = 2.0;
+    double sign = 1;
+    h.extraForces = [&](const sdk::RunState&, std::span<sdk::Wrench> w) {
+        // Along the axis, across it (z and in-plane), and a torque about it and across it.
+        w[link].force += 0.3 * sign * axis + sdk::Vec3(0.2, -0.2, 0.3);
+        w[link].torque += sdk::Vec3(1e-3, -1e-3, 2e-3);
+    };
+    h.finish(false);
+    const sdk::Quat q0 = h.state.bodies[link].pose.orientation;
+    double lo = 1, hi = -1, worstOff = 0, worstTurn = 0;
+    for (int i = 0; i < 4000; ++i) {
+        if (i == 2000) sign = -1;
+        ASSERT_EQ(h.step().status, sdk::SolverStatus::Converged) << "step " << i;
+        const sdk::Pose& p = h.state.bodies[link].pose;
+        const sdk::Vec3 d = p.position - sdk::Vec3(0.2, 0.1, 0.3);
+        worstOff = std::max(worstOff, (d - axis * axis.dot(d)).norm());
+        worstTurn = std::max(worstTurn, sdk::angleBetween(p.orientation, q0));
+        const double q = h.model.jointPosition(h.model.joints[0], h.state.poses());
+        EXPECT_NEAR(q, 0.05 + axis.dot(d), 1e-9);  // the read-back is the slide along the axis
+        lo = std::min(lo, q);
+        hi = std::max(hi, q);
+    }
+    EXPECT_LT(worstOff, 1e-6);
+    EXPECT_LT(worstTurn, 1e-6);
+    EXPECT_NEAR(hi, 0.15, 1e-6);  // pushed to each limit and held there
+    EXPECT_NEAR(lo, -0.05, 1e-6);
+}
+
+// A revolute joint that starts at 2.5 rad with limits [2.0, 3.0]: the limits are in the joint's
+// own coordinates, and the near-pi limit is reached without wrapping through -pi.
+TEST(Joints, LimitsAreInTheJointsCoordinatesFromItsInitialPosition) {
+    Harness h;
+    const int link = h.addRobot("link", sdk::makeBox({0.2, 0.02, 0.02}), at(0.1, 0, 0));
+    sdk::Joint j = makeJoint(sdk::JointType::Revolute, -1, link, {0, 0, 0}, {0, 0, 1}, h.model);
+    j.limited = true;
+    j.initialPosition = 2.5;
+    j.lower = 2.0;
+    j.upper = 3.0;
+    h.model.joints.push_back(j);
+    h.hard.push_back(std::make_unique<Joints>(h.model, 0.0));
+    double sign = 1;
+    h.extraForces = [&](const sdk::RunState&, std::span<sdk::Wrench> w) { w[link].torque += sdk::Vec3(0, 0, 2e-4 * sign); };
+    h.finish(false);
+    double lo = 10, hi = -10;
+    for (int i = 0; i < 3000; ++i) {
+        if (i == 1500) sign = -1;
+        ASSERT_EQ(h.step().status, sdk::SolverStatus::Converged);
+        const double q = h.model.jointPosition(h.model.joints[0], h.state.poses());
+        lo = std::min(lo, q);
+        hi = std::max(hi, q);
+    }
+    EXPECT_NEAR(hi, 3.0, 1e-6);
+    EXPECT_NEAR(lo, 2.0, 1e-6);
+}
+
 // The equilibrium of n uniform links (mass m, length L) hanging between two pins a span D
 // apart: the horizontal tension H is constant and the angle of link i obeys
 // tan(phi_i) = m g (n/2 - i - 1/2) / H, with H set by sum L cos(phi_i) = D.

@@ -11,8 +11,11 @@
 #include "protoplan/plugin.h"
 #include "protoplan/scene_model.h"
 
+#include <array>
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +24,8 @@ namespace protoplan::sdk {
 /// Which axis of the file points up. The host's world is +z up; importers rotate
 /// y-up files by +90 degrees about x so that file +y becomes world +z.
 enum class UpAxis { Z, Y };
+
+struct ImportResult;
 
 struct ImportRequest {
     std::filesystem::path file;  ///< absolute, or relative to the working directory
@@ -31,21 +36,38 @@ struct ImportRequest {
     ParamValues options;
     /// Roots for resolving package:// and relative URIs inside the resource.
     std::vector<std::filesystem::path> searchRoots;
+    /// Imports another resource a description refers to (a URDF's meshes) with whichever
+    /// importer reads it; set by the host, empty when nested resources cannot be read.
+    std::function<ImportResult(const ImportRequest&)> importNested;
 };
 
 enum class ImportStatus { NotHandled, NotFound, Error, Loaded };
 
+/// Mass properties of a body, in its frame: centre of mass, and inertia about the centre of
+/// mass along the body's axes.
+struct Inertial {
+    double mass = 1;
+    Vec3 centerOfMass = Vec3::Zero();
+    Mat3 inertia = Mat3::Identity();
+};
+
 /// One body of an imported description; `mesh` is in the body's frame, `pose` places that
-/// frame in the description's root frame.
+/// frame in the description's root frame (for a robot: with every joint at 0).
 struct ImportedBody {
     std::string name;
-    Mesh mesh;
+    Mesh mesh;  ///< collision geometry (may be empty: a frame without geometry)
     Pose pose;
+    std::optional<Inertial> inertial;  ///< from the file, when it gives them
+    std::optional<Mesh> visual;        ///< geometry to draw instead of `mesh`
+    std::optional<std::array<float, 4>> color;  ///< linear RGBA from the file
 };
 
 struct SceneDescription {
+    std::string name;  ///< of the robot or scene, when the file names it
     std::vector<ImportedBody> bodies;
-    std::vector<Joint> joints;  ///< parent/child index into `bodies`
+    std::vector<Joint> joints;  ///< parent/child index into `bodies`; parent -1: the root's frame
+    /// Body pairs (by name) that never need a collision check: an SRDF's disable_collisions.
+    std::vector<std::pair<std::string, std::string>> disabledCollisions;
 };
 
 struct ImportResult {

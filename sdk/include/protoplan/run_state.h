@@ -47,7 +47,9 @@ struct RobotState {
     GuidingPath guide;
     int milestone = 0;          ///< index of the milestone currently pursued
     Vec3 target = Vec3::Zero();  ///< position of that milestone
+    Pose goal;                   ///< the goal pose now (it moves when attached to a body)
     bool reached = false;
+    double withinSince = -1;  ///< time since which the goal tolerance holds, -1: not within it
     double pathLength = 0;  ///< distance travelled by the reference body so far, m
 };
 

@@ -72,6 +72,7 @@ struct Body {
     BodyRole role = BodyRole::Obstacle;
     int robot = -1;  ///< index into SceneModel::robots, -1 for obstacles
     std::shared_ptr<const Mesh> mesh;
+    std::shared_ptr<const Mesh> visualMesh;  ///< drawn instead of `mesh` when set (a URDF's visuals)
     std::string meshFile;  ///< as the study names it
     std::string meshHash;  ///< contentHash() of the mesh
     bool closed = false;   ///< isClosed(mesh): containment and volume are meaningful
@@ -101,15 +102,29 @@ struct Joint {
     Vec3 axis = Vec3::UnitZ();
     bool limited = false;
     double lower = 0, upper = 0;  ///< rad or m
+    /// The joint's position (rad or m) in the bodies' initial poses; positions are measured
+    /// from there, so limits and goals are in the joint's own coordinates (a URDF's).
+    double initialPosition = 0;
 };
 
-/// A robot's goal: a pose of its reference body (position and, optionally, orientation).
+/// A robot's goal: a pose of its reference frame (position and, optionally, orientation), or a
+/// joint configuration, or both; it may ride on a moving body.
 struct Goal {
-    Vec3 position = Vec3::Zero();
+    Vec3 position = Vec3::Zero();  ///< world, at t = 0 (where an attached goal starts)
     bool hasOrientation = false;
     Quat orientation = Quat::Identity();
     double positionTolerance = 1e-3;    ///< m
     double orientationTolerance = 0.05;  ///< rad
+    /// Joint-space goal: (index into SceneModel::joints, position); reached when every joint is
+    /// within `jointTolerance` of it. The pose above is then the configuration's end-effector pose.
+    std::vector<std::pair<int, double>> configuration;
+    double jointTolerance = 0.01;  ///< rad or m
+    /// A body the goal moves with (-1: the world); `local` is the goal pose in its frame.
+    int attachedTo = -1;
+    Pose local;
+    /// The goal counts as reached only after the reference frame stayed within tolerance this
+    /// long, s.
+    double holdTime = 0;
 };
 
 /// A robot: the bodies it is made of, its start and goal, and the user's waypoints.
@@ -117,7 +132,17 @@ struct Robot {
     std::string name;
     std::string type;  ///< "rigid" in SDK 1.0; dynamics providers declare what they support
     std::vector<int> bodies;
-    int referenceBody = -1;  ///< body whose mesh-frame origin the goal and waypoints refer to
+    int referenceBody = -1;  ///< body whose frame the goal and waypoints refer to
+    /// The reference frame in the reference body's frame (an end effector on its link);
+    /// identity for a rigid robot.
+    Pose referenceFrame;
+    /// The reference frame's world pose when its body is at `bodyPose`.
+    Pose reference(const Pose& bodyPose) const { return bodyPose * referenceFrame; }
+    /// Indices into SceneModel::joints of the joints between this robot's bodies (and of its
+    /// base), in the order of its description.
+    std::vector<int> joints;
+    /// Pairs of its own bodies that are not joined to each other are collision pairs.
+    bool selfCollision = false;
     Pose start;
     Goal goal;
     std::vector<Vec3> waypoints;  ///< user waypoints for the reference body, world frame
@@ -185,6 +210,10 @@ struct SceneModel {
     /// The angle of a revolute or continuous joint in `poses` (one per body): the child's turn
     /// about the joint axis relative to the parent since t = 0, in (-pi, pi], rad.
     double jointAngle(const Joint& joint, const std::vector<Pose>& poses) const;
+    /// The position of any joint in `poses`: jointAngle() for revolute and continuous joints,
+    /// the child's slide along the axis (m) for prismatic ones, both from the joint's
+    /// initialPosition; 0 for ball and fixed joints.
+    double jointPosition(const Joint& joint, const std::vector<Pose>& poses) const;
     /// How far a limited revolute joint is outside its limits in `poses`, rad (0 within them
     /// or for any other joint).
     double jointLimitExcess(const Joint& joint, const std::vector<Pose>& poses) const;
