@@ -66,6 +66,7 @@ add_library(protoplan_host STATIC
   report/trajectory.cpp
   render/pictures.cpp
   render/render_module.cpp
+  study/articulated.cpp
   study/study_compiler.cpp
   study/study_document.cpp
   verify/verifier.cpp)

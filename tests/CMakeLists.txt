@@ -29,6 +29,7 @@ gtest_discover_tests(test_sdk DISCOVERY_TIMEOUT 60)
 add_executable(test_plugins
   plugins/test_collision_fcl.cpp
   plugins/test_importer_assimp.cpp
+  plugins/test_importer_urdf.cpp
   plugins/test_dynamics_rigid.cpp
   plugins/test_constraints.cpp
   plugins/test_solver.cpp
@@ -38,7 +39,7 @@ add_executable(test_plugins
 target_compile_definitions(test_plugins PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_plugins PRIVATE collision_fcl_core importer_assimp_core dynamics_rigid_core
   constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core sampler_prm_core importer_procedural_core
-  protoplan_sdk_testing GTest::gtest_main)
+  importer_urdf_core protoplan_sdk_testing GTest::gtest_main)
 gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60)
 
 add_executable(test_app

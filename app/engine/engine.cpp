@@ -23,6 +23,35 @@ std::string vec(const sdk::Vec3& v) {
 
 }  // namespace
 
+namespace {
+
+// Distance between joint positions; the short way round for joints that turn without end.
+double jointError(const sdk::Joint& j, double q, double target) {
+    const double d = q - target;
+    return std::abs(j.type == sdk::JointType::Continuous ? std::remainder(d, 2 * M_PI) : d);
+}
+
+}  // namespace
+
+sdk::Pose Engine::goalPose(int r) const {
+    const auto& g = model_.robots[r].goal;
+    if (g.attachedTo >= 0) return state_.bodies[g.attachedTo].pose * g.local;
+    return sdk::Pose{g.position, g.orientation};
+}
+
+bool Engine::withinGoal(int r, const sdk::Pose& reference) const {
+    const auto& robot = model_.robots[r];
+    const auto& g = robot.goal;
+    if (!g.configuration.empty()) {
+        for (const auto& [k, q] : g.configuration)
+            if (jointError(model_.joints[k], model_.jointPosition(model_.joints[k], poses_), q) > g.jointTolerance) return false;
+        return true;
+    }
+    const sdk::Pose& goal = state_.robots[r].goal;
+    if ((reference.position - goal.position).norm() > g.positionTolerance) return false;
+    return !g.hasOrientation || sdk::angleBetween(reference.orientation, goal.orientation) <= g.orientationTolerance;
+}
+
 Engine::Engine(const sdk::SceneModel& model, RunComponents& components, const RunOptions& options)
     : model_(model), c_(components), options_(options),
       maxSteps_(options.maxSteps.value_or(model.simulation.maxSteps)) {}
@@ -94,7 +123,9 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
     const sdk::FlagOrDeadline termination(options_.stop);
     for (std::size_t r = 0; r < model_.robots.size(); ++r) {
         auto& rs = state_.robots[r];
-        sdk::SamplerQuery q{model_, int(r), state_.bodies[model_.robots[r].referenceBody].pose,
+        const auto& robot = model_.robots[r];
+        rs.goal = goalPose(int(r));
+        sdk::SamplerQuery q{model_, int(r), robot.reference(state_.bodies[robot.referenceBody].pose),
                             *c_.collision, state_.rng, termination};
         const sdk::SamplerResult sr = c_.sampler->plan(q);
         if (sr.status != sdk::SamplerStatus::Found || sr.path.milestones.empty()) {
@@ -111,7 +142,10 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
         trackers_[r].best = std::numeric_limits<double>::infinity();
     }
     c_.collision->update(state_.poses());
-    for (const auto& p : model_.collisionPairs) clearancePairs_.push_back(p);
+    // Clearance is to the surroundings: a robot's pairs with its own links are left out.
+    for (const auto& p : model_.collisionPairs)
+        if (model_.bodies[p.first].robot < 0 || model_.bodies[p.first].robot != model_.bodies[p.second].robot)
+            clearancePairs_.push_back(p);
     return true;
 }
 
@@ -141,6 +175,7 @@ void Engine::record(RunResult& result, double residual) {
     s.residual = residual;
     for (const auto& c : state_.contacts) s.contacts.push_back(c.point);
     s.poses = state_.poses();
+    for (int k : movableJoints_) s.joints.push_back(model_.jointPosition(model_.joints[k], s.poses));
     result.trajectory.states.push_back(std::move(s));
 }
 
@@ -169,6 +204,7 @@ void Engine::measureClearance(RunResult& result) {
 
 void Engine::updateRobots(std::string& failure) {
     const auto& sim = model_.simulation;
+    state_.copyPoses(poses_);
     for (const auto& c : state_.contacts)
         for (int body : {c.bodyA, c.bodyB}) {
             const int r = model_.bodies[body].robot;
@@ -179,8 +215,12 @@ void Engine::updateRobots(std::string& failure) {
     for (std::size_t r = 0; r < model_.robots.size(); ++r) {
         const auto& robot = model_.robots[r];
         auto& rs = state_.robots[r];
-        const sdk::Pose& pose = state_.bodies[robot.referenceBody].pose;
-        rs.pathLength += (pose.position - previous_.bodies[robot.referenceBody].pose.position).norm();
+        const sdk::Pose pose = robot.reference(state_.bodies[robot.referenceBody].pose);
+        rs.pathLength += (pose.position - robot.reference(previous_.bodies[robot.referenceBody].pose).position).norm();
+        if (robot.goal.attachedTo >= 0) {  // the goal rides on its body: the last milestone with it
+            rs.goal = goalPose(int(r));
+            rs.guide.milestones.back() = rs.goal.position;
+        }
         const int last = int(rs.guide.milestones.size()) - 1;
         while (rs.milestone < last && (pose.position - rs.guide.milestones[rs.milestone]).norm() < sim.milestoneTolerance) {
             ++rs.milestone;
@@ -188,10 +228,22 @@ void Engine::updateRobots(std::string& failure) {
             trackers_[r].bestStep = state_.step;
         }
         rs.target = rs.guide.milestones[rs.milestone];
-        const double toGoal = (pose.position - robot.goal.position).norm();
-        const bool orientationOk = !robot.goal.hasOrientation ||
-            sdk::angleBetween(pose.orientation, robot.goal.orientation) <= robot.goal.orientationTolerance;
-        rs.reached = rs.milestone == last && toGoal <= robot.goal.positionTolerance && orientationOk;
+        const bool within = rs.milestone == last && withinGoal(int(r), pose);
+        auto& t0 = trackers_[r];
+        if (within) {
+            if (rs.withinSince < 0) rs.withinSince = state_.time;
+            if (t0.firstWithin < 0) t0.firstWithin = state_.time;
+        } else {
+            rs.withinSince = -1;
+        }
+        // Holding: how far the reference frame is from the (moving) goal while it should hold.
+        if (t0.firstWithin >= 0 && robot.goal.holdTime > 0) {
+            const double e = (pose.position - rs.goal.position).norm();
+            t0.holdErrorMax = std::max(t0.holdErrorMax, e);
+            t0.holdErrorSum += e;
+            ++t0.holdSamples;
+        }
+        rs.reached = within && state_.time - rs.withinSince >= robot.goal.holdTime - 1e-12;
         auto& t = trackers_[r];
         const double d = (pose.position - rs.target).norm();
         if (d < t.best - sim.stuckProgress) {
@@ -221,6 +273,13 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
     result.trajectory.seed = result.seed;
     result.trajectory.timeStep = model_.simulation.timeStep;
     for (const auto& b : model_.bodies) result.trajectory.bodies.push_back(b.name);
+    movableJoints_.clear();
+    for (std::size_t k = 0; k < model_.joints.size(); ++k)
+        if (model_.joints[k].type == sdk::JointType::Revolute || model_.joints[k].type == sdk::JointType::Continuous ||
+            model_.joints[k].type == sdk::JointType::Prismatic) {
+            movableJoints_.push_back(int(k));
+            result.trajectory.joints.push_back(model_.joints[k].name);
+        }
     for (const char* p : {"forces", "dynamics", "constraints", "collision", "metrics", "record"})
         result.phaseSeconds[p] = 0;
     const auto runStart = Clock::now();
@@ -230,7 +289,7 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
     const std::int64_t clearanceEvery = model_.outputs.value("clearance_every", 1);
     RunResult::Series::Extra* jointSeries = nullptr;
     if (std::any_of(model_.joints.begin(), model_.joints.end(),
-                    [](const sdk::Joint& j) { return j.type == sdk::JointType::Revolute && j.limited; })) {
+                    [](const sdk::Joint& j) { return (j.type == sdk::JointType::Revolute || j.type == sdk::JointType::Prismatic) && j.limited; })) {
         result.maxJointLimitExcess = 0;
         result.series.extra.push_back({"joint_limit_excess", "Largest joint-limit violation", "rad", {}});
         jointSeries = &result.series.extra.back();
@@ -248,8 +307,8 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         double d = 0;
         for (std::size_t r = 0; r < model_.robots.size(); ++r)
             if (!state_.robots[r].reached)
-                d = std::max(d, (state_.bodies[model_.robots[r].referenceBody].pose.position -
-                                 model_.robots[r].goal.position).norm());
+                d = std::max(d, (model_.robots[r].reference(state_.bodies[model_.robots[r].referenceBody].pose).position -
+                                 state_.robots[r].goal.position).norm());
         return d;
     };
     if (failure.empty() && clearanceEvery > 0) measureClearance(result);
@@ -290,7 +349,7 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         }
         // 5. metrics
         t = Clock::now();
-        if (sr.residual > 0) {
+        if (sr.status != sdk::SolverStatus::Converged) {
             sdk::CollisionRequest req;
             sdk::CollisionResult res;
             state_.copyPoses(poses_);
@@ -378,8 +437,19 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         RobotOutcome o;
         o.name = robot.name;
         o.reached = state_.robots[r].reached;
-        o.finalDistance = (state_.bodies[robot.referenceBody].pose.position - robot.goal.position).norm();
+        o.finalDistance = (robot.reference(state_.bodies[robot.referenceBody].pose).position - state_.robots[r].goal.position).norm();
         o.pathLength = state_.robots[r].pathLength;
+        const auto& t = trackers_[r];
+        o.timeToReach = t.firstWithin;
+        if (robot.goal.holdTime > 0 && t.holdSamples > 0) {
+            o.holdErrorMax = t.holdErrorMax;
+            o.holdErrorMean = t.holdErrorSum / double(t.holdSamples);
+        }
+        if (!robot.goal.configuration.empty()) {
+            const auto poses = state_.poses();
+            for (const auto& [k, q] : robot.goal.configuration)
+                o.finalJointError = std::max(o.finalJointError, jointError(model_.joints[k], model_.jointPosition(model_.joints[k], poses), q));
+        }
         result.robots.push_back(o);
     }
     return result;

@@ -38,6 +38,10 @@ struct RobotOutcome {
     bool reached = false;
     double finalDistance = 0;
     double pathLength = 0;
+    double timeToReach = -1;   ///< s: first time within the goal's tolerance; -1: never
+    double holdErrorMax = -1;  ///< m: distance from the goal while holding (hold_time > 0); -1: none
+    double holdErrorMean = -1;
+    double finalJointError = 0;  ///< joint-space goals: the largest joint's distance from its target
 };
 
 struct RunResult {
@@ -92,6 +96,10 @@ private:
     void measureClearance(RunResult& result);
     void record(RunResult& result, double residual = 0);
     void releaseInitialContacts(RunResult& result);
+    sdk::Pose goalPose(int robot) const;
+    /// Whether the robot's reference frame (or joints) meets its goal now; `poses_` must hold
+    /// the current poses.
+    bool withinGoal(int robot, const sdk::Pose& reference) const;
 
     const sdk::SceneModel& model_;
     RunComponents& c_;
@@ -104,11 +112,15 @@ private:
         std::int64_t bestStep = 0;
         int lastContactBody = -1;
         std::int64_t lastContactStep = -1;
+        double firstWithin = -1;
+        double holdErrorMax = 0, holdErrorSum = 0;
+        std::int64_t holdSamples = 0;
     };
     std::vector<Tracker> trackers_;
     std::vector<sdk::BodyPair> clearancePairs_;
     std::vector<sdk::Pose> poses_;  ///< scratch
     std::unique_ptr<sdk::PointSystem> points_;
+    std::vector<int> movableJoints_;  ///< revolute, continuous and prismatic: recorded per state
 };
 
 }  // namespace protoplan::app

@@ -10,9 +10,10 @@ sdk::Aabb sceneBounds(const sdk::SceneModel& model, const Trajectory& t) {
     sdk::Aabb box;
     for (const auto& s : t.states)
         for (std::size_t i = 0; i < model.bodies.size() && i < s.poses.size(); ++i)
-            box.extend(model.bodies[i].localBounds.transformed(s.poses[i]));
+            if (!model.bodies[i].localBounds.empty()) box.extend(model.bodies[i].localBounds.transformed(s.poses[i]));
     if (box.empty())
-        for (const auto& b : model.bodies) box.extend(b.localBounds.transformed(b.initialPose));
+        for (const auto& b : model.bodies)
+            if (!b.localBounds.empty()) box.extend(b.localBounds.transformed(b.initialPose));
     return box;
 }
 
@@ -95,8 +96,10 @@ RenderScene snapshot(const sdk::SceneModel& model, const Trajectory& t, std::siz
     const TrajectoryState& s = t.states.at(index);
     for (std::size_t i = 0; i < model.bodies.size(); ++i) {
         const auto& b = model.bodies[i];
-        auto [it, inserted] = meshIds.emplace(b.mesh.get(), int(scene.meshes.size()));
-        if (inserted) scene.meshes.push_back(b.mesh);
+        const auto& drawn = b.visualMesh ? b.visualMesh : b.mesh;
+        if (!drawn || drawn->empty()) continue;
+        auto [it, inserted] = meshIds.emplace(drawn.get(), int(scene.meshes.size()));
+        if (inserted) scene.meshes.push_back(drawn);
         if (b.color[3] <= 0) continue;
         const bool still = b.role == sdk::BodyRole::Obstacle && b.motion.isStatic() && b.color[3] >= 1;
         scene.objects.push_back({it->second, s.poses[i], b.color, b.material.specular, b.material.shininess, still});
@@ -120,7 +123,7 @@ RenderScene snapshot(const sdk::SceneModel& model, const Trajectory& t, std::siz
         if (settings.traces) {
             Polyline trace;
             trace.color = {0.85f, 0.15f, 0.1f, 1};
-            for (std::size_t k = 0; k <= index; ++k) trace.points.push_back(t.states[k].poses[body].position);
+            for (std::size_t k = 0; k <= index; ++k) trace.points.push_back(model.robots[r].reference(t.states[k].poses[body]).position);
             if (trace.points.size() >= 2) scene.lines.push_back(std::move(trace));
         }
         if (settings.guides && r < t.guides.size() && !t.guides[r].empty()) {

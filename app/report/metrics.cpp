@@ -19,11 +19,20 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
     const double n = r.steps > 0 ? double(r.steps) : 1.0;
     for (const auto& [k, v] : r.phaseSeconds) phases[k] = v * 1e3 / n;
     nlohmann::json robots = nlohmann::json::array();
-    for (const auto& o : r.robots)
-        robots.push_back({{"name", o.name},
-                          {"reached", o.reached},
-                          {"final_distance_to_goal_m", o.finalDistance},
-                          {"path_length_m", o.pathLength}});
+    for (std::size_t i = 0; i < r.robots.size(); ++i) {
+        const auto& o = r.robots[i];
+        const auto& goal = model.robots[i].goal;
+        nlohmann::json j = {{"name", o.name},
+                            {"reached", o.reached},
+                            {"final_distance_to_goal_m", o.finalDistance},
+                            {"path_length_m", o.pathLength},
+                            {"time_to_reach_s", o.timeToReach >= 0 ? nlohmann::json(o.timeToReach) : nlohmann::json(nullptr)}};
+        if (goal.holdTime > 0)
+            j["tracking_error_m"] = o.holdErrorMax >= 0 ? nlohmann::json{{"max", o.holdErrorMax}, {"mean", o.holdErrorMean}}
+                                                       : nlohmann::json(nullptr);
+        if (!goal.configuration.empty()) j["final_joint_error"] = o.finalJointError;
+        robots.push_back(std::move(j));
+    }
     nlohmann::json initial = nlohmann::json::array();
     for (const auto& rel : r.initialContactReleases)
         initial.push_back({{"bodies", {model.bodies[rel.pair.first].name, model.bodies[rel.pair.second].name}},

@@ -18,6 +18,7 @@ std::string trajectoryJson(const Trajectory& t) {
     j["seed"] = t.seed;
     j["time_step"] = t.timeStep;
     j["bodies"] = t.bodies;
+    if (!t.joints.empty()) j["joints"] = t.joints;
     j["pose_layout"] = {"px", "py", "pz", "qw", "qx", "qy", "qz"};
     auto& guides = j["guides"] = nlohmann::json::array();
     for (const auto& g : t.guides) {
@@ -32,6 +33,7 @@ std::string trajectoryJson(const Trajectory& t) {
             poses.push_back({p.position.x(), p.position.y(), p.position.z(), p.orientation.w(),
                              p.orientation.x(), p.orientation.y(), p.orientation.z()});
         nlohmann::json st = {{"step", s.step}, {"time", s.time}, {"residual", s.residual}, {"poses", std::move(poses)}};
+        if (!t.joints.empty()) st["joints"] = s.joints;
         if (!s.contacts.empty()) {
             auto& cs = st["contacts"] = nlohmann::json::array();
             for (const auto& c : s.contacts) cs.push_back({c.x(), c.y(), c.z()});
@@ -45,6 +47,7 @@ std::string trajectoryCsv(const Trajectory& t) {
     std::string out = "step,time,hard_residual";
     for (const auto& b : t.bodies)
         for (const char* c : {"px", "py", "pz", "qw", "qx", "qy", "qz"}) out += "," + b + "." + c;
+    for (const auto& jn : t.joints) out += "," + jn;
     out += "\n";
     char buf[64];
     for (const auto& s : t.states) {
@@ -58,6 +61,10 @@ std::string trajectoryCsv(const Trajectory& t) {
                 std::snprintf(buf, sizeof buf, ",%.17g", x);
                 out += buf;
             }
+        }
+        for (double q : s.joints) {
+            std::snprintf(buf, sizeof buf, ",%.17g", q);
+            out += buf;
         }
         out += "\n";
     }
@@ -92,6 +99,7 @@ std::optional<Trajectory> readTrajectory(const std::string& path, sdk::Diagnosti
         t.seed = j.at("seed").get<std::uint64_t>();
         t.timeStep = j.at("time_step").get<double>();
         t.bodies = j.at("bodies").get<std::vector<std::string>>();
+        if (j.contains("joints")) t.joints = j["joints"].get<std::vector<std::string>>();
         if (j.contains("guides"))
             for (const auto& g : j["guides"]) {
                 std::vector<sdk::Vec3> ms;
@@ -105,6 +113,7 @@ std::optional<Trajectory> readTrajectory(const std::string& path, sdk::Diagnosti
             ts.step = s.at("step").get<std::int64_t>();
             ts.time = s.at("time").get<double>();
             ts.residual = s.value("residual", 0.0);
+            if (s.contains("joints")) ts.joints = s["joints"].get<std::vector<double>>();
             if (s.contains("contacts"))
                 for (const auto& c : s["contacts"]) ts.contacts.emplace_back(c[0].get<double>(), c[1].get<double>(), c[2].get<double>());
             const auto& poses = s.at("poses");

@@ -21,6 +21,7 @@ struct TrajectoryState {
     std::vector<sdk::Pose> poses;  ///< one per body, in `Trajectory::bodies` order
     double residual = 0;           ///< summed hard-constraint residual after the step's relaxation
     std::vector<sdk::Vec3> contacts;  ///< contact points resolved during the step (world)
+    std::vector<double> joints;       ///< in `Trajectory::joints` order (rad or m)
 };
 
 struct Trajectory {
@@ -28,6 +29,7 @@ struct Trajectory {
     std::uint64_t seed = 0;
     double timeStep = 0;
     std::vector<std::string> bodies;
+    std::vector<std::string> joints;  ///< the scene's revolute, continuous and prismatic joints
     std::vector<std::vector<sdk::Vec3>> guides;  ///< each robot's guiding path (milestones)
     std::vector<TrajectoryState> states;
 };

@@ -1,4 +1,5 @@
 #include "protoplan/pose_params.h"
+#include "study/articulated.h"
 #include "study/study_document.h"
 #include "study/study_loader.h"
 
@@ -46,6 +47,13 @@ private:
     void joints(const nlohmann::json& j, const std::string& ptr);
     std::shared_ptr<const sdk::Mesh> mesh(const nlohmann::json& j, const std::string& ptr,
                                           const std::string& owner, std::string& file);
+    /// Runs the importers (those with `capability`, when given) until one reads the request.
+    sdk::ImportResult importAny(sdk::ImportRequest req, std::string& importerName, std::vector<std::string>& tried,
+                                const std::string& capability = {});
+    void placeImportDiagnostics(const sdk::Diagnostics& diagnostics, const std::string& ptr, const std::string& owner,
+                                const std::string& file, const std::string& importer, const std::string& what);
+    void articulatedRobot(const nlohmann::json& j, const std::string& ptr, const std::string& name);
+    void attachments();
     void massProperties(sdk::Body& body, const sdk::ParamValues& v, const std::string& ptr);
     sdk::MotionScript motion(const nlohmann::json& j, const std::string& ptr);
     void components(const nlohmann::json& j);
@@ -68,6 +76,14 @@ private:
     std::string initialContactPtr_;
     std::map<std::string, std::shared_ptr<const sdk::Mesh>> meshCache_;
     std::vector<std::string> robotPointers_;
+    /// Names resolved once every body exists: a robot's base or goal on another body.
+    struct Attachment {
+        int robot;
+        std::string body, pointer;
+        bool base;  ///< true: the robot's base; false: its goal
+    };
+    std::vector<Attachment> attachments_;
+    std::map<int, std::vector<std::string>> robotJointNames_;  ///< robot -> URDF names of its movable joints
 };
 
 std::unique_ptr<sdk::SceneModel> StudyCompiler::compile() {
@@ -106,6 +122,7 @@ void StudyCompiler::root() {
     if (j.contains("constraints") && j["constraints"].is_array()) constraints(j["constraints"]);
     simulation(j.contains("simulation") ? j["simulation"] : nlohmann::json::object());
     outputs(j.contains("outputs") ? j["outputs"] : nlohmann::json::object());
+    attachments();
     collisionPairs();
 }
 
@@ -205,45 +222,69 @@ std::shared_ptr<const sdk::Mesh> StudyCompiler::mesh(const nlohmann::json& j, co
     req.searchRoots = {fs::path(doc_.dir)};
     const std::string key = p.string() + "|" + std::to_string(req.scale) + "|" + (req.upAxis == sdk::UpAxis::Y ? "y" : "z");
     if (auto it = meshCache_.find(key); it != meshCache_.end()) return it->second;
+    std::string importer;
     std::vector<std::string> tried;
+    sdk::ImportResult r = importAny(req, importer, tried);
+    if (r.status == sdk::ImportStatus::NotFound) {
+        diag_.error(ptr, owner + ": mesh file \"" + file + "\" does not exist (looked for " + p.string() + ")");
+        return nullptr;
+    }
+    if (r.status == sdk::ImportStatus::NotHandled) {
+        diag_.error(ptr, owner + ": no importer reads \"" + file + "\"; importers: " + sdk::joinNames(tried));
+        return nullptr;
+    }
+    if (r.status != sdk::ImportStatus::Loaded) {
+        placeImportDiagnostics(r.diagnostics, ptr, owner, file, importer, "mesh");
+        if (!r.diagnostics.hasErrors())
+            diag_.error(ptr, owner + ": mesh file \"" + file + "\" could not be imported by " + importer);
+        return nullptr;
+    }
+    sdk::Mesh merged;
+    for (const auto& b : r.scene.bodies) sdk::append(merged, sdk::transformed(b.mesh, b.pose));
+    auto m = std::make_shared<const sdk::Mesh>(std::move(merged));
+    meshCache_[key] = m;
+    return m;
+}
+
+sdk::ImportResult StudyCompiler::importAny(sdk::ImportRequest req, std::string& importerName, std::vector<std::string>& tried,
+                                           const std::string& capability) {
+    req.importNested = [this](const sdk::ImportRequest& nested) {
+        std::string name;
+        std::vector<std::string> t;
+        return importAny(nested, name, t);
+    };
     for (const ProviderEntry* e : registry_.all(sdk::ProviderKind::Importer)) {
         auto* provider = dynamic_cast<const sdk::ImporterProvider*>(e->provider);
         if (!provider) continue;
+        const auto caps = e->provider->info().capabilities;
+        if (!capability.empty() && std::find(caps.begin(), caps.end(), capability) == caps.end()) continue;
         auto importer = provider->create(sdk::ParamValues());
         tried.push_back(e->name);
         if (!importer->canImport(req)) continue;
         sdk::ImportResult r = importer->import(req);
         if (r.status == sdk::ImportStatus::NotHandled) continue;
-        if (r.status == sdk::ImportStatus::NotFound) {
-            diag_.error(ptr, owner + ": mesh file \"" + file + "\" does not exist (looked for " + p.string() + ")");
-            return nullptr;
-        }
-        if (r.status != sdk::ImportStatus::Loaded) {
-            for (auto d : r.diagnostics.items()) {
-                if (d.file.empty()) {
-                    d.pointer = ptr;  // about the file as a whole: placed at the study's mesh entry
-                    d.message = owner + ": " + d.message + " (file \"" + file + "\", importer " + e->name + ")";
-                } else {
-                    d.message = owner + " mesh (importer " + e->name + "): " + d.message;  // placed in that file
-                }
-                diag_.add(std::move(d));
-            }
-            if (!r.diagnostics.hasErrors())
-                diag_.error(ptr, owner + ": mesh file \"" + file + "\" could not be imported by " + e->name);
-            return nullptr;
-        }
-        sdk::Mesh merged;
-        for (const auto& b : r.scene.bodies) sdk::append(merged, sdk::transformed(b.mesh, b.pose));
-        auto m = std::make_shared<const sdk::Mesh>(std::move(merged));
-        meshCache_[key] = m;
-        return m;
+        importerName = e->name;
+        return r;
     }
+    sdk::ImportResult none;
     std::error_code ec;
-    if (!fs::exists(p, ec))
-        diag_.error(ptr, owner + ": mesh file \"" + file + "\" does not exist (looked for " + p.string() + ")");
-    else
-        diag_.error(ptr, owner + ": no importer reads \"" + file + "\"; importers: " + sdk::joinNames(tried));
-    return nullptr;
+    if (!fs::exists(req.file, ec)) none.status = sdk::ImportStatus::NotFound;
+    return none;
+}
+
+// An importer's diagnostics into the study's: those about the file as a whole are placed at the
+// study's entry for it; those with a place of their own keep it.
+void StudyCompiler::placeImportDiagnostics(const sdk::Diagnostics& diagnostics, const std::string& ptr, const std::string& owner,
+                                           const std::string& file, const std::string& importer, const std::string& what) {
+    for (auto d : diagnostics.items()) {
+        if (d.file.empty()) {
+            d.pointer = ptr;
+            d.message = owner + ": " + d.message + " (file \"" + file + "\", importer " + importer + ")";
+        } else {
+            d.message = owner + " " + what + " (importer " + importer + "): " + d.message;
+        }
+        diag_.add(std::move(d));
+    }
 }
 
 void StudyCompiler::massProperties(sdk::Body& body, const sdk::ParamValues& v, const std::string& ptr) {
@@ -310,6 +351,7 @@ void StudyCompiler::robot(const nlohmann::json& j, const std::string& ptr, std::
         param("material", ParamType::Object, "{specular, shininess, opacity} for pictures").optional()};
     std::string name = "robot " + std::to_string(index);
     if (j.is_object() && j.contains("name") && j["name"].is_string()) name = j["name"].get<std::string>();
+    if (j.is_object() && j.contains("urdf")) return articulatedRobot(j, ptr, name);
     const std::string owner = "robot \"" + name + "\"";
     const int before = diag_.errorCount();
     nlohmann::json copy = j;
@@ -361,6 +403,230 @@ void StudyCompiler::robot(const nlohmann::json& j, const std::string& ptr, std::
     model_->bodies.push_back(std::move(body));
     model_->robots.push_back(std::move(robot));
     robotPointers_.push_back(ptr);
+}
+
+void StudyCompiler::articulatedRobot(const nlohmann::json& j, const std::string& ptr, const std::string& name) {
+    const std::string owner = "robot \"" + name + "\"";
+    const std::vector<sdk::ParamSpec> specs = {
+        param("name", ParamType::String, "unique name"),
+        param("type", ParamType::Enum, "robot type").withDefault("articulated").oneOf({"articulated"}),
+        param("urdf", ParamType::Object, "URDF file, or {file, search_roots, srdf}"),
+        param("base", ParamType::Object, "pose of the URDF's root link in the world (or in base_attached_to)")
+            .withDefault(nlohmann::json::object()),
+        param("base_attached_to", ParamType::String, "a body the base is fixed to, moving with it").optional(),
+        param("start_configuration", ParamType::Object, "{joint: position} at t = 0 (rad or m); others 0")
+            .withDefault(nlohmann::json::object()),
+        param("end_effector", ParamType::String, "the link whose frame the goal and waypoints refer to"),
+        param("goal", ParamType::Object, "end-effector pose (position, orientation, tolerances) or {configuration}"),
+        param("waypoints", ParamType::Vec3List, "user waypoints of the end effector, m").withDefault(nlohmann::json::array()),
+        param("self_collision", ParamType::Bool, "links not joined to each other must not touch").withDefault(true),
+        param("color", ParamType::Vec3, "linear RGB in [0, 1]; default: the URDF's colours").optional(),
+        param("material", ParamType::Object, "{specular, shininess, opacity} for pictures").optional()};
+    const int before = diag_.errorCount();
+    nlohmann::json copy = j;
+    if (j["urdf"].is_string()) copy["urdf"] = nlohmann::json::object();
+    sdk::ParamValues v = sdk::resolveParams(specs, copy, ptr, {}, nullptr, owner, diag_);
+    if (diag_.errorCount() != before) return;
+
+    // The description.
+    const std::string uptr = childPointer(ptr, "urdf");
+    std::string file;
+    std::vector<fs::path> roots;
+    std::string srdf;
+    if (j["urdf"].is_string()) {
+        file = j["urdf"].get<std::string>();
+    } else {
+        const sdk::ParamValues u = sdk::resolveParams(
+            {param("file", ParamType::String, "the .urdf file, relative to the study"),
+             param("search_roots", ParamType::Array, "directories package:// URIs are looked for in (default: the URDF's "
+                                                     "directory and its parent)").withDefault(nlohmann::json::array()),
+             param("srdf", ParamType::String, "SRDF whose disable_collisions pairs are never checked").optional()},
+            j["urdf"], uptr, {}, nullptr, owner + " urdf", diag_);
+        if (diag_.errorCount() != before) return;
+        file = u.getString("file");
+        for (std::size_t i = 0; i < u.get("search_roots").size(); ++i) {
+            const auto& r = u.get("search_roots")[i];
+            if (!r.is_string()) {
+                diag_.error(childPointer(childPointer(uptr, "search_roots"), i), "a search root is a directory name (string)");
+                continue;
+            }
+            roots.push_back((fs::path(doc_.dir) / r.get<std::string>()).lexically_normal());
+        }
+        if (u.has("srdf")) srdf = (fs::path(doc_.dir) / u.getString("srdf")).lexically_normal().string();
+    }
+    const fs::path urdfPath = (fs::path(doc_.dir) / file).lexically_normal();
+    if (roots.empty()) roots = {urdfPath.parent_path(), urdfPath.parent_path().parent_path()};
+    sdk::ImportRequest req;
+    req.file = urdfPath;
+    req.searchRoots = roots;
+    req.options = sdk::ParamValues(nlohmann::json{{"srdf", srdf}});
+    std::string importer;
+    std::vector<std::string> tried;
+    sdk::ImportResult r = importAny(req, importer, tried, "robot");
+    if (r.status == sdk::ImportStatus::NotFound) {
+        diag_.error(uptr, owner + ": URDF file \"" + file + "\" does not exist (looked for " + urdfPath.string() + ")");
+        return;
+    }
+    if (r.status == sdk::ImportStatus::NotHandled) {
+        diag_.error(uptr, owner + ": no robot importer reads \"" + file + "\"; robot importers: " + sdk::joinNames(tried));
+        return;
+    }
+    placeImportDiagnostics(r.diagnostics, uptr, owner, file, importer, "urdf");  // warnings too (missing visuals)
+    if (r.status != sdk::ImportStatus::Loaded) {
+        if (!r.diagnostics.hasErrors()) diag_.error(uptr, owner + ": \"" + file + "\" could not be imported by " + importer);
+        return;
+    }
+
+    // Bodies and joints at the start configuration.
+    ArticulatedSpec spec;
+    spec.robot = name;
+    spec.robotIndex = int(model_->robots.size());
+    spec.firstBody = int(model_->bodies.size());
+    spec.base = sdk::parsePose(v.get("base"), childPointer(ptr, "base"), owner + " base", {}, diag_);
+    const std::string sptr = childPointer(ptr, "start_configuration");
+    for (const auto& [k, q] : v.get("start_configuration").items()) {
+        if (!q.is_number()) {
+            diag_.error(childPointer(sptr, k), "a joint position is a number (rad or m), got " + q.dump());
+            continue;
+        }
+        spec.start[k] = q.get<double>();
+    }
+    std::vector<std::string> errors;
+    ArticulatedRobot built = buildArticulated(r.scene, spec, errors);
+    for (const auto& e : errors) diag_.error(sptr, owner + ": " + e);
+    const std::string eeName = v.getString("end_effector");
+    const auto ee = built.frames.find(eeName);
+    if (ee == built.frames.end()) {
+        std::vector<std::string> links;
+        for (const auto& [l, f] : built.frames) links.push_back(l);
+        diag_.error(childPointer(ptr, "end_effector"), owner + ": no link named \"" + eeName + "\"; links: " + sdk::joinNames(links));
+    }
+    if (diag_.errorCount() != before) return;
+
+    sdk::Robot robot;
+    robot.name = name;
+    robot.type = v.getString("type");
+    robot.selfCollision = v.getBool("self_collision");
+    robot.referenceBody = ee->second.first;
+    robot.referenceFrame = ee->second.second;
+    for (const auto& [l, f] : built.frames) robot.frames.push_back({l, f.first, f.second});
+    robot.waypoints = v.getVec3List("waypoints");
+    const bool colorGiven = v.has("color");
+    for (auto& b : built.bodies) {
+        b.meshHash = sdk::contentHash(*b.mesh);
+        b.closed = sdk::isClosed(*b.mesh);
+        b.meshFile = file;
+        if (colorGiven) b.color = color(v, ptr, kRobotColor);
+        else if (b.color == sdk::Body().color) b.color = kRobotColor;  // no colour in the URDF
+        material(v, ptr, b);
+        b.localBounds = sdk::bounds(*b.mesh);
+        b.featureSize = b.mesh->empty() ? 0.0 : sdk::smallestExtent(*b.mesh);
+        b.boundingRadius = b.mesh->empty() ? 0.0 : sdk::radiusAbout(*b.mesh, b.centerOfMass);
+        addName(b.name, childPointer(ptr, "name"));
+        robot.bodies.push_back(int(model_->bodies.size()));
+        model_->bodies.push_back(std::move(b));
+    }
+    for (std::size_t k = 0; k < built.joints.size(); ++k) {
+        robot.joints.push_back(int(model_->joints.size()));
+        model_->joints.push_back(built.joints[k]);
+    }
+    robotJointNames_[spec.robotIndex] = built.jointNames;
+    for (const auto& p : built.disabledPairs) allowed_.insert(std::minmax(p.first, p.second));
+    robot.start = robot.reference(model_->bodies[robot.referenceBody].initialPose);
+
+    // The goal: an end-effector pose (in the world or on a body), or a joint configuration.
+    const std::string gptr = childPointer(ptr, "goal");
+    const auto& gj = v.get("goal");
+    const std::vector<sdk::ParamSpec> common = {
+        param("hold_time", ParamType::Double, "stay within tolerance this long before the goal counts").withDefault(0.0).atLeast(0).inUnit("s")};
+    if (gj.contains("configuration")) {
+        std::vector<sdk::ParamSpec> gs = common;
+        gs.push_back(param("configuration", ParamType::Object, "{joint: position} (rad or m)"));
+        gs.push_back(param("joint_tolerance", ParamType::Double, "per joint").withDefault(0.01).above(0));
+        const sdk::ParamValues g = sdk::resolveParams(gs, gj, gptr, {}, nullptr, owner + " goal", diag_);
+        if (diag_.errorCount() != before) return;
+        std::map<std::string, double> target;
+        for (const auto& [k, q] : g.get("configuration").items()) {
+            const std::string qp = childPointer(childPointer(gptr, "configuration"), k);
+            const auto it = std::find(built.jointNames.begin(), built.jointNames.end(), k);
+            if (!q.is_number() || it == built.jointNames.end()) {
+                diag_.error(qp, owner + ": goal configuration entries are movable joints with numbers; joints: " +
+                                    sdk::joinNames(built.jointNames));
+                continue;
+            }
+            const int ji = robot.joints[1 + std::size_t(it - built.jointNames.begin())];
+            const sdk::Joint& jt = model_->joints[ji];
+            const double x = q.get<double>();
+            if (jt.limited && (x < jt.lower || x > jt.upper))
+                diag_.error(qp, owner + ": joint \"" + k + "\" goal " + q.dump() + " is outside its limits [" + std::to_string(jt.lower) +
+                                    ", " + std::to_string(jt.upper) + "]");
+            target[k] = x;
+            robot.goal.configuration.emplace_back(ji, x);
+        }
+        robot.goal.jointTolerance = g.getDouble("joint_tolerance");
+        robot.goal.holdTime = g.getDouble("hold_time");
+        const auto poses = articulatedPoses(built, target);
+        const sdk::Pose eePose = robot.reference(poses[std::size_t(robot.referenceBody - spec.firstBody)]);
+        robot.goal.position = eePose.position;
+        robot.goal.orientation = eePose.orientation;
+        robot.goal.hasOrientation = true;
+        robot.goal.positionTolerance = 1e30;  // the joints decide
+        robot.goal.orientationTolerance = 1e30;
+    } else {
+        std::vector<sdk::ParamSpec> gs = common;
+        gs.push_back(param("tolerance", ParamType::Double, "position tolerance").withDefault(1e-3).above(0).inUnit("m"));
+        gs.push_back(param("orientation_tolerance", ParamType::Double, "orientation tolerance").withDefault(0.05).above(0).inUnit("rad"));
+        gs.push_back(param("attached_to", ParamType::String, "a body the goal pose is given in and moves with").optional());
+        if (!gj.contains("position"))
+            diag_.error(gptr, owner + " goal needs \"position\" (end-effector position, m) or \"configuration\" ({joint: position})");
+        sdk::ParamValues g;
+        const sdk::Pose goal = sdk::parsePose(gj, gptr, owner + " goal", gs, diag_, &g);
+        if (diag_.errorCount() != before) return;
+        robot.goal.position = goal.position;
+        if (auto q = sdk::orientationFrom(g, gptr, diag_)) {
+            robot.goal.hasOrientation = true;
+            robot.goal.orientation = *q;
+        }
+        robot.goal.local = sdk::Pose{goal.position, robot.goal.hasOrientation ? robot.goal.orientation : sdk::Quat::Identity()};
+        robot.goal.positionTolerance = g.getDouble("tolerance");
+        robot.goal.orientationTolerance = g.getDouble("orientation_tolerance");
+        robot.goal.holdTime = g.getDouble("hold_time");
+        if (g.has("attached_to")) attachments_.push_back({spec.robotIndex, g.getString("attached_to"), childPointer(gptr, "attached_to"), false});
+    }
+    if (v.has("base_attached_to")) attachments_.push_back({spec.robotIndex, v.getString("base_attached_to"), childPointer(ptr, "base_attached_to"), true});
+    model_->robots.push_back(std::move(robot));
+    robotPointers_.push_back(ptr);
+}
+
+void StudyCompiler::attachments() {
+    for (const auto& a : attachments_) {
+        auto& robot = model_->robots[a.robot];
+        const int b = model_->findBody(a.body);
+        if (b < 0) {
+            diag_.error(a.pointer, "no body named \"" + a.body + "\"; valid: " + sdk::joinNames(names_.bodies));
+            continue;
+        }
+        if (model_->bodies[b].robot == a.robot) {
+            diag_.error(a.pointer, "robot \"" + robot.name + "\" cannot be attached to its own body \"" + a.body + "\"");
+            continue;
+        }
+        const sdk::Pose carrier = model_->bodies[b].initialPose;
+        if (a.base) {
+            // The base was placed as if in the world: carry the whole robot by the body's pose.
+            model_->joints[robot.joints.front()].parent = b;
+            for (int rb : robot.bodies) model_->bodies[rb].initialPose = carrier * model_->bodies[rb].initialPose;
+            robot.start = carrier * robot.start;
+            if (robot.goal.attachedTo < 0 && !robot.goal.configuration.empty()) {
+                robot.goal.position = carrier.transformPoint(robot.goal.position);
+                robot.goal.orientation = carrier.orientation * robot.goal.orientation;
+            }
+        } else {
+            robot.goal.attachedTo = b;
+            const sdk::Pose g = carrier * robot.goal.local;
+            robot.goal.position = g.position;
+            if (robot.goal.hasOrientation) robot.goal.orientation = g.orientation;
+        }
+    }
 }
 
 sdk::MotionScript StudyCompiler::motion(const nlohmann::json& j, const std::string& ptr) {
@@ -718,7 +984,7 @@ void StudyCompiler::collisionPairs() {
             const auto& bb = m.bodies[b];
             if (!ba.solid || !bb.solid) continue;
             if (ba.role == sdk::BodyRole::Obstacle && bb.role == sdk::BodyRole::Obstacle) continue;
-            if (ba.robot >= 0 && ba.robot == bb.robot) continue;
+            if (ba.robot >= 0 && ba.robot == bb.robot && !m.robots[ba.robot].selfCollision) continue;
             if (allowed_.count(std::minmax(ba.name, bb.name))) continue;
             const bool joined = std::any_of(m.joints.begin(), m.joints.end(), [&](const sdk::Joint& jt) {
                 return (jt.parent == int(a) && jt.child == int(b)) || (jt.parent == int(b) && jt.child == int(a));

@@ -24,9 +24,11 @@ sdk::CollisionCapabilities FclCollisionProvider::capabilities(const sdk::ParamVa
 
 std::unique_ptr<sdk::CollisionWorld> FclCollisionProvider::createWorld(
     const sdk::SceneModel& model, const sdk::ParamValues& params, sdk::Diagnostics& diag) const {
+    // A body without triangles (a robot link that is only a frame) is fine when nothing
+    // collides with it.
     for (std::size_t i = 0; i < model.bodies.size(); ++i)
-        if (!model.bodies[i].mesh || model.bodies[i].mesh->empty()) {
-            diag.error("", "fcl: body \"" + model.bodies[i].name + "\" has no triangles");
+        if ((!model.bodies[i].mesh || model.bodies[i].mesh->empty()) && !model.pairsOf(int(i)).empty()) {
+            diag.error("", "fcl: body \"" + model.bodies[i].name + "\" has no triangles but is in a collision pair");
             return nullptr;
         }
     FclOptions options;

@@ -2,6 +2,7 @@
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -36,9 +37,13 @@ public:
         std::map<std::string, std::shared_ptr<Bvh>> shared;
         for (std::size_t i = 0; i < model.bodies.size(); ++i) {
             const auto& body = model.bodies[i];
-            auto& geom = shared[body.meshHash.empty() ? std::to_string(i) : body.meshHash];
-            if (!geom) geom = buildBvh(*body.mesh);
-            objects_.push_back(std::make_unique<fcl::CollisionObjectd>(geom));
+            if (!body.mesh || body.mesh->empty()) {  // in no pair (checked): a point stands in
+                objects_.push_back(std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Sphered>(1e-9)));
+            } else {
+                auto& geom = shared[body.meshHash.empty() ? std::to_string(i) : body.meshHash];
+                if (!geom) geom = buildBvh(*body.mesh);
+                objects_.push_back(std::make_unique<fcl::CollisionObjectd>(geom));
+            }
             objects_.back()->setUserData(reinterpret_cast<void*>(std::intptr_t(i)));
             world_.emplace_back();
         }

@@ -6,9 +6,10 @@ protoplan_add_plugin(constraints_standard
           distance_field.h distance_field.cpp
           surface_repulsion.h surface_repulsion.cpp
           path_following.h path_following.cpp
+          joint_attraction.h joint_attraction.cpp
   PROVIDERS constraint:goal_attraction constraint:non_penetration constraint:point_distance
             constraint:point_planar_angle constraint:joints constraint:surface_repulsion
-            constraint:path_following
+            constraint:path_following constraint:joint_attraction
   PROVIDER_CLASSES protoplan::plugins::constraints_standard::GoalAttractionProvider
                    protoplan::plugins::constraints_standard::NonPenetrationProvider
                    protoplan::plugins::constraints_standard::PointDistanceProvider
@@ -16,5 +17,6 @@ protoplan_add_plugin(constraints_standard
                    protoplan::plugins::constraints_standard::JointsProvider
                    protoplan::plugins::constraints_standard::SurfaceRepulsionProvider
                    protoplan::plugins::constraints_standard::PathFollowingProvider
+                   protoplan::plugins::constraints_standard::JointAttractionProvider
   PROVIDER_HEADERS goal_attraction.h non_penetration.h point_constraints.h surface_repulsion.h
-                   path_following.h)
+                   path_following.h joint_attraction.h)

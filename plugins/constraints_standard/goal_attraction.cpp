@@ -25,20 +25,25 @@ void GoalAttraction::computeForces(const sdk::ForceContext& ctx, std::span<sdk::
     const auto& s = ctx.state.bodies[b];
     const sdk::Vec3 target = ctx.state.robots[o_.robot].target;
     const sdk::Vec3 com = s.pose.transformPoint(body.centerOfMass);
-    if (o_.point) {
-        const sdk::Vec3 p = s.pose.transformPoint(*o_.point);
+    const double mass = model_.robotMass(o_.robot);
+    // An articulated robot is pulled at its end effector (the reference frame's origin).
+    const std::optional<sdk::Vec3> point =
+        o_.point ? o_.point : robot.type == "articulated" ? std::optional<sdk::Vec3>(robot.referenceFrame.position) : std::nullopt;
+    if (point) {
+        const sdk::Vec3 p = s.pose.transformPoint(*point);
         const sdk::Vec3 vp = s.linearVelocity + s.angularVelocity.cross(p - com);
-        const sdk::Vec3 f = body.mass * (saturate(o_.stiffness * (target - p), o_.maxAcceleration) -
-                                         o_.damping * vp);
+        const sdk::Vec3 f = mass * (saturate(o_.stiffness * (target - p), o_.maxAcceleration) - o_.damping * vp);
         wrenches[b].force += f;
         wrenches[b].torque += (p - com).cross(f);
     } else {
         const sdk::Vec3 e = target - s.pose.position;
-        wrenches[b].force += body.mass * (saturate(o_.stiffness * e, o_.maxAcceleration) -
-                                          o_.damping * s.linearVelocity);
+        wrenches[b].force += mass * (saturate(o_.stiffness * e, o_.maxAcceleration) - o_.damping * s.linearVelocity);
     }
     if (o_.orientation && robot.goal.hasOrientation) {
-        sdk::Quat err = robot.goal.orientation * s.pose.orientation.conjugate();
+        const sdk::Quat now = s.pose.orientation * robot.referenceFrame.orientation;
+        // A goal riding on a body turns with it (RunState holds where it is now).
+        const sdk::Quat goal = robot.goal.attachedTo >= 0 ? ctx.state.robots[o_.robot].goal.orientation : robot.goal.orientation;
+        sdk::Quat err = goal * now.conjugate();
         if (err.w() < 0) err.coeffs() *= -1;  // the short way round
         const Eigen::AngleAxisd aa(err);
         const sdk::Vec3 rot = aa.angle() * aa.axis();

@@ -22,6 +22,7 @@ double closestOnSegment(const sdk::Vec3& p, const sdk::Vec3& a, const sdk::Vec3&
 PathFollowing::PathFollowing(const sdk::SceneModel& model, double priority, const PathFollowingOptions& o)
     : sdk::SoftConstraint(priority), model_(model), o_(o), body_(model.robots[o.robot].referenceBody) {
     if (o_.threshold <= 0) o_.threshold = model.bodies[body_].boundingRadius;
+    mass_ = model.robotMass(o_.robot);
 }
 
 std::string PathFollowing::describe() const {
@@ -34,10 +35,13 @@ void PathFollowing::computeForces(const sdk::ForceContext& ctx, std::span<sdk::W
     const auto& path = ctx.state.robots[o_.robot].guide.milestones;
     const auto& s = ctx.state.bodies[body_];
     const sdk::Body& body = model_.bodies[body_];
-    const sdk::Vec3 c = s.pose.transformPoint(body.centerOfMass);
-    // Milestones are for the mesh-frame origin; the path is followed with the centre of mass,
-    // offset as the body is now. It starts where the robot started.
-    const sdk::Vec3 offset = c - s.pose.position;
+    const auto& robot = model_.robots[o_.robot];
+    const sdk::Vec3 com = s.pose.transformPoint(body.centerOfMass);
+    // Milestones are for the reference frame. A rigid robot follows the path with its centre of
+    // mass, offset as the body is now; an articulated one with its end effector, pulled there.
+    const bool articulated = robot.type == "articulated";
+    const sdk::Vec3 c = articulated ? robot.reference(s.pose).position : com;
+    const sdk::Vec3 offset = articulated ? sdk::Vec3::Zero() : sdk::Vec3(c - s.pose.position);
     auto point = [&](int i) {
         return sdk::Vec3((i == 0 ? model_.robots[o_.robot].start.position : path[i - 1]) + offset);
     };
@@ -72,7 +76,10 @@ void PathFollowing::computeForces(const sdk::ForceContext& ctx, std::span<sdk::W
         const sdk::Vec3 t = point(segment_ + 1) - point(segment_);
         dir = t.norm() > 0 ? sdk::Vec3(t.normalized()) : sdk::Vec3::Zero();
     }
-    wrenches[body_].force += body.mass * saturate(o_.gain * (speed * dir - s.linearVelocity), o_.maxAcceleration);
+    const sdk::Vec3 v = s.linearVelocity + s.angularVelocity.cross(c - com);
+    const sdk::Vec3 f = mass_ * saturate(o_.gain * (speed * dir - v), o_.maxAcceleration);
+    wrenches[body_].force += f;
+    wrenches[body_].torque += (c - com).cross(f);
 }
 
 sdk::ProviderInfo PathFollowingProvider::info() const {

@@ -34,6 +34,7 @@ private:
     const sdk::SceneModel& model_;
     PathFollowingOptions o_;
     int body_;
+    double mass_;  ///< SceneModel::robotMass
     int segment_ = 0;
 };
 

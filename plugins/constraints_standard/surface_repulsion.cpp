@@ -17,9 +17,16 @@ double SurfaceRepulsion::magnitude(double k, double area, double d, double r) {
 }
 
 SurfaceRepulsion::SurfaceRepulsion(const sdk::SceneModel& model, double priority, const RepulsionOptions& o)
-    : sdk::SoftConstraint(priority), model_(model), o_(o), body_(model.robots[o.robot].referenceBody) {
-    samples_ = sampleSurface(*model.bodies[body_].mesh, o.spacing);
-    clusters_ = clusterSamples(samples_, o.threshold);
+    : sdk::SoftConstraint(priority), model_(model), o_(o) {
+    for (int b : model.robots[o.robot].bodies) {
+        if (!model.bodies[b].mesh || model.bodies[b].mesh->empty()) continue;
+        Part part;
+        part.body = b;
+        part.samples = sampleSurface(*model.bodies[b].mesh, o.spacing);
+        part.clusters = clusterSamples(part.samples, o.threshold);
+        parts_.push_back(std::move(part));
+    }
+    if (parts_.empty()) parts_.push_back({model.robots[o.robot].referenceBody, {}, {}});
     for (int b : o.obstacles) {
         Obstacle ob;
         ob.body = b;
@@ -42,8 +49,9 @@ SurfaceRepulsion::SurfaceRepulsion(const sdk::SceneModel& model, double priority
 
 std::string SurfaceRepulsion::describe() const {
     std::ostringstream os;
-    os << "surface_repulsion(" << model_.bodies[body_].name << ", r " << o_.threshold << " m, " << samples_.points.size()
+    os << "surface_repulsion(" << model_.robots[o_.robot].name << ", r " << o_.threshold << " m, " << sampleCount()
        << " samples";
+    if (parts_.size() > 1) os << " on " << parts_.size() << " bodies";
     for (const auto& ob : obstacles_) {
         os << "; " << model_.bodies[ob.body].name;
         if (ob.field)
@@ -56,9 +64,21 @@ std::string SurfaceRepulsion::describe() const {
     return os.str();
 }
 
+std::size_t SurfaceRepulsion::sampleCount() const {
+    std::size_t n = 0;
+    for (const auto& p : parts_) n += p.samples.points.size();
+    return n;
+}
+
 void SurfaceRepulsion::computeForces(const sdk::ForceContext& ctx, std::span<sdk::Wrench> wrenches) {
-    const sdk::Body& robot = model_.bodies[body_];
-    const sdk::Pose& rp = ctx.state.bodies[body_].pose;
+    for (const auto& part : parts_) repel(part, ctx, wrenches);
+}
+
+void SurfaceRepulsion::repel(const Part& part, const sdk::ForceContext& ctx, std::span<sdk::Wrench> wrenches) const {
+    const int body = part.body;
+    const auto& samples = part.samples;
+    const sdk::Body& robot = model_.bodies[body];
+    const sdk::Pose& rp = ctx.state.bodies[body].pose;
     const sdk::Aabb rbox = robot.localBounds.transformed(rp);
     const sdk::Vec3 com = rp.transformPoint(robot.centerOfMass);
     for (const auto& ob : obstacles_) {
@@ -69,7 +89,7 @@ void SurfaceRepulsion::computeForces(const sdk::ForceContext& ctx, std::span<sdk
         // must not fall out of it by rounding.
         const sdk::Aabb region = sdk::Aabb{obox.min.cwiseMax(rbox.min), obox.max.cwiseMin(rbox.max)}.grown(1e-9);
         const sdk::Pose inv = op.inverse();
-        for (const auto& cl : clusters_) {
+        for (const auto& cl : part.clusters) {
             const sdk::Vec3 cw = rp.transformPoint(cl.center);
             if (!region.grown(cl.radius).overlaps({cw, cw})) continue;
             // The distance function is 1-Lipschitz: if the centre is at least r + radius away
@@ -80,7 +100,7 @@ void SurfaceRepulsion::computeForces(const sdk::ForceContext& ctx, std::span<sdk
                 if (!s || s->distance >= o_.threshold + cl.radius + 2 * ob.field->cell()) continue;
             }
             for (int i = cl.first; i < cl.first + cl.count; ++i) {
-                const sdk::Vec3 p = rp.transformPoint(samples_.points[i]);
+                const sdk::Vec3 p = rp.transformPoint(samples.points[i]);
                 if (!region.overlaps({p, p})) continue;
                 const sdk::Vec3 q = inv.transformPoint(p);
                 double d;
@@ -96,9 +116,9 @@ void SurfaceRepulsion::computeForces(const sdk::ForceContext& ctx, std::span<sdk
                     d = c.distance;
                     dir = (q - c.point) / c.distance;
                 }
-                const sdk::Vec3 f = magnitude(o_.coefficient, samples_.areas[i], d, o_.threshold) * (op.orientation * dir);
-                wrenches[body_].force += f;
-                wrenches[body_].torque += (p - com).cross(f);
+                const sdk::Vec3 f = magnitude(o_.coefficient, samples.areas[i], d, o_.threshold) * (op.orientation * dir);
+                wrenches[body].force += f;
+                wrenches[body].torque += (p - com).cross(f);
             }
         }
     }
@@ -142,7 +162,7 @@ std::unique_ptr<sdk::Constraint> SurfaceRepulsionProvider::create(const sdk::Sce
     }
     for (std::size_t k = 0; k < names.size(); ++k) {
         const int b = model.findBody(names[k]);
-        if (b < 0 || b == model.robots[o.robot].referenceBody) {
+        if (b < 0 || model.bodies[b].robot == o.robot) {
             std::vector<std::string> valid;
             for (const auto& body : model.bodies)
                 if (body.name != params.getString("robot")) valid.push_back(body.name);

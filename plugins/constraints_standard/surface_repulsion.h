@@ -8,7 +8,8 @@
 // robot's surface, so refining the samples does not change the total). Forces and torques about
 // the centre of mass are summed. Distances come from a distance field of the obstacle in its own
 // frame (computed once, cached on disk by mesh hash, moved with the obstacle), or from exact
-// point-mesh queries.
+// point-mesh queries. An articulated robot is repelled link by link: every body of the robot
+// carries its own samples and gets its own forces.
 
 #include "distance_field.h"
 #include "protoplan/constraint.h"
@@ -36,9 +37,10 @@ public:
 
     /// Force on one sample at distance d (the law, for tests and docs).
     static double magnitude(double k, double area, double d, double r);
-    std::size_t sampleCount() const { return samples_.points.size(); }
-    const SurfaceSamples& samples() const { return samples_; }
-    const std::vector<SampleCluster>& clusters() const { return clusters_; }
+    std::size_t sampleCount() const;
+    /// Of the robot's first body (its only one when rigid).
+    const SurfaceSamples& samples() const { return parts_.front().samples; }
+    const std::vector<SampleCluster>& clusters() const { return parts_.front().clusters; }
 
 protected:
     void computeForces(const sdk::ForceContext& ctx, std::span<sdk::Wrench> wrenches) override;
@@ -50,13 +52,17 @@ private:
         std::unique_ptr<sdk::MeshDistance> exact;
         bool fromCache = false;
     };
+    struct Part {
+        int body;
+        SurfaceSamples samples;  ///< ordered by cluster
+        /// Samples in clusters with bounding spheres, so that a whole cluster farther than r is
+        /// skipped with one distance lookup at its centre.
+        std::vector<SampleCluster> clusters;
+    };
+    void repel(const Part& part, const sdk::ForceContext& ctx, std::span<sdk::Wrench> wrenches) const;
     const sdk::SceneModel& model_;
     RepulsionOptions o_;
-    int body_;
-    SurfaceSamples samples_;  ///< ordered by cluster
-    /// Samples in clusters with bounding spheres, so that a whole cluster farther than r is
-    /// skipped with one distance lookup at its centre.
-    std::vector<SampleCluster> clusters_;
+    std::vector<Part> parts_;  ///< the robot's bodies with a surface
     std::vector<Obstacle> obstacles_;
 };
 

@@ -12,7 +12,7 @@ RigidDynamics::RigidDynamics(const sdk::SceneModel& model, const RigidOptions& o
 void RigidDynamics::initialize(sdk::RunState& state) {
     for (int b : bodies_) {
         auto& s = state.bodies[b];
-        s.pose = model_.robots[model_.bodies[b].robot].start;
+        s.pose = model_.bodies[b].initialPose;
         s.linearVelocity.setZero();
         s.angularVelocity.setZero();
     }
@@ -95,13 +95,13 @@ std::unique_ptr<sdk::Dynamics> RigidDynamicsProvider::create(const sdk::SceneMod
                                                              const sdk::ParamValues& params,
                                                              sdk::Diagnostics& diag) const {
     for (const auto& r : model.robots) {
-        if (r.type != "rigid") {
-            diag.error("", "dynamics \"rigid\" simulates robots of type rigid; robot \"" + r.name +
+        if (r.type != "rigid" && r.type != "articulated") {
+            diag.error("", "dynamics \"rigid\" simulates robots of type rigid and articulated; robot \"" + r.name +
                                "\" is of type " + r.type);
             return nullptr;
         }
-        if (r.bodies.size() != 1) {
-            diag.error("", "dynamics \"rigid\": robot \"" + r.name + "\" must have exactly one body");
+        if (r.type == "rigid" && r.bodies.size() != 1) {
+            diag.error("", "dynamics \"rigid\": the rigid robot \"" + r.name + "\" must have exactly one body");
             return nullptr;
         }
     }

@@ -41,7 +41,8 @@ private:
 class RigidDynamicsProvider final : public sdk::DynamicsProvider {
 public:
     sdk::ProviderInfo info() const override;
-    std::vector<std::string> robotTypes() const override { return {"rigid"}; }
+    /// rigid: one body; articulated: rigid links that the hard constraints (joints) hold together.
+    std::vector<std::string> robotTypes() const override { return {"articulated", "rigid"}; }
     std::unique_ptr<sdk::Dynamics> create(const sdk::SceneModel& model, const sdk::ParamValues& params,
                                           sdk::Diagnostics& diag) const override;
 };

@@ -74,6 +74,9 @@ sdk::ImportResult AssimpImporter::import(const sdk::ImportRequest& request) cons
     Assimp::Importer importer;
     // Points and lines are dropped at read time; only triangles describe a surface.
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+    // Collada coordinates as written: assimp would turn a Z_UP file to its own Y-up, while
+    // every format here gets the study's up_axis (and a URDF's DAE meshes are in link frames).
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
     const aiScene* scene =
         importer.ReadFile(file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                     aiProcess_SortByPType | aiProcess_ValidateDataStructure);

@@ -5,6 +5,7 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <set>
@@ -14,6 +15,14 @@ namespace protoplan::plugins::importer_urdf {
 namespace {
 
 using tinyxml2::XMLElement;
+
+// "XML_ERROR_PARSING_ELEMENT" -> "error parsing element".
+std::string xmlError(const tinyxml2::XMLDocument& doc) {
+    std::string n = doc.ErrorName();
+    if (n.rfind("XML_", 0) == 0) n = n.substr(4);
+    for (auto& c : n) c = c == '_' ? ' ' : char(std::tolower(static_cast<unsigned char>(c)));
+    return n;
+}
 
 class Reader {
 public:
@@ -224,7 +233,7 @@ std::optional<UrdfModel> parseUrdf(const std::string& text, const std::string& f
     tinyxml2::XMLDocument doc;
     Reader rd(file, diag);
     if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
-        rd.error(doc.ErrorLineNum(), std::string("not well-formed XML: ") + doc.ErrorStr());
+        rd.error(doc.ErrorLineNum(), "not well-formed XML: " + xmlError(doc));
         return std::nullopt;
     }
     const XMLElement* robot = doc.FirstChildElement("robot");
@@ -324,7 +333,7 @@ std::optional<std::vector<std::pair<std::string, std::string>>> parseSrdfDisable
     tinyxml2::XMLDocument doc;
     Reader rd(file, diag);
     if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
-        rd.error(doc.ErrorLineNum(), std::string("not well-formed XML: ") + doc.ErrorStr());
+        rd.error(doc.ErrorLineNum(), "not well-formed XML: " + xmlError(doc));
         return std::nullopt;
     }
     const XMLElement* robot = doc.FirstChildElement("robot");

@@ -52,7 +52,11 @@ sdk::SolverResult GaussSeidel::relax(sdk::SolverContext& ctx) {
             return result;
         }
         if (pr > o_.tolerance) {
-            for (int inner = 0; inner < o_.innerIterations && pr > o_.tolerance; ++inner) {
+            // Sweeps aim below the tolerance: fitting the bodies to the points afterwards gives back
+            // part of the correction, and stopping at the tolerance itself would leave every outer
+            // iteration just above it.
+            const double innerTarget = 0.1 * o_.tolerance;
+            for (int inner = 0; inner < o_.innerIterations && pr > innerTarget; ++inner) {
                 for (auto* c : point_) c->project(cc);
                 points.projectStructures();
                 pr = pointResidual();

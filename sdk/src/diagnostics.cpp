@@ -10,8 +10,10 @@ std::string Diagnostic::format() const {
             // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "x" + std::string.
             out += ':';
             out += std::to_string(line);
-            out += ':';
-            out += std::to_string(column);
+            if (column > 0) {
+                out += ':';
+                out += std::to_string(column);
+            }
         }
         out += ": ";
     }

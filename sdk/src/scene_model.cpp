@@ -68,6 +68,12 @@ std::size_t SceneModel::triangleCount() const {
     return n;
 }
 
+double SceneModel::robotMass(int robot) const {
+    double m = 0;
+    for (int b : robots[robot].bodies) m += bodies[b].mass;
+    return m;
+}
+
 double SceneModel::jointAngle(const Joint& j, const std::vector<Pose>& poses) const {
     const Pose parentNow = j.parent >= 0 ? poses[j.parent] : Pose{};
     const Pose parentStart = j.parent >= 0 ? bodies[j.parent].initialPose : Pose{};

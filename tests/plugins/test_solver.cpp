@@ -59,9 +59,10 @@ TEST(GaussSeidel, ConvergesOnAConsistentSystem) {
     const auto r = relax({&point, &body}, {30, 100, 1e-9});
     EXPECT_EQ(r.status, sdk::SolverStatus::Converged);
     EXPECT_LE(r.residual, 1e-9);
-    EXPECT_EQ(r.iterations, 1);  // the inner loop drives the point residual below tolerance at once
-    EXPECT_EQ(point.projections, 30);  // 0.5^30 < 1e-9 <= 0.5^29
-    EXPECT_EQ(r.innerSweeps, 30);
+    // The inner loop drives the point residual below a tenth of the tolerance at once.
+    EXPECT_EQ(r.iterations, 1);
+    EXPECT_EQ(point.projections, 34);  // 0.5^34 < 1e-10 <= 0.5^33
+    EXPECT_EQ(r.innerSweeps, 34);
     EXPECT_EQ(body.projections, 1);
 }
 

@@ -127,6 +127,13 @@ struct Goal {
     double holdTime = 0;
 };
 
+/// A named frame fixed on a body (a URDF link on the body its fixed joints were lumped into).
+struct Frame {
+    std::string name;
+    int body = -1;
+    Pose pose;  ///< in the body's frame
+};
+
 /// A robot: the bodies it is made of, its start and goal, and the user's waypoints.
 struct Robot {
     std::string name;
@@ -143,6 +150,13 @@ struct Robot {
     std::vector<int> joints;
     /// Pairs of its own bodies that are not joined to each other are collision pairs.
     bool selfCollision = false;
+    /// Its links as frames (articulated robots); empty for a rigid robot.
+    std::vector<Frame> frames;
+    const Frame* findFrame(const std::string& name) const {
+        for (const auto& f : frames)
+            if (f.name == name) return &f;
+        return nullptr;
+    }
     Pose start;
     Goal goal;
     std::vector<Vec3> waypoints;  ///< user waypoints for the reference body, world frame
@@ -207,6 +221,9 @@ struct SceneModel {
     std::vector<std::pair<int, int>> pairsOf(int body) const;
     /// Total triangle count of all bodies.
     std::size_t triangleCount() const;
+    /// The mass soft constraints scale a robot's pull by: the sum over its bodies (for an
+    /// articulated robot, the whole arm its end effector drags), kg.
+    double robotMass(int robot) const;
     /// The angle of a revolute or continuous joint in `poses` (one per body): the child's turn
     /// about the joint axis relative to the parent since t = 0, in (-pi, pi], rad.
     double jointAngle(const Joint& joint, const std::vector<Pose>& poses) const;

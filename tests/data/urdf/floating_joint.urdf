@@ -1,0 +1,9 @@
+<?xml version="1.0"?>
+<robot name="floating">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="free" type="floating">
+    <parent link="a"/>
+    <child link="b"/>
+  </joint>
+</robot>

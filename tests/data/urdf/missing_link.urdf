@@ -1,0 +1,8 @@
+<?xml version="1.0"?>
+<robot name="missing">
+  <link name="a"/>
+  <joint name="j" type="fixed">
+    <parent link="a"/>
+    <child link="nowhere"/>
+  </joint>
+</robot>
