@@ -3,6 +3,7 @@
 add_subdirectory(importer_assimp)
 add_subdirectory(importer_procedural)
 add_subdirectory(importer_urdf)
+add_subdirectory(importer_moveit_scene)
 add_subdirectory(collision_fcl)
 add_subdirectory(dynamics_rigid)
 add_subdirectory(constraints_standard)
@@ -11,5 +12,5 @@ add_subdirectory(sampler_waypoints)
 add_subdirectory(sampler_prm)
 
 # Everything the host loads, for tests that run the CLI.
-add_custom_target(protoplan_plugins_all DEPENDS importer_assimp importer_procedural importer_urdf collision_fcl dynamics_rigid
-                  constraints_standard solver_gauss_seidel sampler_waypoints sampler_prm)
+add_custom_target(protoplan_plugins_all DEPENDS importer_assimp importer_procedural importer_urdf importer_moveit_scene
+                  collision_fcl dynamics_rigid constraints_standard solver_gauss_seidel sampler_waypoints sampler_prm)

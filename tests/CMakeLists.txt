@@ -30,6 +30,7 @@ add_executable(test_plugins
   plugins/test_collision_fcl.cpp
   plugins/test_importer_assimp.cpp
   plugins/test_importer_urdf.cpp
+  plugins/test_importer_moveit_scene.cpp
   plugins/test_dynamics_rigid.cpp
   plugins/test_constraints.cpp
   plugins/test_solver.cpp
@@ -39,13 +40,14 @@ add_executable(test_plugins
 target_compile_definitions(test_plugins PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_plugins PRIVATE collision_fcl_core importer_assimp_core dynamics_rigid_core
   constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core sampler_prm_core importer_procedural_core
-  importer_urdf_core protoplan_sdk_testing GTest::gtest_main)
+  importer_urdf_core importer_moveit_scene_core protoplan_sdk_testing GTest::gtest_main)
 gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60)
 
 add_executable(test_app
   app/test_study_loader.cpp
   app/test_plugin_registry.cpp
-  app/test_verifier.cpp)
+  app/test_verifier.cpp
+  app/test_articulated.cpp)
 target_compile_definitions(test_app PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_app PRIVATE protoplan_host protoplan_sdk_testing GTest::gtest)
 target_sources(test_app PRIVATE app/qt_main.cpp)

@@ -1016,6 +1016,23 @@ void StudyCompiler::collisionPairs() {
             m.constraints.push_back(std::move(spec));
         }
     }
+    // Their limits are the body-level "joint_limits" constraint; likewise added when needed.
+    const bool anyLimited = std::any_of(m.joints.begin(), m.joints.end(), [](const sdk::Joint& j) { return j.limited; });
+    const bool hasLimits = std::any_of(m.constraints.begin(), m.constraints.end(),
+                                       [](const sdk::ConstraintSpec& c) { return c.type == "joint_limits"; });
+    if (anyLimited && !hasLimits) {
+        const ProviderEntry* e = registry_.find(sdk::ProviderKind::Constraint, "joint_limits");
+        if (!e) {
+            diag_.error("/scene/joints", "the scene has limited joints but no plugin provides the constraint type \"joint_limits\"");
+        } else {
+            sdk::ConstraintSpec spec;
+            spec.type = "joint_limits";
+            spec.pointer = "/scene/joints";
+            spec.params = sdk::resolveParams(e->info.parameters, nlohmann::json::object(), "/scene/joints", {}, &names_,
+                                             "constraint \"joint_limits\"", diag_);
+            m.constraints.push_back(std::move(spec));
+        }
+    }
     // Robot types the chosen dynamics cannot simulate.
     if (const auto* d = registry_.get<sdk::DynamicsProvider>(sdk::ProviderKind::Dynamics, m.dynamics.name)) {
         const auto types = d->robotTypes();

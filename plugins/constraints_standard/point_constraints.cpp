@@ -90,11 +90,6 @@ double PointConstraintSet::residual(const sdk::PointSystem& ps) const {
         const sdk::Vec3 e = ps.position(l.q) - ps.position(l.a);
         r += (e - u * u.dot(e)).norm();
     }
-    for (const auto& x : axials_) {
-        const sdk::Vec3 u = (ps.position(x.b) - ps.position(x.a)).normalized();
-        const double t = u.dot(ps.position(x.q) - ps.position(x.a));
-        r += std::max(0.0, t - x.hi) + std::max(0.0, x.lo - t);
-    }
     return r;
 }
 
@@ -108,16 +103,6 @@ void PointConstraintSet::project(sdk::PointSystem& ps) const {
         ps.position(l.q) -= e * sq;
         ps.position(l.a) += e * sl;
         ps.position(l.b) += e * sl;
-    }
-    for (const auto& x : axials_) {
-        const sdk::Vec3 u = (ps.position(x.b) - ps.position(x.a)).normalized();
-        const double t = u.dot(ps.position(x.q) - ps.position(x.a));
-        const double excess = t > x.hi ? t - x.hi : t < x.lo ? t - x.lo : 0.0;
-        if (excess == 0) continue;
-        const auto [sq, sl] = shares(ps, x.q, x.a, x.b);
-        ps.position(x.q) -= u * (excess * sq);
-        ps.position(x.a) += u * (excess * sl);
-        ps.position(x.b) += u * (excess * sl);
     }
     for (const auto& a : angles_) {
         const double excess = angleExcess(ps, a);
@@ -153,8 +138,6 @@ void Joints::registerPoints(sdk::PointSystem& ps) {
         const sdk::Vec3 a = (w.orientation * j.axis).normalized();
         const sdk::Vec3 c = w.position;
         const double s = span_ > 0 ? span_ : std::max(1e-3, 0.5 * model_.bodies[j.child].boundingRadius);
-        // Limits of a revolute joint that span a full turn do not limit it.
-        const bool limitedTurn = j.limited && j.upper - j.lower < 2 * M_PI - 1e-9;
         auto pair = [&](const sdk::Vec3& at) {
             const int p = attach(ps, model_, j.parent, at), q = attach(ps, model_, j.child, at);
             set_.addDistance(p, q, 0.0);
@@ -168,12 +151,6 @@ void Joints::registerPoints(sdk::PointSystem& ps) {
                 const auto [p2, q2] = pair(c + 0.5 * s * a);
                 set_.addDistance(p1, q2, s);  // the redundant distance between the two centres
                 (void)q1;
-                if (j.type == sdk::JointType::Revolute && limitedTurn) {
-                    const sdk::Vec3 ref = c + s * anyPerpendicular(a);
-                    const int r1 = attach(ps, model_, j.parent, ref), r2 = attach(ps, model_, j.child, ref);
-                    const int o = attach(ps, model_, j.parent, c);
-                    set_.addAngle(r1, r2, o, p1, p2, j.lower, j.upper, j.initialPosition);
-                }
                 break;
             }
             case sdk::JointType::Prismatic: {
@@ -185,7 +162,6 @@ void Joints::registerPoints(sdk::PointSystem& ps) {
                 const sdk::Vec3 ref = c + s * anyPerpendicular(a);
                 const int r1 = attach(ps, model_, j.parent, ref), r2 = attach(ps, model_, j.child, ref);
                 set_.addAngle(r1, r2, la, la, lb, 0.0, 0.0);  // no turn about the axis
-                if (j.limited) set_.addAxialRange(q1, la, lb, j.lower - j.initialPosition, j.upper - j.initialPosition);
                 break;
             }
             case sdk::JointType::Fixed:
@@ -249,7 +225,7 @@ sdk::ProviderInfo JointsProvider::info() const {
     sdk::ProviderInfo i;
     i.name = "joints";
     i.version = PROTOPLAN_PLUGIN_VERSION;
-    i.summary = "hard: the scene's joints (ball, revolute with limits, continuous, prismatic with limits, fixed) as point constraints";
+    i.summary = "hard: the scene's joints (ball, revolute, continuous, prismatic, fixed) as point constraints; their limits are joint_limits";
     i.parameters = {sdk::param("axis_span", sdk::ParamType::Double,
                                "distance between the two ball joints of a revolute joint; 0 = half the child's "
                                "bounding radius")

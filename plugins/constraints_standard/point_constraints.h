@@ -44,11 +44,9 @@ public:
     }
     /// Point q on the line through a and b.
     void addOnLine(int q, int a, int b) { lines_.push_back({q, a, b}); }
-    /// The distance of q along the direction a -> b, measured from a, within [lo, hi].
-    void addAxialRange(int q, int a, int b, double lo, double hi) { axials_.push_back({q, a, b, lo, hi}); }
     double residual(const sdk::PointSystem& ps) const;
     void project(sdk::PointSystem& ps) const;
-    std::size_t size() const { return distances_.size() + angles_.size() + lines_.size() + axials_.size(); }
+    std::size_t size() const { return distances_.size() + angles_.size() + lines_.size(); }
 
 private:
     struct Distance {
@@ -62,17 +60,12 @@ private:
     struct OnLine {
         int q, a, b;
     };
-    struct Axial {
-        int q, a, b;
-        double lo, hi;
-    };
     static double angleOf(const sdk::PointSystem& ps, const Angle& a);
     /// Signed turn that brings the angle back to its nearer limit (0 inside).
     static double angleExcess(const sdk::PointSystem& ps, const Angle& a);
     std::vector<Distance> distances_;
     std::vector<Angle> angles_;
     std::vector<OnLine> lines_;
-    std::vector<Axial> axials_;
 };
 
 class PointDistance final : public sdk::HardConstraint {

@@ -59,9 +59,11 @@ private:
     std::optional<sdk::Mesh> loadMesh(const UrdfShape& s, const std::string& link, const char* what, bool visual) {
         const Resolved r = resolveUri(s.geometry.filename, urdfDir_, request_.searchRoots);
         if (!r.path) {
+            // A missing visual is only a warning: name fewer of the places looked in.
+            const std::size_t shown = visual ? 2 : 6;
             std::string tried;
-            for (std::size_t i = 0; i < r.tried.size() && i < 6; ++i) tried += (i ? ", " : "") + r.tried[i].string();
-            if (r.tried.size() > 6) tried += ", ... (" + std::to_string(r.tried.size()) + " in all)";
+            for (std::size_t i = 0; i < r.tried.size() && i < shown; ++i) tried += (i ? ", " : "") + r.tried[i].string();
+            if (r.tried.size() > shown) tried += ", ... (" + std::to_string(r.tried.size()) + " in all)";
             lineError(diag_, file_, s.line,
                       std::string(what) + " mesh \"" + s.geometry.filename + "\" of link \"" + link + "\" not found" +
                           (r.tried.empty() ? " (no search roots to look in)" : "; tried " + tried) +

@@ -108,10 +108,19 @@ double SceneModel::jointPosition(const Joint& j, const std::vector<Pose>& poses)
     }
 }
 
-double SceneModel::jointLimitExcess(const Joint& j, const std::vector<Pose>& poses) const {
+double SceneModel::jointLimitError(const Joint& j, const std::vector<Pose>& poses) const {
     if ((j.type != JointType::Revolute && j.type != JointType::Prismatic) || !j.limited) return 0;
-    const double q = jointPosition(j, poses);
-    return std::max(0.0, std::max(q - j.upper, j.lower - q));
+    double q = jointPosition(j, poses);
+    if (j.type == JointType::Revolute) {
+        if (j.upper - j.lower >= 2 * M_PI - 1e-9) return 0;
+        const double mid = 0.5 * (j.lower + j.upper);
+        q = mid + std::remainder(q - mid, 2 * M_PI);
+    }
+    return q > j.upper ? q - j.upper : q < j.lower ? q - j.lower : 0.0;
+}
+
+double SceneModel::jointLimitExcess(const Joint& j, const std::vector<Pose>& poses) const {
+    return std::abs(jointLimitError(j, poses));
 }
 
 std::vector<Pose> RunState::poses() const {

@@ -181,14 +181,17 @@ TEST(Cli, PluginPathEnvironmentVariable) {
 
 namespace {
 
-// Scene joints end to end: parsed, enforced by the automatically added "joints" constraint,
+// Scene joints end to end: parsed, enforced by the automatically added "joints" and
+// "joint_limits" constraints,
 // and their limits re-checked by verify, which catches a state past a limit.
 TEST(Cli, JointsAreEnforcedAndTheirLimitsVerified) {
     const std::string study = kSource + "/tests/data/studies/hinged_lid.json";
     const std::string out = freshDir("hinged_lid");
     const CliResult r = runCli({"run", QString::fromStdString(study), "--out", QString::fromStdString(out), "--quiet"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_NE(readFile(out + "/run.log").find("engine: hard joints(1 joints, 4 point constraints)"), std::string::npos);
+    const std::string log = readFile(out + "/run.log");
+    EXPECT_NE(log.find("engine: hard joints(1 joints, 3 point constraints)"), std::string::npos) << log;
+    EXPECT_NE(log.find("engine: hard joint_limits(1 joints)"), std::string::npos) << log;
     // The joint-limit metric, its series and its plot.
     const auto m = readJson(out + "/metrics.json");
     ASSERT_TRUE(m.contains("max_joint_limit_violation_rad"));

@@ -1,3 +1,4 @@
+#include "joint_limits.h"
 #include "point_constraints.h"
 #include "sim_harness.h"
 
@@ -8,6 +9,7 @@
 namespace {
 
 using namespace protoplan;
+using plugins::constraints_standard::JointLimits;
 using plugins::constraints_standard::Joints;
 using plugins::constraints_standard::PointDistance;
 using plugins::constraints_standard::PointSpec;
@@ -47,6 +49,7 @@ TEST(Joints, RevoluteKeepsItsAxisUnderForcing) {
     const int link = h.addRobot("link", sdk::makeBox({0.2, 0.04, 0.04}), at(0.1));
     h.model.joints.push_back(makeJoint(sdk::JointType::Revolute, -1, link, {0, 0, 0}, {0, 0, 1}, h.model));
     h.hard.push_back(std::make_unique<Joints>(h.model, 0.0));
+    h.hard.push_back(std::make_unique<JointLimits>(h.model));
     h.dynamicsOptions.angularDamping = 1.0;
     h.extraForces = [&](const sdk::RunState&, std::span<sdk::Wrench> w) {
         // The link weighs 0.32 g (unit density): forces of a few times its weight, off-axis
@@ -82,6 +85,7 @@ TEST(Joints, AngleLimitsHoldUnderTorque) {
     j.upper = 0.4;
     h.model.joints.push_back(j);
     h.hard.push_back(std::make_unique<Joints>(h.model, 0.0));
+    h.hard.push_back(std::make_unique<JointLimits>(h.model));
     double sign = 1;
     h.extraForces = [&](const sdk::RunState&, std::span<sdk::Wrench> w) { w[link].torque += sdk::Vec3(0, 0, 0.05 * sign); };
     h.finish(false);
@@ -115,6 +119,7 @@ TEST(Joints, PrismaticSlidesOnItsAxisWithinItsLimits) {
     j.upper = 0.15;
     h.model.joints.push_back(j);
     h.hard.push_back(std::make_unique<Joints>(h.model, 0.0));
+    h.hard.push_back(std::make_unique<JointLimits>(h.model));
     h.dynamicsOptions.linearDamping = 2.0;
     h.dynamicsOptions.angularDamping = 2.0;
     double sign = 1;
@@ -156,6 +161,7 @@ TEST(Joints, LimitsAreInTheJointsCoordinatesFromItsInitialPosition) {
     j.upper = 3.0;
     h.model.joints.push_back(j);
     h.hard.push_back(std::make_unique<Joints>(h.model, 0.0));
+    h.hard.push_back(std::make_unique<JointLimits>(h.model));
     double sign = 1;
     h.extraForces = [&](const sdk::RunState&, std::span<sdk::Wrench> w) { w[link].torque += sdk::Vec3(0, 0, 2e-4 * sign); };
     h.finish(false);
@@ -213,6 +219,7 @@ TEST(Joints, HangingChainSettlesToItsAnalyticShape) {
         h.model.joints.push_back(makeJoint(sdk::JointType::Ball, i - 1, i, ends[i], sdk::Vec3::UnitZ(), h.model));
     h.model.joints.push_back(makeJoint(sdk::JointType::Ball, -1, n - 1, ends[n], sdk::Vec3::UnitZ(), h.model));
     h.hard.push_back(std::make_unique<Joints>(h.model, 0.0));
+    h.hard.push_back(std::make_unique<JointLimits>(h.model));
     h.dynamicsOptions.gravity = {0, 0, -9.81};
     h.dynamicsOptions.linearDamping = 4.0;
     h.dynamicsOptions.angularDamping = 4.0;

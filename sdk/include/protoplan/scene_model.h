@@ -231,8 +231,12 @@ struct SceneModel {
     /// the child's slide along the axis (m) for prismatic ones, both from the joint's
     /// initialPosition; 0 for ball and fixed joints.
     double jointPosition(const Joint& joint, const std::vector<Pose>& poses) const;
-    /// How far a limited revolute joint is outside its limits in `poses`, rad (0 within them
-    /// or for any other joint).
+    /// How far a limited revolute or prismatic joint is outside its limits in `poses` (rad or
+    /// m), signed: position - upper above them, position - lower below them, 0 within them or
+    /// for any other joint. A revolute joint's angle is taken in the turn centred on the middle
+    /// of its limits; limits that span a full turn or more do not limit it.
+    double jointLimitError(const Joint& joint, const std::vector<Pose>& poses) const;
+    /// |jointLimitError()|.
     double jointLimitExcess(const Joint& joint, const std::vector<Pose>& poses) const;
 };
 

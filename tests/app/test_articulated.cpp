@@ -1,0 +1,199 @@
+// URDF robots in studies: forward kinematics of the compiled bodies against the analytic
+// kinematics of a planar two-link arm, joint positions read back from link poses during a run,
+// joint limits held while a goal forces the arm against them, and URDF errors located in the
+// study.
+
+#include "engine/components.h"
+#include "engine/engine.h"
+#include "study/study_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace {
+
+using namespace protoplan;
+namespace fs = std::filesystem;
+
+const std::string kUrdf = std::string(PROTOPLAN_TEST_DATA_DIR) + "/urdf/";
+// tests/data/urdf/primitives.urdf: upper arm 0.4 m, forearm 0.3 m, both joints about z, the
+// shoulder 0.1 m above the base link's frame; limits shoulder [-2, 2], elbow [-2.5, 2.5].
+constexpr double kL1 = 0.4, kL2 = 0.3, kShoulderHeight = 0.1;
+
+class Articulated : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        registry_ = new app::PluginRegistry;
+        registry_->loadDirectories({PROTOPLAN_PLUGIN_DIR});
+    }
+    static void TearDownTestSuite() { delete registry_; }
+
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() / ("protoplan_articulated_" + std::to_string(::getpid()));
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    app::LoadedStudy load(const nlohmann::json& robot, const nlohmann::json& constraints = nlohmann::json::array(),
+                          std::int64_t maxSteps = 4000) {
+        nlohmann::json study = {
+            {"protoplan", 1},
+            {"name", "two-link arm"},
+            {"scene", {{"robots", {robot}}}},
+            {"constraints", constraints},
+            {"components",
+             {{"dynamics", {{"name", "rigid"}, {"linear_damping", 4}, {"angular_damping", 4}}},
+              {"collision", "fcl"},
+              {"solver", {{"name", "gauss_seidel"}, {"max_iterations", 30}, {"inner_iterations", 100}, {"tolerance", 1e-5}}}}},
+            {"simulation", {{"time_step", 0.002}, {"max_steps", maxSteps}, {"stuck_steps", 100000}}}};
+        const fs::path file = dir_ / "study.json";
+        std::ofstream(file) << study.dump(2);
+        return app::loadStudy(file.string(), *registry_);
+    }
+
+    static app::RunResult run(const sdk::SceneModel& model) {
+        sdk::Diagnostics diag;
+        auto components = app::createComponents(model, *registry_, diag);
+        EXPECT_TRUE(components) << diag.format();
+        if (!components) return {};
+        app::Engine engine(model, *components, {});
+        std::vector<std::string> log;
+        EXPECT_TRUE(engine.prepare(diag, log)) << diag.format();
+        return engine.run([](const app::Progress&) {});
+    }
+
+    static nlohmann::json arm(const nlohmann::json& goal, const nlohmann::json& start = nlohmann::json::object()) {
+        return {{"name", "arm"},
+                {"urdf", kUrdf + "primitives.urdf"},
+                {"base", {{"position", {0.1, -0.2, 0.3}}, {"rpy", {0, 0, 0.5}}}},
+                {"start_configuration", start},
+                {"end_effector", "tip"},
+                {"goal", goal}};
+    }
+
+    // The tip of the planar arm in the world: base at (0.1, -0.2, 0.3) turned 0.5 rad about z.
+    static sdk::Vec3 tipAt(double q1, double q2) {
+        const double a = 0.5 + q1, b = a + q2;
+        return sdk::Vec3(0.1, -0.2, 0.3 + kShoulderHeight) +
+               sdk::Vec3(kL1 * std::cos(a) + kL2 * std::cos(b), kL1 * std::sin(a) + kL2 * std::sin(b), 0);
+    }
+
+    static app::PluginRegistry* registry_;
+    fs::path dir_;
+};
+
+app::PluginRegistry* Articulated::registry_ = nullptr;
+
+int jointIndex(const sdk::SceneModel& m, const std::string& name) {
+    for (std::size_t k = 0; k < m.joints.size(); ++k)
+        if (m.joints[k].name == name) return int(k);
+    return -1;
+}
+
+TEST_F(Articulated, TwoLinkArmMatchesItsAnalyticForwardKinematics) {
+    const double q1 = 0.7, q2 = -1.1;
+    auto s = load(arm({{"configuration", {{"shoulder", -0.4}, {"elbow", 1.9}}}}, {{"shoulder", q1}, {"elbow", q2}}));
+    ASSERT_TRUE(s.ok()) << s.diagnostics.format();
+    const auto& m = *s.model;
+    // base, upper, fore (the tip is lumped into the forearm by its fixed joint)
+    ASSERT_EQ(m.bodies.size(), 3u);
+    EXPECT_EQ(m.bodies[2].name, "arm/fore");
+    const auto& robot = m.robots.at(0);
+    EXPECT_EQ(robot.referenceBody, 2);
+    const sdk::Pose tip = robot.reference(m.bodies[robot.referenceBody].initialPose);
+    EXPECT_LT((tip.position - tipAt(q1, q2)).norm(), 1e-12);
+    const double yaw = 2 * std::atan2(tip.orientation.z(), tip.orientation.w());
+    EXPECT_NEAR(std::remainder(yaw - (0.5 + q1 + q2), 2 * M_PI), 0.0, 1e-12);
+    // The elbow sits at the end of the upper arm.
+    const sdk::Pose fore = m.bodies[2].initialPose;
+    const double a = 0.5 + q1;
+    EXPECT_LT((fore.position - (sdk::Vec3(0.1, -0.2, 0.4) + kL1 * sdk::Vec3(std::cos(a), std::sin(a), 0))).norm(), 1e-12);
+    // A joint-space goal's end-effector pose is the same kinematics at the goal configuration.
+    EXPECT_LT((robot.goal.position - tipAt(-0.4, 1.9)).norm(), 1e-12);
+    // Joint positions read from the start poses are the start configuration.
+    std::vector<sdk::Pose> poses;
+    for (const auto& b : m.bodies) poses.push_back(b.initialPose);
+    EXPECT_NEAR(m.jointPosition(m.joints[jointIndex(m, "arm/shoulder")], poses), q1, 1e-12);
+    EXPECT_NEAR(m.jointPosition(m.joints[jointIndex(m, "arm/elbow")], poses), q2, 1e-12);
+}
+
+TEST_F(Articulated, JointPositionsAreReadBackFromLinkPosesEveryStep) {
+    auto s = load(arm({{"configuration", {{"shoulder", 0.8}, {"elbow", -1.2}}}, {"joint_tolerance", 0.005}}),
+                  nlohmann::json::array({{{"type", "joint_attraction"}, {"robot", "arm"}, {"stiffness", 30}, {"damping", 12}}}));
+    ASSERT_TRUE(s.ok()) << s.diagnostics.format();
+    const auto r = run(*s.model);
+    ASSERT_EQ(r.status, "reached_goal") << r.reason;
+    const auto& t = r.trajectory;
+    ASSERT_EQ(t.joints, (std::vector<std::string>{"arm/shoulder", "arm/elbow"}));
+    ASSERT_GT(t.states.size(), 10u);
+    const auto& robot = s.model->robots[0];
+    double worst = 0;
+    for (const auto& st : t.states) {
+        ASSERT_EQ(st.joints.size(), 2u);
+        // The tip from the recorded joint positions and from the recorded link poses agree to
+        // the joints' residual: up to 1e-5 m between a joint's points, which turns a link by up
+        // to 1e-5 / s (s = 0.5 x the forearm's bounding radius, about 0.08 m: 1.3e-4 rad), so
+        // 1.3e-4 x 0.7 m + 1e-5 = 1e-4 m at the tip.
+        const sdk::Vec3 fk = tipAt(st.joints[0], st.joints[1]);
+        worst = std::max(worst, (fk - robot.reference(st.poses[robot.referenceBody]).position).norm());
+    }
+    EXPECT_LT(worst, 2e-4);
+    const auto& last = t.states.back().joints;
+    EXPECT_NEAR(last[0], 0.8, 0.005);
+    EXPECT_NEAR(last[1], -1.2, 0.005);
+    EXPECT_LE(r.robots.at(0).finalJointError, 0.005);
+    // The joints moved: the run started from zero.
+    EXPECT_NEAR(t.states.front().joints[0], 0.0, 0.05);
+}
+
+TEST_F(Articulated, JointLimitsHoldWhileTheGoalForcesTheArmAgainstThem) {
+    // 0.15 m from the shoulder axis needs the elbow at acos((0.15^2 - 0.4^2 - 0.3^2) / (2 0.4 0.3))
+    // = 2.82 rad, beyond its 2.5 rad limit: the arm folds until the elbow stops at the limit.
+    const sdk::Vec3 goal = sdk::Vec3(0.1, -0.2, 0.4) + 0.15 * sdk::Vec3(std::cos(0.5), std::sin(0.5), 0);
+    auto s = load(arm({{"position", {goal.x(), goal.y(), goal.z()}}, {"tolerance", 0.001}}, {{"elbow", 0.3}}),
+                  nlohmann::json::array({{{"type", "goal_attraction"}, {"robot", "arm"}, {"stiffness", 50}, {"damping", 20},
+                                          {"max_acceleration", 20}}}),
+                  1500);
+    ASSERT_TRUE(s.ok()) << s.diagnostics.format();
+    const auto r = run(*s.model);
+    EXPECT_EQ(r.status, "failed");  // the goal is out of reach
+    double maxElbow = 0;
+    for (const auto& st : r.trajectory.states) maxElbow = std::max(maxElbow, std::abs(st.joints.at(1)));
+    EXPECT_GT(maxElbow, 2.45);  // it was pushed to the limit ...
+    // ... and not through it by more than the solver's tolerance allows (1e-5 summed, in
+    // rad for an angle).
+    EXPECT_LE(maxElbow, 2.5 + 1e-5);
+    EXPECT_GE(r.maxJointLimitExcess, 0.0);
+    EXPECT_LE(r.maxJointLimitExcess, 1e-5);
+    // The tip ends as near the goal as the limit lets it: the elbow at 2.5 rad.
+    const auto& robot = s.model->robots[0];
+    const double reach = std::sqrt(kL1 * kL1 + kL2 * kL2 + 2 * kL1 * kL2 * std::cos(2.5));
+    const sdk::Vec3 tip = robot.reference(r.trajectory.states.back().poses[robot.referenceBody]).position;
+    EXPECT_NEAR((tip - sdk::Vec3(0.1, -0.2, 0.4)).norm(), reach, 2e-3);
+}
+
+TEST_F(Articulated, UrdfErrorsAreLocatedInTheUrdfAndTheStudy) {
+    auto s = load({{"name", "arm"}, {"urdf", kUrdf + "malformed.urdf"}, {"end_effector", "tip"}, {"goal", {{"position", {0, 0, 1}}}}});
+    ASSERT_FALSE(s.ok());
+    const std::string text = s.diagnostics.format();
+    EXPECT_NE(text.find("malformed.urdf:"), std::string::npos) << text;
+    EXPECT_NE(text.find("malformed.urdf:6: error: robot \"arm\" urdf"), std::string::npos) << text;
+    EXPECT_NE(text.find("not well-formed XML"), std::string::npos) << text;
+}
+
+TEST_F(Articulated, StudyErrorsNameTheValidChoices) {
+    auto s = load(arm({{"configuration", {{"wrist", 0.1}}}}, {{"elbow", 3.0}}));
+    ASSERT_FALSE(s.ok());
+    const std::string text = s.diagnostics.format();
+    EXPECT_NE(text.find("/scene/robots/0/start_configuration"), std::string::npos) << text;
+    EXPECT_NE(text.find("outside its limits"), std::string::npos) << text;
+    auto t = load({{"name", "arm"}, {"urdf", kUrdf + "primitives.urdf"}, {"end_effector", "hand"}, {"goal", {{"position", {0, 0, 1}}}}});
+    ASSERT_FALSE(t.ok());
+    EXPECT_NE(t.diagnostics.format().find("no link named \"hand\"; links: base, fore, tip, upper"), std::string::npos)
+        << t.diagnostics.format();
+}
+
+}  // namespace
