@@ -108,6 +108,21 @@ double SceneModel::jointPosition(const Joint& j, const std::vector<Pose>& poses)
     }
 }
 
+std::vector<int> regionTriangles(const Mesh& mesh, const SurfaceRegion& region) {
+    std::vector<int> out;
+    const double cosMax = std::cos(region.maxAngle);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const auto& tri = mesh.triangles[t];
+        const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+        const Vec3 n = (b - a).cross(c - a);
+        if (n.squaredNorm() == 0) continue;
+        const Vec3 centroid = (a + b + c) / 3;
+        if ((centroid.array() < region.box.min.array()).any() || (centroid.array() > region.box.max.array()).any()) continue;
+        if (n.normalized().dot(region.facing) >= cosMax - 1e-12) out.push_back(int(t));
+    }
+    return out;
+}
+
 double SceneModel::jointLimitError(const Joint& j, const std::vector<Pose>& poses) const {
     if ((j.type != JointType::Revolute && j.type != JointType::Prismatic) || !j.limited) return 0;
     double q = jointPosition(j, poses);

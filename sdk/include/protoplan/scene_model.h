@@ -64,6 +64,19 @@ struct Material {
     float shininess = 32;    ///< highlight exponent in [1, 512]: higher is smaller and sharper
 };
 
+/// A named part of a body's surface (the bonnet of a car, a door): the triangles whose centroid
+/// lies in `box` and whose outward normal is within `maxAngle` of `facing`, all in the body's
+/// mesh frame. Samplers lay paths over it; analyses measure what reached it.
+struct SurfaceRegion {
+    std::string name;
+    Aabb box;
+    Vec3 facing = Vec3::UnitZ();  ///< unit
+    double maxAngle = M_PI;       ///< rad; pi: any orientation
+};
+
+/// Indices of the triangles of `mesh` in `region` (mesh frame).
+std::vector<int> regionTriangles(const Mesh& mesh, const SurfaceRegion& region);
+
 /// A rigid body (or, for deformable robots, the rest shape of one). Mass properties are in the
 /// mesh frame: `centerOfMass` is a point of the mesh frame, `inertia` is about the centre of
 /// mass with mesh-frame axes.
@@ -87,6 +100,12 @@ struct Body {
     Aabb localBounds;        ///< of the mesh, mesh frame
     double featureSize = 0;  ///< smallestExtent(mesh), m
     double boundingRadius = 0;  ///< of the mesh about the centre of mass, m
+    std::vector<SurfaceRegion> regions;  ///< named parts of its surface
+    const SurfaceRegion* findRegion(const std::string& name) const {
+        for (const auto& r : regions)
+            if (r.name == name) return &r;
+        return nullptr;
+    }
 };
 
 enum class JointType { Fixed, Revolute, Continuous, Prismatic, Ball };
@@ -125,6 +144,9 @@ struct Goal {
     /// The goal counts as reached only after the reference frame stayed within tolerance this
     /// long, s.
     double holdTime = 0;
+    /// The goal is the guiding path's last milestone, whatever the sampler lays out (a path to
+    /// follow, such as paint strokes, rather than a place to reach); `position` is then unused.
+    bool endOfPath = false;
 };
 
 /// A named frame fixed on a body (a URDF link on the body its fixed joints were lumped into).
