@@ -14,6 +14,13 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+double segmentDistance(const sdk::Vec3& p, const sdk::Vec3& a, const sdk::Vec3& b) {
+    const sdk::Vec3 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    return (p - (a + t * ab)).norm();
+}
+
 std::string vec(const sdk::Vec3& v) {
     std::ostringstream os;
     os.precision(4);
@@ -134,6 +141,7 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
             return true;
         }
         rs.guide = sr.path;
+        if (robot.goal.endOfPath) rs.goal.position = rs.guide.milestones.back();
         rs.milestone = 0;
         rs.target = rs.guide.milestones.front();
         log.push_back("engine: robot \"" + model_.robots[r].name + "\": guiding path of " +
@@ -228,6 +236,16 @@ void Engine::updateRobots(std::string& failure) {
             trackers_[r].bestStep = state_.step;
         }
         rs.target = rs.guide.milestones[rs.milestone];
+        // Path following: the distance from the segment being followed (from the first milestone on).
+        trackers_[r].pathError = 0;
+        if (rs.milestone > 0) {
+            const double e = segmentDistance(pose.position, rs.guide.milestones[rs.milestone - 1], rs.target);
+            auto& t = trackers_[r];
+            t.pathError = e;
+            t.pathErrorMax = std::max(t.pathErrorMax, e);
+            t.pathErrorSum += e;
+            ++t.pathSamples;
+        }
         const bool within = rs.milestone == last && withinGoal(int(r), pose);
         auto& t0 = trackers_[r];
         if (within) {
@@ -287,12 +305,16 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
     record(result);
     const double h = model_.simulation.timeStep;
     const std::int64_t clearanceEvery = model_.outputs.value("clearance_every", 1);
-    RunResult::Series::Extra* jointSeries = nullptr;
+    int jointSeries = -1, pathSeries = -1;  // indices into result.series.extra
     if (std::any_of(model_.joints.begin(), model_.joints.end(),
                     [](const sdk::Joint& j) { return (j.type == sdk::JointType::Revolute || j.type == sdk::JointType::Prismatic) && j.limited; })) {
         result.maxJointLimitExcess = 0;
+        jointSeries = int(result.series.extra.size());
         result.series.extra.push_back({"joint_limit_excess", "Largest joint-limit violation", "rad", {}});
-        jointSeries = &result.series.extra.back();
+    }
+    if (std::any_of(state_.robots.begin(), state_.robots.end(), [](const sdk::RobotState& r) { return r.guide.milestones.size() > 1; })) {
+        pathSeries = int(result.series.extra.size());
+        result.series.extra.push_back({"path_error", "Distance from the guiding path (largest over robots)", "m", {}});
     }
     SoftForceField forces(model_, *c_.collision, c_.soft);
     sdk::ConstraintContext cctx{model_, previous_, state_, *c_.collision, h, points_.get()};
@@ -358,15 +380,20 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
             for (const auto& ct : res.contacts) result.maxPenetration = std::max(result.maxPenetration, ct.depth);
         }
         releaseInitialContacts(result);
-        if (jointSeries) {
+        if (jointSeries >= 0) {
             state_.copyPoses(poses_);
             double excess = 0;
             for (const auto& j : model_.joints) excess = std::max(excess, model_.jointLimitExcess(j, poses_));
             result.maxJointLimitExcess = std::max(result.maxJointLimitExcess, excess);
-            jointSeries->values.push_back(excess);
+            result.series.extra[jointSeries].values.push_back(excess);
         }
         if (clearanceEvery > 0 && state_.step % clearanceEvery == 0) measureClearance(result);
         updateRobots(failure);
+        if (pathSeries >= 0) {
+            double worst = 0;
+            for (const auto& t : trackers_) worst = std::max(worst, t.pathError);
+            result.series.extra[pathSeries].values.push_back(worst);
+        }
         if (sr.status == sdk::SolverStatus::Infeasible && failure.empty())
             failure = "infeasible constraints at step " + std::to_string(state_.step) + ": " + sr.detail;
         if (capRun >= 200 && failure.empty()) {
@@ -441,6 +468,10 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         o.pathLength = state_.robots[r].pathLength;
         const auto& t = trackers_[r];
         o.timeToReach = t.firstWithin;
+        if (t.pathSamples > 0) {
+            o.pathErrorMax = t.pathErrorMax;
+            o.pathErrorMean = t.pathErrorSum / double(t.pathSamples);
+        }
         if (robot.goal.holdTime > 0 && t.holdSamples > 0) {
             o.holdErrorMax = t.holdErrorMax;
             o.holdErrorMean = t.holdErrorSum / double(t.holdSamples);

@@ -42,6 +42,9 @@ struct RobotOutcome {
     double holdErrorMax = -1;  ///< m: distance from the goal while holding (hold_time > 0); -1: none
     double holdErrorMean = -1;
     double finalJointError = 0;  ///< joint-space goals: the largest joint's distance from its target
+    /// m: distance of the reference point from the guiding-path segment it follows, from the
+    /// first milestone on; -1: never measured (a path of one milestone).
+    double pathErrorMax = -1, pathErrorMean = -1;
 };
 
 struct RunResult {
@@ -115,6 +118,9 @@ private:
         double firstWithin = -1;
         double holdErrorMax = 0, holdErrorSum = 0;
         std::int64_t holdSamples = 0;
+        double pathError = 0;  ///< now, m
+        double pathErrorMax = 0, pathErrorSum = 0;
+        std::int64_t pathSamples = 0;
     };
     std::vector<Tracker> trackers_;
     std::vector<sdk::BodyPair> clearancePairs_;

@@ -31,6 +31,7 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
             j["tracking_error_m"] = o.holdErrorMax >= 0 ? nlohmann::json{{"max", o.holdErrorMax}, {"mean", o.holdErrorMean}}
                                                        : nlohmann::json(nullptr);
         if (!goal.configuration.empty()) j["final_joint_error"] = o.finalJointError;
+        if (o.pathErrorMax >= 0) j["path_error_m"] = {{"max", o.pathErrorMax}, {"mean", o.pathErrorMean}};
         robots.push_back(std::move(j));
     }
     nlohmann::json initial = nlohmann::json::array();

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <sstream>
 
 namespace protoplan::app {
 namespace {
@@ -24,6 +25,13 @@ namespace fs = std::filesystem;
 const std::array<float, 4> kRobotColor{0.93f, 0.55f, 0.13f, 1.0f};
 const std::array<float, 4> kObstacleColor{0.62f, 0.64f, 0.68f, 1.0f};
 const std::array<float, 4> kMovingObstacleColor{0.25f, 0.52f, 0.85f, 1.0f};
+
+std::string vecText(const sdk::Vec3& v) {
+    std::ostringstream os;
+    os.precision(4);
+    os << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+    return os.str();
+}
 
 bool looksLikeLibraryPath(const std::string& s) {
     return s.find('/') != std::string::npos || s.find(".so") != std::string::npos ||
@@ -53,6 +61,7 @@ private:
     void placeImportDiagnostics(const sdk::Diagnostics& diagnostics, const std::string& ptr, const std::string& owner,
                                 const std::string& file, const std::string& importer, const std::string& what);
     void articulatedRobot(const nlohmann::json& j, const std::string& ptr, const std::string& name);
+    std::vector<sdk::SurfaceRegion> regions(const nlohmann::json& j, const std::string& ptr, const sdk::Body& body);
     void attachments();
     void massProperties(sdk::Body& body, const sdk::ParamValues& v, const std::string& ptr);
     sdk::MotionScript motion(const nlohmann::json& j, const std::string& ptr);
@@ -417,7 +426,7 @@ void StudyCompiler::articulatedRobot(const nlohmann::json& j, const std::string&
         param("start_configuration", ParamType::Object, "{joint: position} at t = 0 (rad or m); others 0")
             .withDefault(nlohmann::json::object()),
         param("end_effector", ParamType::String, "the link whose frame the goal and waypoints refer to"),
-        param("goal", ParamType::Object, "end-effector pose (position, orientation, tolerances) or {configuration}"),
+        param("goal", ParamType::Object, "end-effector pose (position, orientation, tolerances), {configuration} or {end_of_path}"),
         param("waypoints", ParamType::Vec3List, "user waypoints of the end effector, m").withDefault(nlohmann::json::array()),
         param("self_collision", ParamType::Bool, "links not joined to each other must not touch").withDefault(true),
         param("color", ParamType::Vec3, "linear RGB in [0, 1]; default: the URDF's colours").optional(),
@@ -539,7 +548,22 @@ void StudyCompiler::articulatedRobot(const nlohmann::json& j, const std::string&
     const auto& gj = v.get("goal");
     const std::vector<sdk::ParamSpec> common = {
         param("hold_time", ParamType::Double, "stay within tolerance this long before the goal counts").withDefault(0.0).atLeast(0).inUnit("s")};
-    if (gj.contains("configuration")) {
+    if (gj.contains("end_of_path")) {
+        std::vector<sdk::ParamSpec> gs = common;
+        gs.push_back(param("end_of_path", ParamType::Bool, "the goal is the last milestone of the sampler's path"));
+        gs.push_back(param("tolerance", ParamType::Double, "position tolerance").withDefault(1e-3).above(0).inUnit("m"));
+        const sdk::ParamValues g = sdk::resolveParams(gs, gj, gptr, {}, nullptr, owner + " goal", diag_);
+        if (diag_.errorCount() != before) return;
+        if (!g.getBool("end_of_path")) {
+            diag_.error(childPointer(gptr, "end_of_path"), owner + " goal: \"end_of_path\" is only ever true; give \"position\" "
+                                                                  "or \"configuration\" for another goal");
+            return;
+        }
+        robot.goal.endOfPath = true;
+        robot.goal.positionTolerance = g.getDouble("tolerance");
+        robot.goal.holdTime = g.getDouble("hold_time");
+        robot.goal.position = robot.start.position;  // until the sampler lays the path
+    } else if (gj.contains("configuration")) {
         std::vector<sdk::ParamSpec> gs = common;
         gs.push_back(param("configuration", ParamType::Object, "{joint: position} (rad or m)"));
         gs.push_back(param("joint_tolerance", ParamType::Double, "per joint").withDefault(0.01).above(0));
@@ -578,7 +602,8 @@ void StudyCompiler::articulatedRobot(const nlohmann::json& j, const std::string&
         gs.push_back(param("orientation_tolerance", ParamType::Double, "orientation tolerance").withDefault(0.05).above(0).inUnit("rad"));
         gs.push_back(param("attached_to", ParamType::String, "a body the goal pose is given in and moves with").optional());
         if (!gj.contains("position"))
-            diag_.error(gptr, owner + " goal needs \"position\" (end-effector position, m) or \"configuration\" ({joint: position})");
+            diag_.error(gptr, owner + " goal needs \"position\" (end-effector position, m), \"configuration\" ({joint: position}) "
+                              "or \"end_of_path\": true");
         sdk::ParamValues g;
         const sdk::Pose goal = sdk::parsePose(gj, gptr, owner + " goal", gs, diag_, &g);
         if (diag_.errorCount() != before) return;
@@ -694,7 +719,9 @@ void StudyCompiler::obstacle(const nlohmann::json& j, const std::string& ptr) {
         param("solid", ParamType::Bool, "false: permeable, never collides").withDefault(true),
         param("motion", ParamType::Object, "motion script").optional(),
         param("color", ParamType::Vec3, "linear RGB in [0, 1]").optional(),
-        param("material", ParamType::Object, "{specular, shininess, opacity} for pictures").optional()};
+        param("material", ParamType::Object, "{specular, shininess, opacity} for pictures").optional(),
+        param("regions", ParamType::Object, "named parts of its surface {name: {box_min, box_max, facing, max_angle_deg}}")
+            .withDefault(nlohmann::json::object())};
     std::string name = "obstacle";
     if (j.is_object() && j.contains("name") && j["name"].is_string()) name = j["name"].get<std::string>();
     const std::string owner = "obstacle \"" + name + "\"";
@@ -724,7 +751,47 @@ void StudyCompiler::obstacle(const nlohmann::json& j, const std::string& ptr) {
     body.localBounds = sdk::bounds(*body.mesh);
     body.featureSize = sdk::smallestExtent(*body.mesh);
     body.boundingRadius = sdk::radiusAbout(*body.mesh, body.centerOfMass);
+    body.regions = regions(v.get("regions"), childPointer(ptr, "regions"), body);
     model_->bodies.push_back(std::move(body));
+}
+
+std::vector<sdk::SurfaceRegion> StudyCompiler::regions(const nlohmann::json& j, const std::string& ptr, const sdk::Body& body) {
+    std::vector<sdk::SurfaceRegion> out;
+    const std::string owner = "obstacle \"" + body.name + "\"";
+    for (const auto& [name, r] : j.items()) {
+        const std::string rp = childPointer(ptr, name);
+        const int before = diag_.errorCount();
+        const sdk::ParamValues v = sdk::resolveParams(
+            {param("box_min", ParamType::Vec3, "lower corner of the box the triangles' centroids lie in, mesh frame")
+                 .withDefault({-1e30, -1e30, -1e30}).inUnit("m"),
+             param("box_max", ParamType::Vec3, "upper corner, mesh frame").withDefault({1e30, 1e30, 1e30}).inUnit("m"),
+             param("facing", ParamType::Vec3, "the direction its outward normals face, mesh frame").withDefault({0, 0, 1}),
+             param("max_angle_deg", ParamType::Double, "largest angle between a triangle's normal and facing")
+                 .withDefault(180.0).range(0, 180).inUnit("deg")},
+            r, rp, {}, nullptr, owner + " region \"" + name + "\"", diag_);
+        if (diag_.errorCount() != before) continue;
+        sdk::SurfaceRegion region;
+        region.name = name;
+        region.box.min = v.getVec3("box_min");
+        region.box.max = v.getVec3("box_max");
+        const sdk::Vec3 f = v.getVec3("facing");
+        if (f.norm() < 1e-12) {
+            diag_.error(childPointer(rp, "facing"), owner + " region \"" + name + "\": \"facing\" must be a non-zero direction");
+            continue;
+        }
+        region.facing = f.normalized();
+        region.maxAngle = v.getDouble("max_angle_deg") * M_PI / 180;
+        if ((region.box.min.array() > region.box.max.array()).any()) {
+            diag_.error(rp, owner + " region \"" + name + "\": box_min exceeds box_max");
+            continue;
+        }
+        if (body.mesh && sdk::regionTriangles(*body.mesh, region).empty())
+            diag_.error(rp, owner + " region \"" + name + "\" holds no triangle of its mesh (mesh bounds " +
+                                vecText(body.localBounds.min) + " to " + vecText(body.localBounds.max) +
+                                "); widen the box or the angle");
+        out.push_back(region);
+    }
+    return out;
 }
 
 std::set<std::pair<std::string, std::string>> StudyCompiler::namePairs(const nlohmann::json& j, const std::string& ptr,
