@@ -8,10 +8,11 @@ protoplan_add_plugin(constraints_standard
           path_following.h path_following.cpp
           joint_attraction.h joint_attraction.cpp
           joint_limits.h joint_limits.cpp
+          aim.h aim.cpp
   PROVIDERS constraint:goal_attraction constraint:non_penetration constraint:point_distance
             constraint:point_planar_angle constraint:joints constraint:surface_repulsion
             constraint:path_following constraint:joint_attraction
-            constraint:joint_limits
+            constraint:joint_limits constraint:aim
   PROVIDER_CLASSES protoplan::plugins::constraints_standard::GoalAttractionProvider
                    protoplan::plugins::constraints_standard::NonPenetrationProvider
                    protoplan::plugins::constraints_standard::PointDistanceProvider
@@ -21,5 +22,6 @@ protoplan_add_plugin(constraints_standard
                    protoplan::plugins::constraints_standard::PathFollowingProvider
                    protoplan::plugins::constraints_standard::JointAttractionProvider
                    protoplan::plugins::constraints_standard::JointLimitsProvider
+                   protoplan::plugins::constraints_standard::AimProvider
   PROVIDER_HEADERS goal_attraction.h non_penetration.h point_constraints.h surface_repulsion.h
-                   path_following.h joint_attraction.h joint_limits.h)
+                   path_following.h joint_attraction.h joint_limits.h aim.h)

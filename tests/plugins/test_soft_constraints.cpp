@@ -1,3 +1,4 @@
+#include "aim.h"
 #include "distance_field.h"
 #include "goal_attraction.h"
 #include "non_penetration.h"
@@ -171,4 +172,39 @@ TEST(NonPenetration, AMovingObstaclePushesARestingRobot) {
     EXPECT_NEAR(h.state.bodies[robot].linearVelocity.x(), 0.25, 0.01);  // carried along
 }
 
+// A tool held 0.2 m above a plate, its axis tilted 0.6 rad from straight down: aim turns it
+// onto the plate's normal and holds it there; a tool beyond the range is left alone.
+TEST(Aim, TurnsTheToolAxisOntoTheSurfaceNormal) {
+    for (const double range : {0.0, 0.1}) {
+        Harness h;
+        const sdk::Quat tilt(Eigen::AngleAxisd(M_PI - 0.6, sdk::Vec3::UnitX()));  // tool +z 0.6 rad from -z
+        const int tool = h.addRobot("tool", sdk::makeBox({0.05, 0.05, 0.1}), sdk::Pose{sdk::Vec3(0.02, -0.01, 0.2), tilt});
+        const int plate = h.addObstacle("plate", sdk::makeBox({1, 1, 0.02}), at(0, 0, -0.01));
+        AimOptions o;
+        o.robot = 0;
+        o.target = plate;
+        o.stiffness = 40;
+        o.damping = 12;
+        o.maxAngularAcceleration = 50;
+        if (range > 0) o.range = range;
+        h.soft.push_back(std::make_unique<Aim>(h.model, 1.0, o));
+        h.finish(false);
+        auto error = [&] {
+            const sdk::Vec3 axis = h.state.bodies[tool].pose.orientation * sdk::Vec3::UnitZ();
+            return std::acos(std::clamp(axis.dot(-sdk::Vec3::UnitZ()), -1.0, 1.0));
+        };
+        EXPECT_NEAR(error(), 0.6, 1e-12);
+        for (int i = 0; i < 1500; ++i) ASSERT_EQ(h.step().status, sdk::SolverStatus::Converged);
+        if (range > 0) {
+            EXPECT_NEAR(error(), 0.6, 1e-12);  // 0.19 m from the plate, beyond the 0.1 m range
+        } else {
+            // theta'' + 12 theta' + 40 theta = 0 (unsaturated: 40 x 0.6 < 50): roots -4 and -8 1/s,
+            // so after 3 s about 0.6 e^-12 = 4e-6 rad remain.
+            EXPECT_LT(error(), 1e-4);
+            EXPECT_LT(h.state.bodies[tool].angularVelocity.norm(), 1e-3);
+        }
+    }
+}
+
 }  // namespace
+
