@@ -59,6 +59,7 @@ add_library(protoplan_host STATIC
   plugins/plugin_registry.cpp
   report/html_report.cpp
   report/metrics.cpp
+  report/coverage.cpp
   report/provenance.cpp
   report/run_log.cpp
   report/series.cpp

@@ -7,6 +7,7 @@
 #include "protoplan/io.h"
 #include "render/render_module.h"
 #include "report/html_report.h"
+#include "report/coverage.h"
 #include "report/metrics.h"
 #include "report/series.h"
 #include "report/provenance.h"
@@ -174,6 +175,10 @@ int cmdRun(const QStringList& args) {
     // Pictures after planning, from the recorded trajectory (never from the physics state).
     const PictureOutputs pictures = pictureOutputs(model.outputs);
     nlohmann::json metrics = metricsJson(model, result, prov, startup);
+    if (const auto cov = coverageSpec(model)) {
+        metrics["coverage"] = sprayCoverage(model, result.trajectory, *cov);
+        log.line("report: coverage of " + cov->region + ": " + std::to_string(metrics["coverage"]["fraction"].get<double>()));
+    }
     if (err.empty() && (pictures.frames || pictures.video)) {
         if (!quiet) std::fprintf(stderr, "rendering frames and video...\n");
         const PictureResult pr = renderPicturesInModule({model, result.trajectory, pictures, out, std::nullopt, std::nullopt});

@@ -71,6 +71,7 @@ private:
     void constraints(const nlohmann::json& j);
     void simulation(const nlohmann::json& j);
     void outputs(const nlohmann::json& j);
+    nlohmann::json coverage(const nlohmann::json& j);
     void collisionPairs();
     std::array<float, 4> color(const sdk::ParamValues& v, const std::string& ptr, std::array<float, 4> dflt);
     void material(const sdk::ParamValues& v, const std::string& ptr, sdk::Body& body);
@@ -992,7 +993,8 @@ void StudyCompiler::outputs(const nlohmann::json& j) {
         param("guides", ParamType::Bool, "each robot's guiding path and milestones").withDefault(true),
         param("contacts", ParamType::Bool, "markers at the contacts of each frame's step").withDefault(true),
         param("views", ParamType::Array, "named cameras [{name, eye, target, up, fov_deg}]; default: one framed automatically")
-            .withDefault(nlohmann::json::array())};
+            .withDefault(nlohmann::json::array()),
+        param("coverage", ParamType::Object, "spray coverage of a surface region {robot, target, region, ...}").optional()};
     nlohmann::json shape = j.is_object() ? j : nlohmann::json::object();
     for (const char* k : {"frames", "video"})
         if (shape.contains(k) && shape[k].is_boolean()) shape[k] = nlohmann::json::object();
@@ -1040,7 +1042,31 @@ void StudyCompiler::outputs(const nlohmann::json& j) {
         !viewNames.count(out["video"]["view"].get<std::string>()))
         diag_.error("/outputs/video/view", "no view named \"" + out["video"]["view"].get<std::string>() + "\"; views: " +
                                                sdk::joinNames({viewNames.begin(), viewNames.end()}));
+    if (out.contains("coverage")) out["coverage"] = coverage(out["coverage"]);
     if (diag_.errorCount() == before) model_->outputs = out;
+}
+
+nlohmann::json StudyCompiler::coverage(const nlohmann::json& j) {
+    const std::string ptr = "/outputs/coverage";
+    const sdk::ParamValues v = sdk::resolveParams(
+        {param("robot", ParamType::RobotName, "the robot holding the spray tool"),
+         param("target", ParamType::BodyName, "the body painted"),
+         param("region", ParamType::String, "the named region of the target measured"),
+         param("axis", ParamType::Vec3, "spray axis in the robot's end-effector frame").withDefault({0, 0, 1}),
+         param("cone_half_angle_deg", ParamType::Double, "half the spray cone's apex angle").withDefault(15.0).range(0.1, 89).inUnit("deg"),
+         param("max_distance", ParamType::Double, "reach of the spray along its axis").above(0).inUnit("m"),
+         param("resolution", ParamType::Double, "edge of the surface samples").withDefault(0.01).above(0).inUnit("m")},
+        j, ptr, {}, &names_, "outputs coverage", diag_);
+    if (!v.has("target") || !v.has("robot") || !v.has("region")) return j;
+    const int t = model_->findBody(v.getString("target"));
+    if (t >= 0 && !model_->bodies[t].findRegion(v.getString("region"))) {
+        std::vector<std::string> names;
+        for (const auto& r : model_->bodies[t].regions) names.push_back(r.name);
+        diag_.error(childPointer(ptr, "region"), "\"" + v.getString("target") + "\" has no region \"" + v.getString("region") +
+                                                     "\"; its regions: " + sdk::joinNames(names));
+    }
+    if (v.getVec3("axis").norm() < 1e-12) diag_.error(childPointer(ptr, "axis"), "the spray axis must be a non-zero direction");
+    return v.json();
 }
 
 void StudyCompiler::collisionPairs() {

@@ -17,6 +17,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -69,7 +70,7 @@ struct Material {
 /// mesh frame. Samplers lay paths over it; analyses measure what reached it.
 struct SurfaceRegion {
     std::string name;
-    Aabb box;
+    Aabb box{Vec3::Constant(-std::numeric_limits<double>::infinity()), Vec3::Constant(std::numeric_limits<double>::infinity())};
     Vec3 facing = Vec3::UnitZ();  ///< unit
     double maxAngle = M_PI;       ///< rad; pi: any orientation
 };
