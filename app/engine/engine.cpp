@@ -189,16 +189,20 @@ void Engine::record(RunResult& result, double residual) {
 
 void Engine::measureClearance(RunResult& result) {
     if (clearancePairs_.empty()) return;
+    if (result.minClearanceByBody.empty()) result.minClearanceByBody.assign(model_.bodies.size(), -1.0);
     sdk::DistanceRequest req;
     req.nearestPoints = false;
+    // Each pair's non-robot body (the other one when both are robots): the clearance to it.
+    auto other = [&](int a, int b) { return model_.bodies[a].robot >= 0 ? b : a; };
     for (const auto& [a, b] : clearancePairs_) {
         if (!state_.suspendedPairs.empty() &&
             std::find(state_.suspendedPairs.begin(), state_.suspendedPairs.end(), std::pair{a, b}) != state_.suspendedPairs.end())
             continue;
         const auto ba = model_.bodies[a].localBounds.transformed(state_.bodies[a].pose);
         const auto bb = model_.bodies[b].localBounds.transformed(state_.bodies[b].pose);
-        // A box distance at or above the best clearance so far cannot lower it.
-        if (result.minClearance >= 0 && ba.distance(bb) >= result.minClearance) continue;
+        // A box distance at or above the best clearance to that body so far cannot lower it.
+        const double best = result.minClearanceByBody[other(a, b)];
+        if (best >= 0 && ba.distance(bb) >= best) continue;
         req.pairs.push_back({a, b});
     }
     if (req.pairs.empty()) return;
@@ -206,8 +210,12 @@ void Engine::measureClearance(RunResult& result) {
     state_.copyPoses(poses_);
     c_.collision->update(poses_);
     c_.collision->distance(req, res);
-    for (const auto& d : res.pairs)
-        if (result.minClearance < 0 || d.distance < result.minClearance) result.minClearance = d.distance;
+    for (std::size_t i = 0; i < res.pairs.size(); ++i) {
+        const double d = res.pairs[i].distance;
+        double& best = result.minClearanceByBody[other(req.pairs[i].first, req.pairs[i].second)];
+        if (best < 0 || d < best) best = d;
+        if (result.minClearance < 0 || d < result.minClearance) result.minClearance = d;
+    }
 }
 
 void Engine::updateRobots(std::string& failure) {

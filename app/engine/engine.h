@@ -56,6 +56,9 @@ struct RunResult {
     std::vector<float> stepMs;
     std::map<std::string, double> phaseSeconds;  ///< totals over the run
     double minClearance = -1;  ///< -1: never measured
+    /// Per body (index into SceneModel::bodies): the least clearance of a robot to it; -1 for
+    /// bodies never measured (robots themselves, bodies in no pair).
+    std::vector<double> minClearanceByBody;
     double maxPenetration = 0;
     double maxHardResidual = 0;
     double maxJointLimitExcess = -1;  ///< rad beyond a revolute joint's limits; -1: no limited joints

@@ -38,6 +38,9 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
     for (const auto& rel : r.initialContactReleases)
         initial.push_back({{"bodies", {model.bodies[rel.pair.first].name, model.bodies[rel.pair.second].name}},
                            {"released_at_step", rel.step >= 0 ? nlohmann::json(rel.step) : nlohmann::json(nullptr)}});
+    nlohmann::json byBody = nlohmann::json::object();
+    for (std::size_t b = 0; b < r.minClearanceByBody.size(); ++b)
+        if (r.minClearanceByBody[b] >= 0) byBody[model.bodies[b].name] = r.minClearanceByBody[b];
     const float maxMs = r.stepMs.empty() ? 0.0f : *std::max_element(r.stepMs.begin(), r.stepMs.end());
     nlohmann::json out = {{"status", r.status},
             {"reason", r.reason},
@@ -49,6 +52,7 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
             {"phase_ms", phases},
             {"startup_ms", startup},
             {"min_clearance_m", r.minClearance >= 0 ? nlohmann::json(r.minClearance) : nlohmann::json(nullptr)},
+            {"min_clearance_by_body_m", byBody},
             {"max_penetration_m", r.maxPenetration},
             {"max_hard_residual", r.maxHardResidual},
             {"iteration_capped_steps", r.cappedSteps},

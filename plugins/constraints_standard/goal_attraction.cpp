@@ -29,15 +29,26 @@ void GoalAttraction::computeForces(const sdk::ForceContext& ctx, std::span<sdk::
     // An articulated robot is pulled at its end effector (the reference frame's origin).
     const std::optional<sdk::Vec3> point =
         o_.point ? o_.point : robot.type == "articulated" ? std::optional<sdk::Vec3>(robot.referenceFrame.position) : std::nullopt;
+    // A goal riding on a body moves: near it, damp the velocity relative to the goal's, or the
+    // robot trails it by damping x speed / stiffness.
+    const auto& rs = ctx.state.robots[o_.robot];
+    sdk::Vec3 targetVelocity = sdk::Vec3::Zero();
+    sdk::Vec3 targetSpin = sdk::Vec3::Zero();
+    if (robot.goal.attachedTo >= 0 && rs.milestone + 1 >= int(rs.guide.milestones.size())) {
+        const auto& carrier = ctx.state.bodies[robot.goal.attachedTo];
+        const sdk::Vec3 carrierCom = carrier.pose.transformPoint(model_.bodies[robot.goal.attachedTo].centerOfMass);
+        targetVelocity = carrier.linearVelocity + carrier.angularVelocity.cross(target - carrierCom);
+        targetSpin = carrier.angularVelocity;
+    }
     if (point) {
         const sdk::Vec3 p = s.pose.transformPoint(*point);
-        const sdk::Vec3 vp = s.linearVelocity + s.angularVelocity.cross(p - com);
+        const sdk::Vec3 vp = s.linearVelocity + s.angularVelocity.cross(p - com) - targetVelocity;
         const sdk::Vec3 f = mass * (saturate(o_.stiffness * (target - p), o_.maxAcceleration) - o_.damping * vp);
         wrenches[b].force += f;
         wrenches[b].torque += (p - com).cross(f);
     } else {
         const sdk::Vec3 e = target - s.pose.position;
-        wrenches[b].force += mass * (saturate(o_.stiffness * e, o_.maxAcceleration) - o_.damping * s.linearVelocity);
+        wrenches[b].force += mass * (saturate(o_.stiffness * e, o_.maxAcceleration) - o_.damping * (s.linearVelocity - targetVelocity));
     }
     if (o_.orientation && robot.goal.hasOrientation) {
         const sdk::Quat now = s.pose.orientation * robot.referenceFrame.orientation;
@@ -50,7 +61,7 @@ void GoalAttraction::computeForces(const sdk::ForceContext& ctx, std::span<sdk::
         const sdk::Mat3 r = s.pose.orientation.toRotationMatrix();
         const sdk::Mat3 iWorld = r * body.inertia * r.transpose();
         const sdk::Vec3 alpha = saturate(o_.angularStiffness * rot, o_.maxAngularAcceleration) -
-                                o_.angularDamping * s.angularVelocity;
+                                o_.angularDamping * (s.angularVelocity - targetSpin);
         wrenches[b].torque += iWorld * alpha;
     }
 }

@@ -5,7 +5,9 @@
 // a = sat(k e, a_max) - d v, with e the position error; applied at the centre of mass, or at
 // `point` (mesh frame) when one is given, which then also produces a torque. With
 // `orientation` set and a goal orientation in the study, a torque I (sat(k_r theta axis) - d_r w)
-// turns the body towards the goal orientation.
+// turns the body towards the goal orientation. A goal attached to a moving body is tracked: near
+// it, d damps the velocity relative to the goal point's (and d_r the spin relative to the
+// carrier's), so the robot does not trail it by d v / k.
 
 #include "protoplan/constraint.h"
 
