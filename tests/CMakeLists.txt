@@ -36,10 +36,11 @@ add_executable(test_plugins
   plugins/test_solver.cpp
   plugins/test_point_constraints.cpp
   plugins/test_soft_constraints.cpp
-  plugins/test_prm.cpp)
+  plugins/test_prm.cpp
+  plugins/test_sampler_raster.cpp)
 target_compile_definitions(test_plugins PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_plugins PRIVATE collision_fcl_core importer_assimp_core dynamics_rigid_core
-  constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core sampler_prm_core importer_procedural_core
+  constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core sampler_prm_core sampler_raster_core importer_procedural_core
   importer_urdf_core importer_moveit_scene_core protoplan_sdk_testing GTest::gtest_main)
 gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60)
 
@@ -47,7 +48,8 @@ add_executable(test_app
   app/test_study_loader.cpp
   app/test_plugin_registry.cpp
   app/test_verifier.cpp
-  app/test_articulated.cpp)
+  app/test_articulated.cpp
+  app/test_coverage.cpp)
 target_compile_definitions(test_app PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_app PRIVATE protoplan_host protoplan_sdk_testing GTest::gtest)
 target_sources(test_app PRIVATE app/qt_main.cpp)

@@ -127,8 +127,9 @@ void StudyCompiler::root() {
     if (v.has("seed") && v.get("seed").is_number_integer() && v.get("seed").get<std::int64_t>() >= 0)
         model_->seed = v.get("seed").get<std::uint64_t>();
     // The sections are checked even when others are broken, so that every problem is reported.
-    if (j.contains("components") && j["components"].is_object()) components(j["components"]);
+    // The scene first: component parameters may name its bodies and robots.
     if (j.contains("scene") && j["scene"].is_object()) scene(j["scene"]);
+    if (j.contains("components") && j["components"].is_object()) components(j["components"]);
     if (j.contains("constraints") && j["constraints"].is_array()) constraints(j["constraints"]);
     simulation(j.contains("simulation") ? j["simulation"] : nlohmann::json::object());
     outputs(j.contains("outputs") ? j["outputs"] : nlohmann::json::object());

@@ -45,7 +45,7 @@ void Aim::computeForces(const sdk::ForceContext& ctx, std::span<sdk::Wrench> wre
     const sdk::Vec3 rot = rotationBetween(axis, wanted);
     const auto& body = model_.bodies[b];
     const sdk::Mat3 r = s.pose.orientation.toRotationMatrix();
-    const double scale = robot.type == "articulated" && body.mass > 0 ? model_.robotMass(o_.robot) / body.mass : 1.0;
+    const double scale = model_.pullScale(o_.robot);
     const sdk::Vec3 alpha = saturate(o_.stiffness * rot, o_.maxAngularAcceleration) - o_.damping * s.angularVelocity;
     wrenches[b].torque += scale * (r * body.inertia * r.transpose() * alpha);
 }

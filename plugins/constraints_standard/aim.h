@@ -5,8 +5,8 @@
 // surface point c nearest the tool point p; the wanted axis is n = (c - p) / |c - p| (into the
 // surface, along its normal there). The torque on the end-effector body is
 // I sat(k theta e - d w, alpha_max), theta e the rotation from the tool axis to n, w its
-// angular velocity, I its inertia — times robot mass / body mass for an articulated robot,
-// whose wrist carries the rest of the arm, as goal_attraction scales its pull.
+// angular velocity, I its inertia — times SceneModel::pullScale() for an articulated robot, as
+// goal_attraction scales its pull.
 
 #include "protoplan/constraint.h"
 #include "protoplan/mesh_query.h"

@@ -25,7 +25,7 @@ void GoalAttraction::computeForces(const sdk::ForceContext& ctx, std::span<sdk::
     const auto& s = ctx.state.bodies[b];
     const sdk::Vec3 target = ctx.state.robots[o_.robot].target;
     const sdk::Vec3 com = s.pose.transformPoint(body.centerOfMass);
-    const double mass = model_.robotMass(o_.robot);
+    const double mass = model_.pullMass(o_.robot);
     // An articulated robot is pulled at its end effector (the reference frame's origin).
     const std::optional<sdk::Vec3> point =
         o_.point ? o_.point : robot.type == "articulated" ? std::optional<sdk::Vec3>(robot.referenceFrame.position) : std::nullopt;
@@ -62,7 +62,7 @@ void GoalAttraction::computeForces(const sdk::ForceContext& ctx, std::span<sdk::
         const sdk::Mat3 iWorld = r * body.inertia * r.transpose();
         const sdk::Vec3 alpha = saturate(o_.angularStiffness * rot, o_.maxAngularAcceleration) -
                                 o_.angularDamping * (s.angularVelocity - targetSpin);
-        wrenches[b].torque += iWorld * alpha;
+        wrenches[b].torque += model_.pullScale(o_.robot) * (iWorld * alpha);
     }
 }
 

@@ -22,7 +22,7 @@ double closestOnSegment(const sdk::Vec3& p, const sdk::Vec3& a, const sdk::Vec3&
 PathFollowing::PathFollowing(const sdk::SceneModel& model, double priority, const PathFollowingOptions& o)
     : sdk::SoftConstraint(priority), model_(model), o_(o), body_(model.robots[o.robot].referenceBody) {
     if (o_.threshold <= 0) o_.threshold = model.bodies[body_].boundingRadius;
-    mass_ = model.robotMass(o_.robot);
+    mass_ = model.pullMass(o_.robot);
 }
 
 std::string PathFollowing::describe() const {

@@ -34,7 +34,7 @@ private:
     const sdk::SceneModel& model_;
     PathFollowingOptions o_;
     int body_;
-    double mass_;  ///< SceneModel::robotMass
+    double mass_;  ///< SceneModel::pullMass
     int segment_ = 0;
 };
 

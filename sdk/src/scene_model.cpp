@@ -68,10 +68,19 @@ std::size_t SceneModel::triangleCount() const {
     return n;
 }
 
-double SceneModel::robotMass(int robot) const {
-    double m = 0;
-    for (int b : robots[robot].bodies) m += bodies[b].mass;
-    return m;
+double SceneModel::pullScale(int robot) const {
+    const Robot& r = robots[robot];
+    return r.type == "articulated" ? double(r.bodies.size()) : 1.0;
+}
+
+double SceneModel::pullMass(int robot) const {
+    const Robot& r = robots[robot];
+    if (r.type != "articulated") {
+        double m = 0;
+        for (int b : r.bodies) m += bodies[b].mass;
+        return m;
+    }
+    return bodies[r.referenceBody].mass * pullScale(robot);
 }
 
 double SceneModel::jointAngle(const Joint& j, const std::vector<Pose>& poses) const {

@@ -244,9 +244,13 @@ struct SceneModel {
     std::vector<std::pair<int, int>> pairsOf(int body) const;
     /// Total triangle count of all bodies.
     std::size_t triangleCount() const;
-    /// The mass soft constraints scale a robot's pull by: the sum over its bodies (for an
-    /// articulated robot, the whole arm its end effector drags), kg.
-    double robotMass(int robot) const;
+    /// The mass soft constraints scale a pull on a robot's reference body by, so that the body
+    /// takes about the acceleration asked for: a rigid robot's mass; for an articulated robot the
+    /// reference body's mass times the robot's number of bodies, since the relaxation shares a
+    /// displacement of one link among all the links it drags (its points weigh alike), kg.
+    double pullMass(int robot) const;
+    /// pullMass() / the reference body's mass: what torques on the reference body are scaled by.
+    double pullScale(int robot) const;
     /// The angle of a revolute or continuous joint in `poses` (one per body): the child's turn
     /// about the joint axis relative to the parent since t = 0, in (-pi, pi], rad.
     double jointAngle(const Joint& joint, const std::vector<Pose>& poses) const;
