@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 namespace {
 
@@ -196,4 +197,92 @@ TEST_F(Articulated, StudyErrorsNameTheValidChoices) {
         << t.diagnostics.format();
 }
 
+TEST_F(Articulated, SelfCollisionPairsAreTheLinksNotJoinedNorDisabledBySrdf) {
+    const std::string ur5 = std::string(PROTOPLAN_SOURCE_DIR) + "/resources/robots/ur5/";
+    auto s = load({{"name", "arm"},
+                   {"urdf", {{"file", ur5 + "urdf/ur5_joint_limited_robot.urdf"}, {"search_roots", {ur5}}, {"srdf", ur5 + "srdf/ur5.srdf"}}},
+                   {"end_effector", "tool0"},
+                   {"goal", {{"position", {0.4, 0.2, 0.3}}}}});
+    ASSERT_TRUE(s.ok()) << s.diagnostics.format();
+    const auto& m = *s.model;
+    std::set<std::pair<std::string, std::string>> pairs;
+    for (const auto& [a, b] : m.collisionPairs) pairs.insert(std::minmax(m.bodies[a].name.substr(4), m.bodies[b].name.substr(4)));
+    // 7 bodies (base_link lumped into the root link "world"), 21 pairs; 6 joined, and the SRDF
+    // disables base-upper arm, forearm-wrist 2, forearm-wrist 3 and wrist 1-wrist 3 besides.
+    const std::set<std::pair<std::string, std::string>> expected = {
+        {"forearm_link", "world"}, {"world", "wrist_1_link"}, {"world", "wrist_2_link"}, {"world", "wrist_3_link"},
+        {"forearm_link", "shoulder_link"}, {"shoulder_link", "wrist_1_link"}, {"shoulder_link", "wrist_2_link"},
+        {"shoulder_link", "wrist_3_link"}, {"upper_arm_link", "wrist_1_link"}, {"upper_arm_link", "wrist_2_link"},
+        {"upper_arm_link", "wrist_3_link"}};
+    EXPECT_EQ(pairs, expected);
+}
+
+TEST_F(Articulated, ABaseFixedToAMovingBodyRidesWithIt) {
+    nlohmann::json robot = arm({{"configuration", {{"shoulder", 1.0}}}});  // never reached: nothing drives it
+    robot["base"] = {{"position", {0.0, 0.0, 0.25}}};
+    robot["base_attached_to"] = "cart";
+    const fs::path cart = dir_ / "cart.shape.json";
+    std::ofstream(cart) << R"({"protoplan_shape": 1, "parts": [{"box": {"size": [0.4, 0.4, 0.2]}}]})";
+    nlohmann::json study = nlohmann::json::parse(R"({
+        "protoplan": 1, "name": "arm on a cart",
+        "scene": {"obstacles": [{"name": "cart", "pose": {"position": [0.1, -0.2, 0.1]},
+                                 "motion": {"type": "velocity", "linear_velocity": [0.2, 0.1, 0]}}]},
+        "components": {"dynamics": "rigid", "collision": "fcl",
+                       "solver": {"name": "gauss_seidel", "max_iterations": 30, "inner_iterations": 100, "tolerance": 1e-7}},
+        "simulation": {"time_step": 0.002, "max_steps": 500, "stuck_steps": 100000}})");
+    study["scene"]["robots"] = nlohmann::json::array({robot});
+    study["scene"]["obstacles"][0]["mesh"] = cart.string();
+    const fs::path file = dir_ / "cart.json";
+    std::ofstream(file) << study.dump(2);
+    auto s = app::loadStudy(file.string(), *registry_);
+    ASSERT_TRUE(s.ok()) << s.diagnostics.format();
+    const auto& m = *s.model;
+    const int cartBody = m.findBody("cart"), base = m.findBody("arm/base");
+    const auto r = run(m);
+    ASSERT_EQ(r.trajectory.states.size(), 501u);
+    // The fixed joint is three point pairs s = half the base's bounding radius apart; a summed
+    // residual e leaves the base off by at most e, turned by at most e / s.
+    ASSERT_LT(r.maxHardResidual, 1e-4);
+    const double e = r.maxHardResidual + 1e-12, span = 0.5 * m.bodies[base].boundingRadius;
+    for (const auto& st : r.trajectory.states) {
+        // The base frame 0.25 m above the cart's origin, turned with it.
+        const sdk::Pose want = st.poses[cartBody] * sdk::Pose{sdk::Vec3(0, 0, 0.25), sdk::Quat::Identity()};
+        EXPECT_LE((st.poses[base].position - want.position).norm(), e) << "step " << st.step;
+        EXPECT_LE(sdk::angleBetween(st.poses[base].orientation, want.orientation), e / span) << "step " << st.step;
+    }
+    // It moved: 1 s at (0.2, 0.1) m/s.
+    EXPECT_NEAR((r.trajectory.states.back().poses[base].position - r.trajectory.states.front().poses[base].position).norm(),
+                std::hypot(0.2, 0.1), 2 * e);
+}
+
+TEST_F(Articulated, ARecordedMoveItSceneIsAnObstacle) {
+    const std::string ur5 = std::string(PROTOPLAN_SOURCE_DIR) + "/resources/robots/ur5/";
+    nlohmann::json study = {
+        {"protoplan", 1},
+        {"name", "UR5 in a MotionBenchMaker box scene"},
+        {"scene",
+         {{"robots",
+           {{{"name", "arm"},
+             {"urdf", {{"file", ur5 + "urdf/ur5_joint_limited_robot.urdf"}, {"search_roots", {ur5}}}},
+             {"end_effector", "tool0"},
+             {"goal", {{"position", {0.3, 0.5, 0.6}}}}}}},
+          {"obstacles", {{{"name", "box_scene"}, {"mesh", std::string(PROTOPLAN_TEST_DATA_DIR) + "/moveit/box_ur5_scene0001.yaml"}}}}}},
+        {"components", {{"dynamics", "rigid"}, {"collision", "fcl"}, {"solver", "gauss_seidel"}}}};
+    const fs::path file = dir_ / "scene.json";
+    std::ofstream(file) << study.dump(2);
+    auto s = app::loadStudy(file.string(), *registry_);
+    ASSERT_TRUE(s.ok()) << s.diagnostics.format();
+    const auto& b = s.model->bodies[s.model->findBody("box_scene")];
+    // The scene's "base" box, 0.7 x 0.7 x 0.04 m centred at (0.4254, 0.5635, 0.3447) and turned
+    // about z, lies inside the obstacle's bounds; its collision objects are one closed body each.
+    EXPECT_GT(b.mesh->triangleCount(), 12u * 5);
+    EXPECT_TRUE((b.localBounds.min.array() <= sdk::Vec3(0.4254, 0.5635, 0.3447).array() - 0.02).all());
+    EXPECT_TRUE((b.localBounds.max.array() >= sdk::Vec3(0.4254, 0.5635, 0.3447).array() + 0.02).all());
+    // Every arm link is in a collision pair with it.
+    int pairs = 0;
+    for (const auto& [x, y] : s.model->collisionPairs) pairs += (x == s.model->findBody("box_scene") || y == s.model->findBody("box_scene"));
+    EXPECT_EQ(pairs, 7);
+}
+
 }  // namespace
+
