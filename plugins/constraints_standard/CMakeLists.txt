@@ -9,6 +9,7 @@ protoplan_add_plugin(constraints_standard
           joint_attraction.h joint_attraction.cpp
           joint_limits.h joint_limits.cpp
           aim.h aim.cpp
+          saturate.h
   PROVIDERS constraint:goal_attraction constraint:non_penetration constraint:point_distance
             constraint:point_planar_angle constraint:joints constraint:surface_repulsion
             constraint:path_following constraint:joint_attraction

@@ -1,14 +1,10 @@
 #include "aim.h"
+#include "saturate.h"
 
 #include <cmath>
 
 namespace protoplan::plugins::constraints_standard {
 namespace {
-
-sdk::Vec3 saturate(const sdk::Vec3& v, double limit) {
-    const double n = v.norm();
-    return n > limit ? sdk::Vec3(v * (limit / n)) : v;
-}
 
 // The rotation vector (axis times angle) that turns unit u onto unit w.
 sdk::Vec3 rotationBetween(const sdk::Vec3& u, const sdk::Vec3& w) {

@@ -1,14 +1,7 @@
 #include "goal_attraction.h"
+#include "saturate.h"
 
 namespace protoplan::plugins::constraints_standard {
-namespace {
-
-sdk::Vec3 saturate(const sdk::Vec3& v, double limit) {
-    const double n = v.norm();
-    return n > limit ? sdk::Vec3(v * (limit / n)) : v;
-}
-
-}  // namespace
 
 GoalAttraction::GoalAttraction(const sdk::SceneModel& model, double priority,
                                const GoalAttractionOptions& o)

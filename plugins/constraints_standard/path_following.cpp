@@ -1,14 +1,10 @@
 #include "path_following.h"
+#include "saturate.h"
 
 #include <sstream>
 
 namespace protoplan::plugins::constraints_standard {
 namespace {
-
-sdk::Vec3 saturate(const sdk::Vec3& v, double limit) {
-    const double n = v.norm();
-    return n > limit ? sdk::Vec3(v * (limit / n)) : v;
-}
 
 // Closest point to p on segment a-b, as the parameter in [0, 1].
 double closestOnSegment(const sdk::Vec3& p, const sdk::Vec3& a, const sdk::Vec3& b) {
