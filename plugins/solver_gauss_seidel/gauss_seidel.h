@@ -15,6 +15,7 @@ struct GaussSeidelOptions {
     int maxIterations = 30;
     int innerIterations = 50;
     double tolerance = 1e-9;
+    double overRelaxation = 1.0;  ///< omega of the point sweeps
 };
 
 class GaussSeidel final : public sdk::Solver {

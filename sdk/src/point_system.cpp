@@ -73,7 +73,7 @@ double PointSystem::projectDistance(int i, int j, double d) {
     if (wi + wj == 0 || err == 0) return std::abs(err);
     // Direction of the correction; coincident points (a ball joint) have none to give.
     const Vec3 n = len > 1e-15 ? Vec3(delta / len) : Vec3::UnitX();
-    const double share = err / (wi + wj);
+    const double share = relaxation_ * err / (wi + wj);
     positions_[i] += wi * share * n;
     positions_[j] -= wj * share * n;
     return std::abs(err);

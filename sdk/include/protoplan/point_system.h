@@ -52,6 +52,10 @@ public:
     /// Moves points i and j along the line between them to distance `d`: half the error each,
     /// or all of it on the one that can move. Returns the residual |(|p_i - p_j|) - d| before.
     double projectDistance(int i, int j, double d);
+    /// Successive over-relaxation of projectDistance(): each correction is multiplied by
+    /// `omega` in [1, 2) (1: plain Gauss-Seidel). Set by the solver.
+    void setRelaxation(double omega) { relaxation_ = omega; }
+    double relaxation() const { return relaxation_; }
     double distanceResidual(int i, int j, double d) const;
 
     /// One Gauss-Seidel sweep over the structure and attachment distance constraints.
@@ -90,6 +94,7 @@ private:
     std::vector<Structure> structures_;
     std::vector<int> structureOfBody_;
     std::vector<Link> links_;
+    double relaxation_ = 1.0;
 };
 
 }  // namespace protoplan::sdk
