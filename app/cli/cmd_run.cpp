@@ -9,6 +9,7 @@
 #include "report/html_report.h"
 #include "report/coverage.h"
 #include "report/metrics.h"
+#include "study/study_document.h"
 #include "report/series.h"
 #include "report/provenance.h"
 #include "report/run_log.h"
@@ -114,7 +115,7 @@ int cmdRun(const QStringList& args) {
              " triangles, " + std::to_string(model.collisionPairs.size()) + " collision pairs");
     sdk::Diagnostics diag;
     auto components = createComponents(model, registry, diag);
-    for (auto& d : diag.items()) d.file = studyPath;
+    locateInStudy(studyPath, diag);
     if (!components) return badInput(diag, log, logPath);
     const double loadMs = msSince(t1);
 
@@ -125,7 +126,7 @@ int cmdRun(const QStringList& args) {
     Engine engine(model, *components, ro);
     std::vector<std::string> prepLog;
     if (!engine.prepare(diag, prepLog)) {
-        for (auto& d : diag.items()) d.file = studyPath;
+        locateInStudy(studyPath, diag);
         return badInput(diag, log, logPath);
     }
     log.lines(prepLog);

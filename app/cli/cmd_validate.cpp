@@ -3,6 +3,7 @@
 
 #include "engine/components.h"
 #include "plugins/plugin_registry.h"
+#include "study/study_document.h"
 #include "study/study_loader.h"
 
 #include <cstdio>
@@ -20,7 +21,7 @@ int cmdValidate(const QStringList& args) {
         // Components may refuse a model the format allows (a dynamics without a robot type).
         sdk::Diagnostics diag;
         auto components = createComponents(*study.model, registry, diag);
-        for (auto& d : diag.items()) d.file = path;
+        locateInStudy(path, diag);
         study.diagnostics.append(diag);
     }
     std::fputs(study.diagnostics.format().c_str(), stderr);

@@ -18,9 +18,11 @@ const P* provider(const PluginRegistry& registry, sdk::ProviderKind kind, const 
 }
 
 // Diagnostics from a provider carry no pointer; place them at the component.
+// A provider's pointers are within its own parameters ("/target"): placed under the
+// component's place in the study ("/components/sampler/target").
 void placeAt(sdk::Diagnostics& from, const std::string& pointer, sdk::Diagnostics& to) {
     for (auto d : from.items()) {
-        if (d.pointer.empty()) d.pointer = pointer;
+        d.pointer = pointer + d.pointer;
         to.add(std::move(d));
     }
 }

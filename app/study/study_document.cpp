@@ -21,6 +21,12 @@ void StudyDocument::locate(sdk::Diagnostics& diag, bool useKeyPositions) const {
     }
 }
 
+void locateInStudy(const std::string& path, sdk::Diagnostics& diag) {
+    sdk::Diagnostics ignored;
+    if (const auto doc = readStudyDocument(path, ignored)) doc->locate(diag, false);
+    for (auto& d : diag.items()) d.file = path;
+}
+
 std::optional<StudyDocument> readStudyDocument(const std::string& path, sdk::Diagnostics& diag) {
     auto fail = [&](int line, int col, std::string msg) {
         diag.add({sdk::Severity::Error, path, line, col, "", std::move(msg)});

@@ -30,4 +30,8 @@ struct StudyDocument {
 /// and place (syntax errors at their line:column).
 std::optional<StudyDocument> readStudyDocument(const std::string& path, sdk::Diagnostics& diag);
 
+/// For problems found after loading (a provider refusing the model, a robot starting in
+/// collision): the study's file name and the line:column of each problem's pointer.
+void locateInStudy(const std::string& path, sdk::Diagnostics& diag);
+
 }  // namespace protoplan::app

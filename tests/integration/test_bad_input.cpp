@@ -52,7 +52,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"empty.json", "1:1", "the study file is empty"},
         BadCase{"not_json.json", "1:1", "not valid JSON"},
         BadCase{"library_path.json", "15:53", "looks like a library path"},
-        BadCase{"bad_material.json", "6:47", "material: \"opacity\" must be in [0, 1], got 1.5"}),
+        BadCase{"bad_material.json", "6:47", "material: \"opacity\" must be in [0, 1], got 1.5"},
+        BadCase{"provider_refuses.json", "161:17", "sampler \"raster_strokes\": body \"car\" has no region named \"hood\"; its regions: driver_side"}),
     [](const auto& info) {
         std::string n = info.param.file.substr(0, info.param.file.find('.'));
         return n;
