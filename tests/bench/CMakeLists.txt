@@ -17,3 +17,6 @@ target_link_libraries(bench_relaxation PRIVATE constraints_standard_core collisi
 
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE protoplan_render protoplan_renderer benchmark::benchmark)
+
+add_executable(bench_dca bench_dca.cpp)
+target_link_libraries(bench_dca PRIVATE dynamics_articulated_core benchmark::benchmark)

@@ -47,7 +47,9 @@ TEST(ImporterAssimp, RobustnessSetMatchesTheExpectedVerdicts) {
         const auto r = importFile(path);
         if (v.accept) {
             EXPECT_EQ(r.status, sdk::ImportStatus::Loaded) << v.file << ": " << r.diagnostics.format();
-            if (r.status == sdk::ImportStatus::Loaded) EXPECT_FALSE(r.scene.bodies.at(0).mesh.empty()) << v.file;
+            if (r.status == sdk::ImportStatus::Loaded) {
+                EXPECT_FALSE(r.scene.bodies.at(0).mesh.empty()) << v.file;
+            }
         } else {
             EXPECT_EQ(r.status, sdk::ImportStatus::Error) << v.file;
             ASSERT_EQ(r.diagnostics.items().size(), 1u) << v.file;

@@ -245,7 +245,7 @@ TEST(PointConstraints, ConsistentOverconstrainedConvergesInconsistentHitsTheCap)
     Harness h;
     const int b = h.addRobot("b", sdk::makeBox({0.1, 0.1, 0.1}), at(0));
     // Three redundant but consistent distances from the world to one body point.
-    for (const sdk::Vec3 w : {sdk::Vec3(1, 0, 0), sdk::Vec3(0, 1, 0), sdk::Vec3(0, 0, 1)})
+    for (const sdk::Vec3& w : {sdk::Vec3(1, 0, 0), sdk::Vec3(0, 1, 0), sdk::Vec3(0, 0, 1)})
         h.hard.push_back(std::make_unique<PointDistance>(PointSpec{-1, w}, PointSpec{b, sdk::Vec3::Zero()}, 1.0));
     h.finish(false);
     h.state.bodies[b].pose.position = {0.01, -0.02, 0.005};  // off the consistent solution

@@ -1,0 +1,283 @@
+// Articulated-chain dynamics core (SPEC §3): DCA against the dense reference, adaptive dynamics
+// against DCA, energy behaviour, rigidification.
+#include "adaptive.h"
+#include "chain_model.h"
+#include "dca.h"
+#include "dense_reference.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace {
+
+using namespace protoplan::plugins::dynamics_articulated;
+using Eigen::VectorXd;
+
+double relErr(const VectorXd& a, const VectorXd& b) { return (a - b).norm() / b.norm(); }
+
+// Random serial chain: random axes, offsets, masses, coms and SPD inertias; some prismatic joints.
+ChainModel randomChain(int n, std::mt19937& rng, bool prismatic) {
+    std::uniform_real_distribution<double> u(-1, 1), pos(0.5, 2);
+    ChainModel m;
+    m.links.resize(n);
+    for (int i = 0; i < n; ++i) {
+        Link& l = m.links[i];
+        l.parent = i - 1;
+        l.joint = (prismatic && i % 3 == 1) ? JointType::Prismatic : JointType::Revolute;
+        l.axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+        l.offset = 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng)) + Eigen::Vector3d(0.2, 0, 0);
+        l.mass = pos(rng);
+        l.com = 0.2 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+        const Eigen::Matrix3d R =
+            Eigen::AngleAxisd(3 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+        l.inertia = R * Eigen::Vector3d(0.05 * pos(rng), 0.05 * pos(rng), 0.05 * pos(rng)).asDiagonal() * R.transpose();
+    }
+    return m;
+}
+
+VectorXd randomVec(int n, std::mt19937& rng, double scale) {
+    std::uniform_real_distribution<double> u(-scale, scale);
+    VectorXd v(n);
+    for (int i = 0; i < n; ++i) v[i] = u(rng);
+    return v;
+}
+
+TEST(ArticulatedDense, MassMatrixSymmetricPositiveAndInverseDynamicsConsistent) {
+    std::mt19937 rng(7);
+    const ChainModel m = randomChain(6, rng, true);
+    const VectorXd q = randomVec(6, rng, 2), qd = randomVec(6, rng, 1), qdd = randomVec(6, rng, 1);
+    const Eigen::MatrixXd M = massMatrix(m, q);
+    EXPECT_GT(M.ldlt().vectorD().minCoeff(), 0);
+    const VectorXd tau = inverseDynamics(m, q, qd, qdd);
+    EXPECT_LT(relErr(denseForwardDynamics(m, q, qd, tau), qdd), 1e-11);
+    // Kinetic energy = 1/2 qd^T M qd (independent code paths).
+    EXPECT_NEAR(kineticEnergy(m, q, qd), 0.5 * qd.dot(M * qd), 1e-12 * (1 + kineticEnergy(m, q, qd)));
+}
+
+TEST(ArticulatedDca, AssemblyTreeIsBalancedWithMiddleRoot) {
+    const ChainModel m = makeCylinderChain(100, 0.1, 0.01, 0.1);
+    const Dca dca(m);
+    EXPECT_EQ(dca.nodes().size(), 2u * 100 + 1);
+    EXPECT_EQ(dca.nodes()[dca.root()].joint, 50);
+    int depth = 0;
+    for (std::size_t i = 0; i < dca.nodes().size(); ++i) {
+        int d = 0;
+        for (int p = static_cast<int>(i); p != dca.root(); p = dca.nodes()[p].parent) ++d;
+        depth = std::max(depth, d);
+    }
+    EXPECT_LE(depth, 7);  // ceil(log2(101))
+}
+
+TEST(ArticulatedDca, MatchesDenseReferenceOnRandomChains) {
+    for (int n : {1, 2, 7, 30, 100}) {
+        for (bool prismatic : {false, true}) {
+            std::mt19937 rng(1000 + n + (prismatic ? 1 : 0));
+            const ChainModel m = randomChain(n, rng, prismatic);
+            Dca dca(m);
+            double worst = 0;
+            for (int trial = 0; trial < 5; ++trial) {
+                const VectorXd q = randomVec(n, rng, 3.14), qd = randomVec(n, rng, 2), tau = randomVec(n, rng, 5);
+                const VectorXd ref = denseForwardDynamics(m, q, qd, tau);
+                worst = std::max(worst, relErr(dca.forwardDynamics(q, qd, tau), ref));
+            }
+            EXPECT_LT(worst, 1e-9) << "n=" << n << " prismatic=" << prismatic;
+            std::printf("[ DCA vs dense ] n=%3d prismatic=%d  max rel err %.2e\n", n, prismatic ? 1 : 0, worst);
+        }
+    }
+}
+
+// Thin cylinders (radius / length = 0.1) are the ill-conditioned case: the leaves' inverse inertias
+// reach 1/I_axial = 2e5 and world-origin Plücker coordinates add |c|^2/I terms; the Phi updates
+// cancel these, so DCA loses digits that the backward-stable dense LDLT keeps (measured worst
+// relative difference 3.2e-8 at n = 30 over these 10 states, cond(M) ~ 1e5; ~1e-5 at n = 100).
+TEST(ArticulatedDca, MatchesDenseReferenceOnThinCylinderChain) {
+    const int n = 30;
+    const ChainModel m = makeCylinderChain(n, 0.1, 0.01, 0.1);
+    std::mt19937 rng(3);
+    Dca dca(m);
+    double worst = 0;
+    for (int trial = 0; trial < 10; ++trial) {
+        const VectorXd q = randomVec(n, rng, 1), qd = randomVec(n, rng, 1), tau = randomVec(n, rng, 0.01);
+        worst = std::max(worst, relErr(dca.forwardDynamics(q, qd, tau), denseForwardDynamics(m, q, qd, tau)));
+    }
+    std::printf("[ DCA vs dense, thin cylinders ] n=%d  max rel err %.2e\n", n, worst);
+    EXPECT_LT(worst, 2e-7);
+}
+
+TEST(ArticulatedDca, RigidifiedNodesMatchDenseLockedReference) {
+    const int n = 30;
+    std::mt19937 rng(11);
+    const ChainModel m = randomChain(n, rng, false);
+    AdaptiveDynamics ad(m);
+    VectorXd q = randomVec(n, rng, 3), qd = randomVec(n, rng, 1);
+    const VectorXd tau = randomVec(n, rng, 5);
+    ad.computeMetrics(q, qd, tau);
+    AdaptiveDynamics::Options o;
+    o.k = 6;
+    const auto sel = ad.select(o);
+    ASSERT_EQ(sel.numActive, 6);
+    std::vector<char> locked(n);
+    for (int i = 0; i < n; ++i) {
+        locked[i] = !sel.active[i];
+        if (locked[i]) qd[i] = 0;
+    }
+    VectorXd qdd;
+    ad.reducedAccelerations(q, qd, tau, sel, qdd);
+    const VectorXd ref = denseForwardDynamicsLocked(m, q, qd, tau, locked);
+    const double err = relErr(qdd, ref);
+    EXPECT_LT(err, 1e-9);
+    std::printf("[ reduced DCA vs dense locked ] n=%d k=6  rel err %.2e\n", n, err);
+    for (int i = 0; i < n; ++i) {
+        if (locked[i]) {
+            EXPECT_EQ(qdd[i], 0.0);
+        }
+    }
+}
+
+TEST(ArticulatedAdaptive, MetricsAreSumsOverSubtrees) {
+    const int n = 30;
+    std::mt19937 rng(5);
+    const ChainModel m = randomChain(n, rng, false);
+    AdaptiveDynamics ad(m);
+    Dca dca(m);
+    const VectorXd q = randomVec(n, rng, 3), qd = randomVec(n, rng, 1), tau = randomVec(n, rng, 5);
+    ad.computeMetrics(q, qd, tau);
+    const VectorXd qdd = dca.forwardDynamics(q, qd, tau);
+    const int r = ad.dca().root();
+    EXPECT_NEAR(ad.accelerationMetric()[r], qdd.squaredNorm(), 1e-12 * qdd.squaredNorm());
+    EXPECT_NEAR(ad.velocityMetric()[r], qd.squaredNorm(), 1e-12 * qd.squaredNorm());
+    const auto& nd = ad.dca().nodes()[ad.dca().nodes()[r].left];
+    EXPECT_NEAR(ad.accelerationMetric()[ad.dca().nodes()[r].left], qdd.segment(nd.lo, nd.hi - nd.lo).squaredNorm(),
+                1e-12 * qdd.squaredNorm());
+}
+
+TEST(ArticulatedAdaptive, AllJointsActiveEqualsFullDcaBitwise) {
+    // With every joint active no node is rigid, so the reduced pass runs exactly the arithmetic
+    // of the full DCA pass: results are bitwise equal, not merely close.
+    const int n = 30;
+    std::mt19937 rng(21);
+    const ChainModel m = randomChain(n, rng, true);
+    AdaptiveDynamics ad(m);
+    Dca dca(m);
+    VectorXd q = randomVec(n, rng, 3), qd = randomVec(n, rng, 1);
+    VectorXd q2 = q, qd2 = qd;
+    const VectorXd tau = randomVec(n, rng, 5);
+    const double h = 1e-3;
+    for (auto mode : {AdaptiveDynamics::Mode::FixedCount, AdaptiveDynamics::Mode::Threshold}) {
+        AdaptiveDynamics::Options o;
+        o.mode = mode;
+        o.k = n;
+        o.epsilon = 0;
+        for (int s = 0; s < 20; ++s) {
+            VectorXd qdd;
+            const auto sel = ad.step(q, qd, tau, h, o, &qdd);
+            ASSERT_EQ(sel.numActive, n);
+            const VectorXd ref = dca.forwardDynamics(q2, qd2, tau);
+            for (int i = 0; i < n; ++i) ASSERT_EQ(qdd[i], ref[i]) << "step " << s << " joint " << i;
+            qd2 += h * ref;
+            q2 += h * qd2;
+            for (int i = 0; i < n; ++i) {
+                ASSERT_EQ(q[i], q2[i]);
+                ASSERT_EQ(qd[i], qd2[i]);
+            }
+        }
+    }
+}
+
+TEST(ArticulatedAdaptive, ThresholdModeLeavesAtMostEpsilon) {
+    const int n = 100;
+    std::mt19937 rng(8);
+    const ChainModel m = randomChain(n, rng, false);
+    AdaptiveDynamics ad(m);
+    const VectorXd q = randomVec(n, rng, 3), qd = randomVec(n, rng, 1), tau = randomVec(n, rng, 5);
+    ad.computeMetrics(q, qd, tau);
+    const double total = ad.accelerationMetric()[ad.dca().root()];
+    AdaptiveDynamics::Options o;
+    o.mode = AdaptiveDynamics::Mode::Threshold;
+    int previous = 0;
+    for (double frac : {0.5, 0.1, 0.01, 1e-4}) {
+        o.epsilon = frac * total;
+        const auto sel = ad.select(o);
+        EXPECT_LE(sel.remaining, o.epsilon * (1 + 1e-12));
+        EXPECT_GE(sel.numActive, previous);  // smaller epsilon, more active joints
+        EXPECT_LT(sel.numActive, n);
+        previous = sel.numActive;
+        // Active joints form a connected top of the assembly tree.
+        for (std::size_t i = 0; i < ad.dca().nodes().size(); ++i) {
+            const auto& nd = ad.dca().nodes()[i];
+            if (!nd.leaf() && sel.active[nd.joint] && nd.parent >= 0) {
+                EXPECT_TRUE(sel.active[ad.dca().nodes()[nd.parent].joint]);
+            }
+        }
+    }
+}
+
+TEST(ArticulatedAdaptive, RigidifiedJointsKeepTheirShape) {
+    const int n = 40;
+    std::mt19937 rng(13);
+    const ChainModel m = makeCylinderChain(n, 0.1, 0.01, 0.1);
+    AdaptiveDynamics ad(m);
+    VectorXd q = randomVec(n, rng, 0.5), qd = VectorXd::Zero(n);
+    const VectorXd q0 = q;
+    AdaptiveDynamics::Options o;
+    o.k = 4;
+    std::vector<char> ever(n, 0);
+    for (int s = 0; s < 500; ++s) {
+        const VectorXd tau = randomVec(n, rng, 0.01);
+        const VectorXd before = q;
+        const auto sel = ad.step(q, qd, tau, 1e-3, o);
+        ASSERT_EQ(sel.numActive, 4);
+        for (int i = 0; i < n; ++i) {
+            ever[i] |= sel.active[i];
+            if (!sel.active[i]) {
+                ASSERT_EQ(q[i], before[i]) << "step " << s << " joint " << i;
+                ASSERT_EQ(qd[i], 0.0);
+            }
+        }
+    }
+    int never = 0;
+    for (int i = 0; i < n; ++i)
+        if (!ever[i]) {
+            ++never;
+            EXPECT_EQ(q[i], q0[i]);
+        }
+    EXPECT_GT(never, 0);
+}
+
+// Total energy of an undamped chain swinging under gravity, semi-implicit Euler with full DCA.
+double energyDrift(const ChainModel& m, VectorXd q, double h, int steps) {
+    Dca dca(m);
+    VectorXd qd = VectorXd::Zero(m.dof());
+    const VectorXd tau = VectorXd::Zero(m.dof());
+    // Energy scale: potential drop from the start (links horizontal at z = 0) to hanging down.
+    double scale = 0;
+    for (int i = 0; i < m.dof(); ++i) scale += m.links[i].mass * m.gravity.norm() * (i + 0.5) * 0.1;
+    const double e0 = kineticEnergy(m, q, qd) + potentialEnergy(m, q);
+    double drift = 0;
+    for (int s = 1; s <= steps; ++s) {
+        qd += h * dca.forwardDynamics(q, qd, tau);
+        q += h * qd;
+        if (s % 50 == 0) drift = std::max(drift, std::abs(kineticEnergy(m, q, qd) + potentialEnergy(m, q) - e0) / scale);
+    }
+    return drift;
+}
+
+TEST(ArticulatedDca, EnergyDriftOfFreeSwingingChainIsBounded) {
+    const int n = 20;
+    const ChainModel m = makeCylinderChain(n, 0.1, 0.01, 0.1);  // 2 m long, 2 kg
+    VectorXd q = VectorXd::Zero(n);
+    for (int i = 0; i < n; i += 2) q[i] = 0.05;  // bend in the horizontal plane: 3-D motion
+    const double h = 1e-4;
+    const double drift = energyDrift(m, q, h, 10000);
+    std::printf("[ energy ] n=%d h=%g 10000 steps: max |E-E0| / E_scale = %.3e\n", n, h, drift);
+    // Semi-implicit Euler is first order; M(q) makes the Hamiltonian non-separable, so it is not
+    // exactly symplectic and its energy error is O(h) over a fixed time, not bounded O(h) forever.
+    // Measured drift over T = 1 s scales linearly: 5.4e-2, 2.6e-2, 1.3e-2, 6.4e-3 for h = 2e-4,
+    // 1e-4, 5e-5, 2.5e-5 (~260 h, dominated by the whipping tip, |qdot| up to 93 rad/s). Bound:
+    // 400 h = 4e-2. Dropping the velocity-product (Coriolis) terms in Dca gives 1.28 (checked once).
+    EXPECT_LT(drift, 400 * h);
+}
+
+}  // namespace
