@@ -47,6 +47,27 @@ Mat6 inverseInertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& I
     return R;
 }
 
+Vec6 shiftMotion(const Vec6& v, const Eigen::Vector3d& d) {
+    Vec6 r;
+    r.head<3>() = v.head<3>();
+    r.tail<3>() = v.tail<3>() + v.head<3>().cross(d);
+    return r;
+}
+
+Mat6 shiftMotionRows(const Mat6& M, const Eigen::Vector3d& d) {
+    // X M with X = [1 0; -dx 1]: bottom rows -= d x (top rows).
+    Mat6 r = M;
+    r.bottomRows<3>() -= skew(d) * M.topRows<3>();
+    return r;
+}
+
+Mat6 shiftForceCols(const Mat6& M, const Eigen::Vector3d& d) {
+    // M X^T with X = [1 0; -dx 1]: right cols += (left cols) dx.
+    Mat6 r = M;
+    r.rightCols<3>() += M.leftCols<3>() * skew(d);
+    return r;
+}
+
 }  // namespace spatial
 
 using spatial::Mat6;
@@ -60,6 +81,7 @@ Dca::Dca(const ChainModel& model) : model_(model) {
     root_ = build(0, n, -1);
     data_.resize(nodes_.size());
     I_.resize(n + 1), Iinv_.resize(n + 1), v_.resize(n + 1);
+    d_.resize(n + 1), p_.resize(n + 1), com_.resize(n + 1), Icom_.resize(n + 1);
     S_.resize(n), c_.resize(n);
     ag_ << 0, 0, 0, model.gravity;
 }
@@ -82,45 +104,74 @@ int Dca::build(int lo, int hi, int parent) {
 }
 
 void Dca::kinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
-    const auto pose = forwardKinematics(model_, q);
+    // Body b (1..n) = link b-1; its reference point is joint b-1's point J(b-1) = origin of link
+    // b-1's frame. All vectors are world-aligned, at that point.
+    const int n = model_.dof();
     I_[0].setZero(), Iinv_[0].setZero(), v_[0].setZero();
-    for (int i = 0; i < model_.dof(); ++i) {
+    Eigen::Matrix3d Rp = Eigen::Matrix3d::Identity();  // parent link's world rotation
+    Eigen::Vector3d pp = Eigen::Vector3d::Zero();       // parent link's world origin
+    for (int i = 0; i < n; ++i) {
         const Link& l = model_.links[i];
-        const Eigen::Matrix3d R = pose[i].linear();
-        const Eigen::Vector3d c = pose[i] * l.com;
-        const Eigen::Matrix3d Ic = R * l.inertia * R.transpose();
-        I_[i + 1] = spatial::inertia(l.mass, c, Ic);
-        Iinv_[i + 1] = spatial::inverseInertia(l.mass, c, Ic);
-        const Eigen::Matrix3d Rp = i == 0 ? Eigen::Matrix3d(Eigen::Matrix3d::Identity()) : Eigen::Matrix3d(pose[i - 1].linear());
-        const Eigen::Vector3d z = Rp * l.axis, p = pose[i].translation();
+        const Eigen::Vector3d t = l.joint == JointType::Revolute ? l.offset : Eigen::Vector3d(l.offset + l.axis * q[i]);
+        const Eigen::Vector3d d = Rp * t;  // J(i) - J(i-1), exact in local terms
+        const Eigen::Vector3d z = Rp * l.axis;
+        const Eigen::Matrix3d R = l.joint == JointType::Revolute
+                                      ? Eigen::Matrix3d(Rp * Eigen::AngleAxisd(q[i], l.axis).toRotationMatrix())
+                                      : Rp;
+        const Eigen::Vector3d p = pp + d;
+        d_[i] = d;  // lever from body i's point to J(i) (body i = link i-1; body 0 = base at the origin)
+        p_[i + 1] = p;
         if (l.joint == JointType::Revolute)
-            S_[i] << z, p.cross(z);
+            S_[i] << z, Eigen::Vector3d::Zero();
         else
             S_[i] << Eigen::Vector3d::Zero(), z;
-        v_[i + 1] = v_[i] + S_[i] * qdot[i];
+        const Eigen::Vector3d c = R * l.com;  // com relative to J(i)
+        const Eigen::Matrix3d Ic = R * l.inertia * R.transpose();
+        com_[i + 1] = p + c;
+        Icom_[i + 1] = Ic;
+        I_[i + 1] = spatial::inertia(l.mass, c, Ic);
+        Iinv_[i + 1] = spatial::inverseInertia(l.mass, c, Ic);
+        v_[i + 1] = spatial::shiftMotion(v_[i], d) + S_[i] * qdot[i];
         c_[i] = spatial::crm(v_[i + 1]) * (S_[i] * qdot[i]);
+        Rp = R;
+        pp = p;
     }
+    d_[n].setZero();  // the last body's second handle point is its own joint point
+    p_[0].setZero();
 }
 
 void Dca::rigidBody(int node) {
     const Node& nd = nodes_[node];
     Data& d = data_[node];
-    if (nd.leaf() && nd.lo > 0) {
-        d.P11 = Iinv_[nd.lo];
-        d.b1 = ag_ - Iinv_[nd.lo] * (spatial::crf(v_[nd.lo]) * (I_[nd.lo] * v_[nd.lo]));
-    } else if (nd.lo == 0) {  // contains the fixed base: immovable
+    if (nd.lo == 0) {  // contains the fixed base: immovable
         d.P11.setZero();
+        d.P12.setZero();
+        d.P21.setZero();
+        d.P22.setZero();
         d.b1.setZero();
-    } else {  // rigidified subassembly: composite body moving with v of its first body
+        d.b2.setZero();
+        return;
+    }
+    if (nd.leaf()) {
+        const int b = nd.lo;
+        d.P11 = Iinv_[b];
+        d.b1 = ag_ - Iinv_[b] * (spatial::crf(v_[b]) * (I_[b] * v_[b]));
+    } else {  // rigidified subassembly: composite body moving with v of its first body, at J(lo-1)
         Mat6 Ic = Mat6::Zero();
-        for (int b = nd.lo; b <= nd.hi; ++b) Ic += I_[b];
+        const Eigen::Vector3d& p1 = p_[nd.lo];
+        for (int b = nd.lo; b <= nd.hi; ++b)
+            Ic += spatial::inertia(model_.links[b - 1].mass, com_[b] - p1, Icom_[b]);
         const Vec6& v = v_[nd.lo];
         const Eigen::LLT<Mat6> llt(Ic);
         d.P11 = llt.solve(Mat6::Identity());
         d.b1 = ag_ - llt.solve(spatial::crf(v) * (Ic * v));
     }
-    d.P12 = d.P21 = d.P22 = d.P11;
-    d.b2 = d.b1;
+    // Second handle at J(hi): lever from J(lo-1).
+    const Eigen::Vector3d lever = nd.leaf() ? d_[nd.hi] : Eigen::Vector3d(p_[nd.hi] + d_[nd.hi] - p_[nd.lo]);
+    d.P12 = spatial::shiftForceCols(d.P11, lever);
+    d.P21 = spatial::shiftMotionRows(d.P11, lever);
+    d.P22 = spatial::shiftMotionRows(d.P12, lever);
+    d.b2 = spatial::shiftMotion(d.b1, lever);
 }
 
 void Dca::up(int node, const Eigen::VectorXd& tau, const std::vector<char>& rigid) {
@@ -136,6 +187,7 @@ void Dca::up(int node, const Eigen::VectorXd& tau, const std::vector<char>& rigi
     Data& d = data_[node];
     const int j = nd.joint;
     const Vec6& S = S_[j];
+    // Everything at J(j): A's handle 2 and B's handle 1 share that point.
     // Joint force f on B (and -f on A) with S^T f = tau and a_B1 - a_A2 = S qddot + c:
     // W f + r = S qddot, r = Phi^B_12 f2 - Phi^A_21 f1 + beta, so with D = S^T W^-1 S
     // qddot = D^-1 (tau + S^T W^-1 r), f = W^-1 S D^-1 tau - K r.

@@ -3,17 +3,26 @@
 // Featherstone's divide-and-conquer articulated-body forward dynamics (DCA) for a serial chain
 // with a fixed base (SPEC §3). O(n) time.
 //
-// Spatial algebra: Featherstone's Plücker coordinates, every vector in the world frame at the
-// world origin. Motion vector [w; v_O] (angular first; v_O = velocity of the body-fixed point at
-// the origin), force vector [n_O; f]. Spatial acceleration is the time derivative of the spatial
-// velocity (not the classical acceleration); gravity enters as the body force I [0; g].
+// Spatial algebra: Featherstone's Plücker coordinates with world-aligned axes, but never at the
+// world origin: every quantity sits at a nearby joint point, so no matrix carries a lever arm
+// longer than one subassembly (mixing m|c|^2 ~ 90 with axial inertias ~ 5e-6 at 30 m, as world-
+// origin coordinates did, cost up to 2e-3 relative error on a 300-link chain). Motion vector
+// [w; v_P] (angular first; v_P = velocity of the body-fixed point at P), force vector [n_P; f].
+// Spatial acceleration is the time derivative of the spatial velocity (not the classical
+// acceleration); gravity enters as the body force I [0; g]. Let J(j) be joint j's point (the
+// origin of link j's frame). Body b's inertia, inverse inertia and velocity are at J(b-1); joint
+// j's S = [axis; 0] (revolute) or [0; axis] (prismatic) and its bias at J(j).
 //
 // Assembly tree: leaves are bodies 0..n (body 0 = fixed base, body b = link b-1), internal nodes
 // are joints; node over bodies [lo, hi] splits at the middle joint m = (lo+hi)/2 (dof m joins
 // bodies m and m+1), so the root is the middle joint and the depth is ceil(log2(n+1)). A
 // subassembly's handles are its end bodies lo (1) and hi (2); with f_k the external spatial force
 // on handle k, its spatial accelerations are a_i = sum_k Phi_ik f_k + b_i (Phi = inverse
-// articulated inertias and cross-coupling, b = bias accelerations).
+// articulated inertias and cross-coupling, b = bias accelerations). Handle 1 is at J(lo-1), the
+// joint to its parent side, and handle 2 at J(hi) (J(n-1) for the last body), so both children of
+// joint m meet at J(m): combining them needs no transform, and only the leaves (and rigidified
+// nodes, whose composite inertia is summed at J(lo-1)) shift their Phi from handle 1 to handle 2.
+// Measured on makeCylinderChain(n, 0.1, 0.01, 0.1): 1e-13 relative at n = 300 (see the tests).
 // Bottom-up pass: Phi, b of every node. Top-down pass: from the root (no force on either end),
 // each joint's constraint force and acceleration.
 
@@ -31,10 +40,16 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 Eigen::Matrix3d skew(const Eigen::Vector3d& v);
 Mat6 crm(const Vec6& v);  ///< motion cross product v x
 Mat6 crf(const Vec6& v);  ///< force cross product v x* = -crm(v)^T
-/// Spatial inertia at the origin of a body with mass m, world com c, world inertia Ic about c.
+/// Spatial inertia at a point P of a body with mass m, com at P + c, world-aligned inertia Ic
+/// about the com.
 Mat6 inertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& Ic);
 /// Its inverse, in closed form.
 Mat6 inverseInertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& Ic);
+/// Motion vector v at point p re-expressed at p + d (X v, X = [1 0; -dx 1]).
+Vec6 shiftMotion(const Vec6& v, const Eigen::Vector3d& d);
+/// X M and M X^T for that X (rows of a motion result / columns acting on a force at p + d).
+Mat6 shiftMotionRows(const Mat6& M, const Eigen::Vector3d& d);
+Mat6 shiftForceCols(const Mat6& M, const Eigen::Vector3d& d);
 }  // namespace spatial
 
 class Dca {
@@ -83,9 +98,13 @@ private:
     std::vector<Node> nodes_;
     int root_ = -1;
     std::vector<Data> data_;
-    // per body (0 = base): world spatial inertia, its inverse, velocity; per dof: S, bias v x S qdot
+    // per body b (0 = base), at its point J(b-1): spatial inertia, its inverse, velocity; lever
+    // d_[b] = J(b) - J(b-1) (0 for the last body), world point p_[b] = J(b-1), world com and
+    // inertia about it; per dof j, at J(j): S, bias v x S qdot
     std::vector<spatial::Mat6> I_, Iinv_;
     std::vector<spatial::Vec6> v_, S_, c_;
+    std::vector<Eigen::Vector3d> d_, p_, com_;
+    std::vector<Eigen::Matrix3d> Icom_;
     spatial::Vec6 ag_;  // [0; g]
 };
 

@@ -20,3 +20,13 @@ target_link_libraries(bench_render PRIVATE protoplan_render protoplan_renderer b
 
 add_executable(bench_dca bench_dca.cpp)
 target_link_libraries(bench_dca PRIVATE dynamics_articulated_core benchmark::benchmark)
+
+# DCA side by side with DART's forward dynamics: only where Debian's libdart-dev is installed
+# (apt install libdart-dev); a benchmark-only dependency, not needed to build or test.
+find_package(DART 6 CONFIG QUIET)
+if(DART_FOUND)
+  add_executable(bench_dart bench_dart.cpp)
+  target_link_libraries(bench_dart PRIVATE dynamics_articulated_core dart benchmark::benchmark)
+else()
+  message(STATUS "libdart-dev not found: bench_dart (DCA vs DART) is not built")
+endif()

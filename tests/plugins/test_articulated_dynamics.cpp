@@ -89,21 +89,35 @@ TEST(ArticulatedDca, MatchesDenseReferenceOnRandomChains) {
 }
 
 // Thin cylinders (radius / length = 0.1) are the ill-conditioned case: the leaves' inverse inertias
-// reach 1/I_axial = 2e5 and world-origin Plücker coordinates add |c|^2/I terms; the Phi updates
-// cancel these, so DCA loses digits that the backward-stable dense LDLT keeps (measured worst
-// relative difference 3.2e-8 at n = 30 over these 10 states, cond(M) ~ 1e5; ~1e-5 at n = 100).
+// reach 1/I_axial = 2e5 and the Phi updates must cancel them. With world-origin Plücker coordinates
+// (lever arms up to 30 m at n = 300) DCA lost digits: 1.75e-8 / 4.8e-5 / 2.0e-3 relative at
+// n = 30 / 100 / 300. With every handle at its own joint point (dca.h) the measured worst relative
+// error over these states is 1.0e-13 / 1.6e-13 / 1.5e-13.
+// At n = 300, cond(M) reaches 2e9 and the plain dense LDLT solution is itself off by up to 1.4e-8
+// (6.1e-9 here, 3.8e-9 on bench_dca's state), an error that is not DCA's. So the reference is the
+// dense solution after two rounds of iterative refinement, qdd += M^-1 (tau - RNEA(q, qd, qdd)).
+// Its correction converges to 3e-16, and an independent code path agrees with it to 1e-13.
 TEST(ArticulatedDca, MatchesDenseReferenceOnThinCylinderChain) {
-    const int n = 30;
-    const ChainModel m = makeCylinderChain(n, 0.1, 0.01, 0.1);
-    std::mt19937 rng(3);
-    Dca dca(m);
-    double worst = 0;
-    for (int trial = 0; trial < 10; ++trial) {
-        const VectorXd q = randomVec(n, rng, 1), qd = randomVec(n, rng, 1), tau = randomVec(n, rng, 0.01);
-        worst = std::max(worst, relErr(dca.forwardDynamics(q, qd, tau), denseForwardDynamics(m, q, qd, tau)));
+    for (int n : {30, 100, 300}) {
+        const ChainModel m = makeCylinderChain(n, 0.1, 0.01, 0.1);
+        std::mt19937 rng(3 + n);
+        Dca dca(m);
+        double worst = 0, worstPlain = 0;
+        for (int trial = 0; trial < 8; ++trial) {
+            const double s = trial < 4 ? 0.3 : 1.0;  // bench_dca's state range, then a wider one
+            const VectorXd q = randomVec(n, rng, s), qd = randomVec(n, rng, s), tau = randomVec(n, rng, 0.01 * s);
+            const VectorXd plain = denseForwardDynamics(m, q, qd, tau);
+            const auto ldlt = massMatrix(m, q).ldlt();
+            VectorXd ref = plain;
+            for (int it = 0; it < 2; ++it) ref += ldlt.solve(tau - inverseDynamics(m, q, qd, ref));
+            const VectorXd qdd = dca.forwardDynamics(q, qd, tau);
+            worst = std::max(worst, relErr(qdd, ref));
+            worstPlain = std::max(worstPlain, relErr(qdd, plain));
+        }
+        std::printf("[ DCA vs dense, thin cylinders ] n=%3d  max rel err %.2e (vs unrefined dense %.2e)\n", n, worst,
+                    worstPlain);
+        EXPECT_LT(worst, 1e-9) << "n=" << n;
     }
-    std::printf("[ DCA vs dense, thin cylinders ] n=%d  max rel err %.2e\n", n, worst);
-    EXPECT_LT(worst, 2e-7);
 }
 
 TEST(ArticulatedDca, RigidifiedNodesMatchDenseLockedReference) {
