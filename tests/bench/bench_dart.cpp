@@ -40,13 +40,15 @@ dd::SkeletonPtr dartChain(int n) {
     for (int i = 0; i < n; ++i) {
         dd::RevoluteJoint::Properties jp;
         const std::string index = std::to_string(i);
-        jp.mName = "j";
-        jp.mName += index;
+        jp.mName = index;
+        jp.mName.insert(0, 1, 'j');  // (not "j" + index: GCC 12 warns falsely there, bug 105329)
         jp.mAxis = i % 2 == 0 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
         Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
         if (i > 0) t.translation() = Eigen::Vector3d(kLength, 0, 0);
         jp.mT_ParentBodyToJoint = t;
-        auto pair = skel->createJointAndBodyNodePair<dd::RevoluteJoint>(parent, jp, dd::BodyNode::AspectProperties("b" + index));
+        std::string body = index;
+        body.insert(0, 1, 'b');
+        auto pair = skel->createJointAndBodyNodePair<dd::RevoluteJoint>(parent, jp, dd::BodyNode::AspectProperties(body));
         pair.second->setInertia(dd::Inertia(kMass, Eigen::Vector3d(kLength / 2, 0, 0), Eigen::Vector3d(ia, it, it).asDiagonal()));
         parent = pair.second;
     }
