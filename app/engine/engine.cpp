@@ -15,10 +15,7 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 double segmentDistance(const sdk::Vec3& p, const sdk::Vec3& a, const sdk::Vec3& b) {
-    const sdk::Vec3 ab = b - a;
-    const double len2 = ab.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    return (p - (a + t * ab)).norm();
+    return (p - (a + sdk::closestOnSegment(p, a, b) * (b - a))).norm();
 }
 
 std::string vec(const sdk::Vec3& v) {

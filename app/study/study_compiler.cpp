@@ -72,6 +72,7 @@ private:
     void simulation(const nlohmann::json& j);
     void outputs(const nlohmann::json& j);
     nlohmann::json coverage(const nlohmann::json& j);
+    void implicitConstraint(const std::string& type, bool needed, const std::string& what);
     void collisionPairs();
     std::array<float, 4> color(const sdk::ParamValues& v, const std::string& ptr, std::array<float, 4> dflt);
     void material(const sdk::ParamValues& v, const std::string& ptr, sdk::Body& body);
@@ -1047,6 +1048,24 @@ void StudyCompiler::outputs(const nlohmann::json& j) {
     if (diag_.errorCount() == before) model_->outputs = out;
 }
 
+// A constraint the scene implies (its joints), added with default parameters at /scene/joints
+// when the scene needs it and the study's constraints do not name it.
+void StudyCompiler::implicitConstraint(const std::string& type, bool needed, const std::string& what) {
+    auto& list = model_->constraints;
+    if (!needed || std::any_of(list.begin(), list.end(), [&](const sdk::ConstraintSpec& c) { return c.type == type; })) return;
+    const ProviderEntry* e = registry_.find(sdk::ProviderKind::Constraint, type);
+    if (!e) {
+        diag_.error("/scene/joints", "the scene has " + what + " but no plugin provides the constraint type \"" + type + "\"");
+        return;
+    }
+    sdk::ConstraintSpec spec;
+    spec.type = type;
+    spec.pointer = "/scene/joints";
+    spec.params = sdk::resolveParams(e->info.parameters, nlohmann::json::object(), "/scene/joints", {}, &names_,
+                                     "constraint \"" + type + "\"", diag_);
+    list.push_back(std::move(spec));
+}
+
 nlohmann::json StudyCompiler::coverage(const nlohmann::json& j) {
     const std::string ptr = "/outputs/coverage";
     const sdk::ParamValues v = sdk::resolveParams(
@@ -1094,39 +1113,11 @@ void StudyCompiler::collisionPairs() {
             diag_.error(initialContactPtr_, "allow_initial_contact: \"" + x + "\" and \"" + y + "\" are not a collision pair "
                                             "(two obstacles, a permeable body, or already in allow_contact)");
     }
-    // The scene's joints are enforced by the "joints" constraint; add it when the study did not.
-    const bool hasJoints = std::any_of(m.constraints.begin(), m.constraints.end(),
-                                       [](const sdk::ConstraintSpec& c) { return c.type == "joints"; });
-    if (!m.joints.empty() && !hasJoints) {
-        const ProviderEntry* e = registry_.find(sdk::ProviderKind::Constraint, "joints");
-        if (!e) {
-            diag_.error("/scene/joints", "the scene has joints but no plugin provides the constraint type \"joints\"");
-        } else {
-            sdk::ConstraintSpec spec;
-            spec.type = "joints";
-            spec.pointer = "/scene/joints";
-            spec.params = sdk::resolveParams(e->info.parameters, nlohmann::json::object(), "/scene/joints", {}, &names_,
-                                             "constraint \"joints\"", diag_);
-            m.constraints.push_back(std::move(spec));
-        }
-    }
-    // Their limits are the body-level "joint_limits" constraint; likewise added when needed.
+    // The scene's joints are enforced by the "joints" constraint and their limits by the
+    // body-level "joint_limits"; each is added when needed and the study did not list it.
     const bool anyLimited = std::any_of(m.joints.begin(), m.joints.end(), [](const sdk::Joint& j) { return j.limited; });
-    const bool hasLimits = std::any_of(m.constraints.begin(), m.constraints.end(),
-                                       [](const sdk::ConstraintSpec& c) { return c.type == "joint_limits"; });
-    if (anyLimited && !hasLimits) {
-        const ProviderEntry* e = registry_.find(sdk::ProviderKind::Constraint, "joint_limits");
-        if (!e) {
-            diag_.error("/scene/joints", "the scene has limited joints but no plugin provides the constraint type \"joint_limits\"");
-        } else {
-            sdk::ConstraintSpec spec;
-            spec.type = "joint_limits";
-            spec.pointer = "/scene/joints";
-            spec.params = sdk::resolveParams(e->info.parameters, nlohmann::json::object(), "/scene/joints", {}, &names_,
-                                             "constraint \"joint_limits\"", diag_);
-            m.constraints.push_back(std::move(spec));
-        }
-    }
+    implicitConstraint("joints", !m.joints.empty(), "joints");
+    implicitConstraint("joint_limits", anyLimited, "limited joints");
     // Robot types the chosen dynamics cannot simulate.
     if (const auto* d = registry_.get<sdk::DynamicsProvider>(sdk::ProviderKind::Dynamics, m.dynamics.name)) {
         const auto types = d->robotTypes();

@@ -9,16 +9,6 @@ bool movable(const sdk::SceneModel& m, int body) {
     return body >= 0 && m.bodies[body].role == sdk::BodyRole::Robot && m.bodies[body].mass > 0;
 }
 
-// Velocity of a body's motion over the step (centre of mass and turn), as the point system's
-// read-back sets it.
-void velocityFromMotion(const sdk::Body& body, const sdk::Pose& before, sdk::BodyState& b, double h) {
-    if (h <= 0) return;
-    b.linearVelocity = (b.pose.transformPoint(body.centerOfMass) - before.transformPoint(body.centerOfMass)) / h;
-    const Eigen::AngleAxisd turn(b.pose.orientation * before.orientation.conjugate());
-    const double angle = turn.angle() > M_PI ? turn.angle() - 2 * M_PI : turn.angle();
-    b.angularVelocity = turn.axis() * (angle / h);
-}
-
 }  // namespace
 
 JointLimits::JointLimits(const sdk::SceneModel& model) : model_(model) {
@@ -59,7 +49,7 @@ void JointLimits::project(sdk::ConstraintContext& ctx) {
             b.pose.position = frame.position + r * (b.pose.position - frame.position);
             b.pose.orientation = (r * b.pose.orientation).normalized();
         }
-        velocityFromMotion(model_.bodies[body], ctx.previous.bodies[body].pose, b, ctx.timeStep);
+        sdk::setVelocityFromMotion(b, model_.bodies[body].centerOfMass, ctx.previous.bodies[body].pose, ctx.timeStep);
         poses_[body] = b.pose;
     }
 }

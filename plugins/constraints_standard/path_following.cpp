@@ -4,16 +4,6 @@
 #include <sstream>
 
 namespace protoplan::plugins::constraints_standard {
-namespace {
-
-// Closest point to p on segment a-b, as the parameter in [0, 1].
-double closestOnSegment(const sdk::Vec3& p, const sdk::Vec3& a, const sdk::Vec3& b) {
-    const sdk::Vec3 ab = b - a;
-    const double len2 = ab.squaredNorm();
-    return len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-}
-
-}  // namespace
 
 PathFollowing::PathFollowing(const sdk::SceneModel& model, double priority, const PathFollowingOptions& o)
     : sdk::SoftConstraint(priority), model_(model), o_(o), body_(model.robots[o.robot].referenceBody) {
@@ -51,7 +41,7 @@ void PathFollowing::computeForces(const sdk::ForceContext& ctx, std::span<sdk::W
     sdk::Vec3 nearest = c;
     for (int i = segment_; i < n - 1; ++i) {
         const sdk::Vec3 a = point(i), b = point(i + 1);
-        const sdk::Vec3 q = a + closestOnSegment(c, a, b) * (b - a);
+        const sdk::Vec3 q = a + sdk::closestOnSegment(c, a, b) * (b - a);
         const double d = (q - c).norm();
         if (d < bestD - 1e-12) {
             bestD = d;

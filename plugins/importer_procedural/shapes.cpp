@@ -113,7 +113,7 @@ sdk::Mesh plateWithHole(const Eigen::Vector2d& size, double thickness, double ra
     // hole and the plate's edge, so consecutive rays bound convex quads of the face.
     std::vector<double> angles;
     for (int i = 0; i < segments; ++i) angles.push_back(2 * M_PI * i / segments);
-    for (const Eigen::Vector2d corner : {Eigen::Vector2d(half.x(), half.y()), Eigen::Vector2d(-half.x(), half.y()),
+    for (const Eigen::Vector2d& corner : {Eigen::Vector2d(half.x(), half.y()), Eigen::Vector2d(-half.x(), half.y()),
                                          Eigen::Vector2d(-half.x(), -half.y()), Eigen::Vector2d(half.x(), -half.y())}) {
         double a = std::atan2(corner.y() - center.y(), corner.x() - center.x());
         if (a < 0) a += 2 * M_PI;

@@ -227,20 +227,25 @@ private:
     sdk::Diagnostics& diag_;
 };
 
+// Parses `text` into `doc` and returns its <robot> element; null (with the error) when the XML is
+// not well formed or the root is something else. `kind`: "URDF" or "SRDF", for the message.
+const XMLElement* robotElement(tinyxml2::XMLDocument& doc, const std::string& text, Reader& rd, const std::string& kind) {
+    if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
+        rd.error(doc.ErrorLineNum(), "not well-formed XML: " + xmlError(doc));
+        return nullptr;
+    }
+    const XMLElement* robot = doc.FirstChildElement("robot");
+    if (!robot) rd.error(1, std::string("not ") + (kind == "URDF" ? "a " : "an ") + kind + " file: the root element must be <robot>");
+    return robot;
+}
+
 }  // namespace
 
 std::optional<UrdfModel> parseUrdf(const std::string& text, const std::string& file, sdk::Diagnostics& diag) {
     tinyxml2::XMLDocument doc;
     Reader rd(file, diag);
-    if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
-        rd.error(doc.ErrorLineNum(), "not well-formed XML: " + xmlError(doc));
-        return std::nullopt;
-    }
-    const XMLElement* robot = doc.FirstChildElement("robot");
-    if (!robot) {
-        rd.error(1, "not a URDF file: the root element must be <robot>");
-        return std::nullopt;
-    }
+    const XMLElement* robot = robotElement(doc, text, rd, "URDF");
+    if (!robot) return std::nullopt;
     const int before = diag.errorCount();
     UrdfModel m;
     if (const char* n = robot->Attribute("name")) m.name = n;
@@ -332,15 +337,8 @@ std::optional<std::vector<std::pair<std::string, std::string>>> parseSrdfDisable
                                                                                             sdk::Diagnostics& diag) {
     tinyxml2::XMLDocument doc;
     Reader rd(file, diag);
-    if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
-        rd.error(doc.ErrorLineNum(), "not well-formed XML: " + xmlError(doc));
-        return std::nullopt;
-    }
-    const XMLElement* robot = doc.FirstChildElement("robot");
-    if (!robot) {
-        rd.error(1, "not an SRDF file: the root element must be <robot>");
-        return std::nullopt;
-    }
+    const XMLElement* robot = robotElement(doc, text, rd, "SRDF");
+    if (!robot) return std::nullopt;
     std::vector<std::pair<std::string, std::string>> out;
     for (const XMLElement* e = robot->FirstChildElement("disable_collisions"); e; e = e->NextSiblingElement("disable_collisions")) {
         const char* a = e->Attribute("link1");

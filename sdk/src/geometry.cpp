@@ -18,6 +18,12 @@ Quat rotationFromAngularVelocity(const Vec3& w, double dt) {
     return Quat(Eigen::AngleAxisd(n * dt, w / n));
 }
 
+double closestOnSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+    const Vec3 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    return len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+}
+
 double angleBetween(const Quat& a, const Quat& b) {
     const double d = std::clamp(std::abs(a.normalized().dot(b.normalized())), 0.0, 1.0);
     return 2.0 * std::acos(d);

@@ -113,12 +113,7 @@ void PointSystem::updateBodies(RunState& state, const RunState& previous, double
         const bool moved = (p - b.pose.position).norm() > 1e-13 || angleBetween(q, b.pose.orientation) > 1e-12;
         b.pose.position = p;
         b.pose.orientation = q;
-        if (!moved || h <= 0) continue;
-        const Pose& before = previous.bodies[st.body].pose;
-        b.linearVelocity = (b.pose.transformPoint(body.centerOfMass) - before.transformPoint(body.centerOfMass)) / h;
-        const Eigen::AngleAxisd turn(q * before.orientation.conjugate());
-        const double angle = turn.angle() > M_PI ? turn.angle() - 2 * M_PI : turn.angle();
-        b.angularVelocity = turn.axis() * (angle / h);
+        if (moved) setVelocityFromMotion(b, body.centerOfMass, previous.bodies[st.body].pose, h);
     }
 }
 

@@ -147,6 +147,14 @@ double SceneModel::jointLimitExcess(const Joint& j, const std::vector<Pose>& pos
     return std::abs(jointLimitError(j, poses));
 }
 
+void setVelocityFromMotion(BodyState& b, const Vec3& centerOfMass, const Pose& before, double h) {
+    if (h <= 0) return;
+    b.linearVelocity = (b.pose.transformPoint(centerOfMass) - before.transformPoint(centerOfMass)) / h;
+    const Eigen::AngleAxisd turn(b.pose.orientation * before.orientation.conjugate());
+    const double angle = turn.angle() > M_PI ? turn.angle() - 2 * M_PI : turn.angle();
+    b.angularVelocity = turn.axis() * (angle / h);
+}
+
 std::vector<Pose> RunState::poses() const {
     std::vector<Pose> out;
     copyPoses(out);

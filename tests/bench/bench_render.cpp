@@ -51,18 +51,26 @@ void BM_Render(benchmark::State& state) {
     state.counters["triangles"] = double(triangles);
 }
 
-void BM_EncodeVideoFrame(benchmark::State& state) {
+// One rendered 1280 x 720 frame of the four-sphere scene, the input of the encoders; false
+// (the benchmark skipped with the reason) when there is no renderer.
+bool encoderInput(benchmark::State& state, Image& img) {
     std::string error;
     auto r = Renderer::create(1280, 720, 4, error);
     if (!r) {
         state.SkipWithError(error.c_str());
-        return;
+        return false;
     }
     const RenderScene s = scene(4);
     sdk::Aabb box;
     for (const auto& o : s.objects) box.extend(sdk::bounds(*s.meshes[0]).transformed(o.pose));
+    if (r->render(s, autoCamera(box, 1280.0 / 720.0), img, error)) return true;
+    state.SkipWithError(error.c_str());
+    return false;
+}
+
+void BM_EncodeVideoFrame(benchmark::State& state) {
     Image img;
-    r->render(s, autoCamera(box, 1280.0 / 720.0), img, error);
+    if (!encoderInput(state, img)) return;
     const std::string path = (std::filesystem::temp_directory_path() / "protoplan_bench_video.mp4").string();
     VideoWriter w(path, 1280, 720, 30);
     for (auto _ : state) w.write(img);
@@ -72,17 +80,8 @@ void BM_EncodeVideoFrame(benchmark::State& state) {
 }
 
 void BM_EncodePng(benchmark::State& state) {
-    std::string error;
-    auto r = Renderer::create(1280, 720, 4, error);
-    if (!r) {
-        state.SkipWithError(error.c_str());
-        return;
-    }
-    const RenderScene s = scene(4);
-    sdk::Aabb box;
-    for (const auto& o : s.objects) box.extend(sdk::bounds(*s.meshes[0]).transformed(o.pose));
     Image img;
-    r->render(s, autoCamera(box, 1280.0 / 720.0), img, error);
+    if (!encoderInput(state, img)) return;
     std::size_t bytes = 0;
     for (auto _ : state) bytes += encodePng(img).size();
     benchmark::DoNotOptimize(bytes);

@@ -52,6 +52,10 @@ Quat rotationFromAngularVelocity(const Vec3& w, double dt);
 /// Angle in radians of the rotation between two orientations, in [0, pi].
 double angleBetween(const Quat& a, const Quat& b);
 
+/// The point of segment a-b nearest p, as its parameter t in [0, 1] (a + t (b - a)); 0 when the
+/// segment is a point.
+double closestOnSegment(const Vec3& p, const Vec3& a, const Vec3& b);
+
 /// Force and torque on a body, in world coordinates; the torque is about the body's
 /// centre of mass.
 struct Wrench {

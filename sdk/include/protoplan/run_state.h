@@ -22,6 +22,11 @@ struct BodyState {
     Vec3 angularVelocity = Vec3::Zero();
 };
 
+/// Sets `b`'s velocities to those of its motion from `before` to `b.pose` over h seconds (the
+/// centre of mass `centerOfMass`, mesh frame, and the turn), as position-based corrections do;
+/// nothing when h <= 0.
+void setVelocityFromMotion(BodyState& b, const Vec3& centerOfMass, const Pose& before, double h);
+
 /// A contact between two bodies: `point` in the world, `normal` a unit vector pointing from
 /// body A towards body B, `depth` the penetration depth (m, >= 0).
 struct Contact {
