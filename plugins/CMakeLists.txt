@@ -15,5 +15,5 @@ add_subdirectory(sampler_raster)
 
 # Everything the host loads, for tests that run the CLI.
 add_custom_target(protoplan_plugins_all DEPENDS importer_assimp importer_procedural importer_urdf importer_moveit_scene
-                  collision_fcl dynamics_rigid constraints_standard solver_gauss_seidel sampler_waypoints sampler_prm
+                  collision_fcl dynamics_rigid dynamics_articulated constraints_standard solver_gauss_seidel sampler_waypoints sampler_prm
                   sampler_raster)

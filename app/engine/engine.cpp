@@ -349,7 +349,8 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         const double coll0 = c_.collision->stats().seconds;
         const double force0 = forces.seconds();
         previous_ = state_;
-        // 1-2. soft forces and dynamics
+        // 1-2. soft forces and dynamics (which may resolve contacts of its own)
+        state_.contacts.clear();
         auto t = Clock::now();
         c_.dynamics->step(state_, forces, h);
         const double dynTotal = since(t);
@@ -359,7 +360,6 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         state_.time = double(previous_.step + 1) * h;
         sampleObstacles(state_.time);
         // 4. hard constraints
-        state_.contacts.clear();
         const double coll1 = c_.collision->stats().seconds;
         t = Clock::now();
         const sdk::SolverResult sr = c_.solver->relax(sctx);

@@ -61,6 +61,7 @@ private:
     void placeImportDiagnostics(const sdk::Diagnostics& diagnostics, const std::string& ptr, const std::string& owner,
                                 const std::string& file, const std::string& importer, const std::string& what);
     void articulatedRobot(const nlohmann::json& j, const std::string& ptr, const std::string& name);
+    void chainRobot(const nlohmann::json& j, const std::string& ptr, const std::string& name);
     std::vector<sdk::SurfaceRegion> regions(const nlohmann::json& j, const std::string& ptr, const sdk::Body& body);
     void attachments();
     void massProperties(sdk::Body& body, const sdk::ParamValues& v, const std::string& ptr);
@@ -364,6 +365,7 @@ void StudyCompiler::robot(const nlohmann::json& j, const std::string& ptr, std::
     std::string name = "robot " + std::to_string(index);
     if (j.is_object() && j.contains("name") && j["name"].is_string()) name = j["name"].get<std::string>();
     if (j.is_object() && j.contains("urdf")) return articulatedRobot(j, ptr, name);
+    if (j.is_object() && j.contains("chain")) return chainRobot(j, ptr, name);
     const std::string owner = "robot \"" + name + "\"";
     const int before = diag_.errorCount();
     nlohmann::json copy = j;
@@ -622,6 +624,128 @@ void StudyCompiler::articulatedRobot(const nlohmann::json& j, const std::string&
         if (g.has("attached_to")) attachments_.push_back({spec.robotIndex, g.getString("attached_to"), childPointer(gptr, "attached_to"), false});
     }
     if (v.has("base_attached_to")) attachments_.push_back({spec.robotIndex, v.getString("base_attached_to"), childPointer(ptr, "base_attached_to"), true});
+    model_->robots.push_back(std::move(robot));
+    robotPointers_.push_back(ptr);
+}
+
+// A chain of equal cylinders (SPEC §3): link i runs along its own x axis from joint i; joint 0
+// is at the base (revolute about z, or prismatic along x when the chain is fed in), and the
+// revolute joints after it alternate z and y axes, so each pair acts as a 2-DOF joint. The chain
+// starts straight along the base's x axis; the goal and waypoints are for its tip.
+void StudyCompiler::chainRobot(const nlohmann::json& j, const std::string& ptr, const std::string& name) {
+    const std::string owner = "robot \"" + name + "\"";
+    const std::vector<sdk::ParamSpec> specs = {
+        param("name", ParamType::String, "unique name"),
+        param("type", ParamType::Enum, "robot type").withDefault("chain").oneOf({"chain"}),
+        param("chain", ParamType::Object, "{links, link_length, radius, link_mass, sides, bend_limit_deg, insertion}"),
+        param("base", ParamType::Object, "pose of the first joint; the chain starts straight along its x axis")
+            .withDefault(nlohmann::json::object()),
+        param("goal", ParamType::Object, "tip position with tolerance"),
+        param("waypoints", ParamType::Vec3List, "user waypoints of the tip, m").withDefault(nlohmann::json::array()),
+        param("color", ParamType::Vec3, "linear RGB in [0, 1]").optional(),
+        param("material", ParamType::Object, "{specular, shininess, opacity} for pictures").optional()};
+    const int before = diag_.errorCount();
+    const sdk::ParamValues v = sdk::resolveParams(specs, j, ptr, {}, nullptr, owner, diag_);
+    if (diag_.errorCount() != before) return;
+    const std::string cptr = childPointer(ptr, "chain");
+    const sdk::ParamValues c = sdk::resolveParams(
+        {param("links", ParamType::Int, "number of links (= joints)").range(1, 100000),
+         param("link_length", ParamType::Double, "length of each link").above(0).inUnit("m"),
+         param("radius", ParamType::Double, "radius of each link's cylinder").above(0).inUnit("m"),
+         param("link_mass", ParamType::Double, "mass of each link").withDefault(0.01).above(0).inUnit("kg"),
+         param("sides", ParamType::Int, "sides of each cylinder (2 triangles each, open ends)").withDefault(10).range(3, 64),
+         param("bend_limit_deg", ParamType::Double, "limit of each revolute joint, +-; 0 = none").withDefault(0.0).range(0, 180).inUnit("deg"),
+         param("insertion", ParamType::Double, "travel of a prismatic first joint along the base's x axis (the chain "
+                                               "fed in, as a catheter); 0 = a revolute first joint").withDefault(0.0).atLeast(0).inUnit("m")},
+        v.get("chain"), cptr, {}, nullptr, owner + " chain", diag_);
+    if (diag_.errorCount() != before) return;
+    const int n = int(c.getInt("links"));
+    const double L = c.getDouble("link_length"), r = c.getDouble("radius"), m = c.getDouble("link_mass");
+    const int sides = int(c.getInt("sides"));
+    const double limit = c.getDouble("bend_limit_deg") * M_PI / 180, travel = c.getDouble("insertion");
+    const sdk::Pose base = sdk::parsePose(v.get("base"), childPointer(ptr, "base"), owner + " base", {}, diag_);
+    if (diag_.errorCount() != before) return;
+
+    auto mesh = std::make_shared<sdk::Mesh>();
+    for (int e = 0; e < 2; ++e)
+        for (int s = 0; s < sides; ++s) {
+            const double a = 2 * M_PI * s / sides;
+            mesh->vertices.emplace_back(e * L, r * std::cos(a), r * std::sin(a));
+        }
+    for (int s = 0; s < sides; ++s) {
+        const int a = s, b = (s + 1) % sides;
+        mesh->triangles.push_back({a, b, sides + b});
+        mesh->triangles.push_back({a, sides + b, sides + a});
+    }
+    const std::string hash = sdk::contentHash(*mesh);
+    sdk::Robot robot;
+    robot.name = name;
+    robot.type = "chain";
+    robot.selfCollision = false;
+    const int first = int(model_->bodies.size());
+    const sdk::Vec3 color3 = v.has("color") ? v.getVec3("color") : sdk::Vec3(kRobotColor[0], kRobotColor[1], kRobotColor[2]);
+    for (int i = 0; i < n; ++i) {
+        sdk::Body b;
+        b.name = name + "/link_" + std::to_string(i);
+        b.role = sdk::BodyRole::Robot;
+        b.robot = int(model_->robots.size());
+        b.mesh = mesh;
+        b.meshFile = "(chain link)";
+        b.meshHash = hash;
+        b.closed = false;
+        b.initialPose = base * sdk::Pose{sdk::Vec3(i * L, 0, 0), sdk::Quat::Identity()};
+        b.mass = m;  // a solid cylinder's
+        b.centerOfMass = sdk::Vec3(L / 2, 0, 0);
+        b.inertia = sdk::Vec3(0.5 * m * r * r, m * (3 * r * r + L * L) / 12, m * (3 * r * r + L * L) / 12).asDiagonal();
+        // Alternate shades so that the links read as a chain.
+        const float shade = i % 2 ? 0.8f : 1.0f;
+        b.color = {float(color3.x()) * shade, float(color3.y()) * shade, float(color3.z()) * shade, 1.0f};
+        material(v, ptr, b);
+        b.localBounds = sdk::bounds(*mesh);
+        b.featureSize = sdk::smallestExtent(*mesh);
+        b.boundingRadius = sdk::radiusAbout(*mesh, b.centerOfMass);
+        addName(b.name, childPointer(ptr, "name"));
+        robot.bodies.push_back(int(model_->bodies.size()));
+        model_->bodies.push_back(std::move(b));
+
+        sdk::Joint jt;
+        jt.name = name + "/joint_" + std::to_string(i);
+        jt.parent = i == 0 ? -1 : first + i - 1;
+        jt.child = first + i;
+        jt.origin = i == 0 ? base : sdk::Pose{sdk::Vec3(L, 0, 0), sdk::Quat::Identity()};
+        const bool slide = i == 0 && travel > 0;
+        jt.type = slide ? sdk::JointType::Prismatic : sdk::JointType::Revolute;
+        jt.axis = slide ? sdk::Vec3::UnitX() : (i % 2 == 0 ? sdk::Vec3::UnitZ() : sdk::Vec3::UnitY());
+        if (slide) {
+            jt.limited = true;
+            jt.lower = 0, jt.upper = travel;
+        } else if (limit > 0) {
+            jt.limited = true;
+            jt.lower = -limit, jt.upper = limit;
+        } else {
+            jt.type = sdk::JointType::Continuous;
+        }
+        robot.joints.push_back(int(model_->joints.size()));
+        model_->joints.push_back(jt);
+    }
+    robot.referenceBody = robot.bodies.back();
+    robot.referenceFrame = sdk::Pose{sdk::Vec3(L, 0, 0), sdk::Quat::Identity()};
+    robot.start = robot.reference(model_->bodies[robot.referenceBody].initialPose);
+    robot.waypoints = v.getVec3List("waypoints");
+    robot.options = {{"links", n}, {"link_length", L}, {"radius", r}, {"link_mass", m}, {"sides", sides},
+                     {"bend_limit_rad", limit}, {"insertion", travel}};
+    const std::string gptr = childPointer(ptr, "goal");
+    const std::vector<sdk::ParamSpec> gs = {
+        param("tolerance", ParamType::Double, "tip position tolerance").withDefault(1e-2).above(0).inUnit("m"),
+        param("hold_time", ParamType::Double, "stay within tolerance this long before the goal counts").withDefault(0.0).atLeast(0).inUnit("s")};
+    if (!v.get("goal").contains("position")) diag_.error(gptr, owner + " goal needs \"position\" (the chain's tip, m)");
+    sdk::ParamValues g;
+    const sdk::Pose goal = sdk::parsePose(v.get("goal"), gptr, owner + " goal", gs, diag_, &g);
+    if (diag_.errorCount() != before) return;
+    robot.goal.position = goal.position;
+    robot.goal.local = sdk::Pose{goal.position, sdk::Quat::Identity()};
+    robot.goal.positionTolerance = g.getDouble("tolerance");
+    robot.goal.holdTime = g.getDouble("hold_time");
     model_->robots.push_back(std::move(robot));
     robotPointers_.push_back(ptr);
 }
@@ -1091,6 +1215,8 @@ nlohmann::json StudyCompiler::coverage(const nlohmann::json& j) {
 
 void StudyCompiler::collisionPairs() {
     auto& m = *model_;
+    std::set<std::pair<int, int>> joined;
+    for (const auto& jt : m.joints) joined.insert(std::minmax(jt.parent, jt.child));
     for (std::size_t a = 0; a < m.bodies.size(); ++a)
         for (std::size_t b = a + 1; b < m.bodies.size(); ++b) {
             const auto& ba = m.bodies[a];
@@ -1098,11 +1224,8 @@ void StudyCompiler::collisionPairs() {
             if (!ba.solid || !bb.solid) continue;
             if (ba.role == sdk::BodyRole::Obstacle && bb.role == sdk::BodyRole::Obstacle) continue;
             if (ba.robot >= 0 && ba.robot == bb.robot && !m.robots[ba.robot].selfCollision) continue;
+            if (joined.count({int(a), int(b)})) continue;  // bodies joined to each other touch at the joint
             if (allowed_.count(std::minmax(ba.name, bb.name))) continue;
-            const bool joined = std::any_of(m.joints.begin(), m.joints.end(), [&](const sdk::Joint& jt) {
-                return (jt.parent == int(a) && jt.child == int(b)) || (jt.parent == int(b) && jt.child == int(a));
-            });
-            if (joined) continue;  // bodies joined to each other touch at the joint
             m.collisionPairs.emplace_back(int(a), int(b));
             if (initialContact_.count(std::minmax(ba.name, bb.name))) m.initialContactPairs.emplace_back(int(a), int(b));
         }
@@ -1115,8 +1238,10 @@ void StudyCompiler::collisionPairs() {
     }
     // The scene's joints are enforced by the "joints" constraint and their limits by the
     // body-level "joint_limits"; each is added when needed and the study did not list it.
-    const bool anyLimited = std::any_of(m.joints.begin(), m.joints.end(), [](const sdk::Joint& j) { return j.limited; });
-    implicitConstraint("joints", !m.joints.empty(), "joints");
+    // A chain's joints are its dynamics' own coordinates: no constraint holds them.
+    auto ofChain = [&](const sdk::Joint& j) { return j.child >= 0 && m.bodies[j.child].robot >= 0 && m.robots[m.bodies[j.child].robot].type == "chain"; };
+    const bool anyLimited = std::any_of(m.joints.begin(), m.joints.end(), [&](const sdk::Joint& j) { return j.limited && !ofChain(j); });
+    implicitConstraint("joints", std::any_of(m.joints.begin(), m.joints.end(), [&](const sdk::Joint& j) { return !ofChain(j); }), "joints");
     implicitConstraint("joint_limits", anyLimited, "limited joints");
     // Robot types the chosen dynamics cannot simulate.
     if (const auto* d = registry_.get<sdk::DynamicsProvider>(sdk::ProviderKind::Dynamics, m.dynamics.name)) {

@@ -1,10 +1,11 @@
-# Articulated-chain dynamics core (SPEC §3): chain model, dense O(n^3) reference, Featherstone's
-# divide-and-conquer forward dynamics and Redon's adaptive forward dynamics. Static library
-# only; the dynamics provider (plugin) wrapping it comes later.
-add_library(dynamics_articulated_core STATIC
-  chain_model.h chain_model.cpp
-  dense_reference.h dense_reference.cpp
-  dca.h dca.cpp
-  adaptive.h adaptive.cpp)
-target_include_directories(dynamics_articulated_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dynamics_articulated_core PUBLIC Eigen3::Eigen)
+# Articulated-chain dynamics (SPEC §3): chain model, dense O(n^3) reference, Featherstone's
+# divide-and-conquer forward dynamics, Redon's adaptive forward dynamics, and the "articulated"
+# dynamics provider for robots of type "chain". Tests and benchmarks link the core library
+# (dynamics_articulated_core) directly.
+protoplan_add_plugin(dynamics_articulated
+  SOURCES chain_model.h chain_model.cpp dense_reference.h dense_reference.cpp dca.h dca.cpp
+          adaptive.h adaptive.cpp chain_dynamics.h chain_dynamics.cpp
+  PROVIDERS dynamics:articulated
+  PROVIDER_CLASSES protoplan::plugins::dynamics_articulated::ChainDynamicsProvider
+  PROVIDER_HEADERS chain_dynamics.h
+  LIBRARIES Eigen3::Eigen)

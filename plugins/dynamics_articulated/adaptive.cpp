@@ -11,9 +11,10 @@ AdaptiveDynamics::AdaptiveDynamics(const ChainModel& model) : dca_(model) {
 }
 
 void AdaptiveDynamics::computeMetrics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
-                                      const Eigen::VectorXd& tau) {
+                                      const Eigen::VectorXd& tau, const std::vector<spatial::Vec6>* fext) {
     // Exact metrics by a full pass (see header: not Redon's force-based evaluation).
-    dca_.forwardDynamics(q, qdot, tau, {}, full_);
+    if (fext) dca_.forwardDynamics(q, qdot, tau, {}, *fext, full_);
+    else dca_.forwardDynamics(q, qdot, tau, {}, full_);
     const auto& nodes = dca_.nodes();
     // Children come after their parent in nodes(), so a reverse sweep is bottom-up.
     for (int i = static_cast<int>(nodes.size()) - 1; i >= 0; --i) {
@@ -70,8 +71,9 @@ AdaptiveDynamics::Selection AdaptiveDynamics::select(const Options& o) const {
 
 void AdaptiveDynamics::reducedAccelerations(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                                             const Eigen::VectorXd& tau, const Selection& sel,
-                                            Eigen::VectorXd& qddot) {
-    dca_.forwardDynamics(q, qdot, tau, sel.rigid, qddot);
+                                            Eigen::VectorXd& qddot, const std::vector<spatial::Vec6>* fext) {
+    if (fext) dca_.forwardDynamics(q, qdot, tau, sel.rigid, *fext, qddot);
+    else dca_.forwardDynamics(q, qdot, tau, sel.rigid, qddot);
 }
 
 AdaptiveDynamics::Selection AdaptiveDynamics::step(Eigen::VectorXd& q, Eigen::VectorXd& qdot,

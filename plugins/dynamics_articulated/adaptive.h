@@ -52,12 +52,16 @@ public:
     const std::vector<double>& velocityMetric() const { return V_; }
 
     /// Fills the metrics for the state (one full DCA pass).
-    void computeMetrics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau);
+    /// `fext` (optional): external spatial forces per body, as Dca::forwardDynamics takes them.
+    void computeMetrics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
+                        const std::vector<spatial::Vec6>* fext = nullptr);
     /// Active joints from the current metrics.
     Selection select(const Options& options) const;
     /// qddot of the reduced chain (inactive joints locked; they must have qdot = 0).
     void reducedAccelerations(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
-                              const Selection& sel, Eigen::VectorXd& qddot);
+                              const Selection& sel, Eigen::VectorXd& qddot,
+                              const std::vector<spatial::Vec6>* fext = nullptr);
+    Dca& dca() { return dca_; }
     /// One step: metrics, selection, qdot_i = 0 on inactive joints, reduced qddot, then on active
     /// joints semi-implicit Euler qdot += h qddot; q += h qdot. qddot (optional) receives the
     /// reduced accelerations. Returns the selection.

@@ -155,7 +155,9 @@ void Dca::rigidBody(int node) {
     if (nd.leaf()) {
         const int b = nd.lo;
         d.P11 = Iinv_[b];
-        d.b1 = ag_ - Iinv_[b] * (spatial::crf(v_[b]) * (I_[b] * v_[b]));
+        Vec6 f = -(spatial::crf(v_[b]) * (I_[b] * v_[b]));
+        if (fext_) f += (*fext_)[b];
+        d.b1 = ag_ + Iinv_[b] * f;
     } else {  // rigidified subassembly: composite body moving with v of its first body, at J(lo-1)
         Mat6 Ic = Mat6::Zero();
         const Eigen::Vector3d& p1 = p_[nd.lo];
@@ -164,7 +166,14 @@ void Dca::rigidBody(int node) {
         const Vec6& v = v_[nd.lo];
         const Eigen::LLT<Mat6> llt(Ic);
         d.P11 = llt.solve(Mat6::Identity());
-        d.b1 = ag_ - llt.solve(spatial::crf(v) * (Ic * v));
+        Vec6 f = -(spatial::crf(v) * (Ic * v));
+        if (fext_)
+            for (int b = nd.lo; b <= nd.hi; ++b) {  // each body's force moved to p1
+                const Vec6& fb = (*fext_)[b];
+                f.head<3>() += fb.head<3>() + (p_[b] - p1).cross(fb.tail<3>());
+                f.tail<3>() += fb.tail<3>();
+            }
+        d.b1 = ag_ + llt.solve(f);
     }
     // Second handle at J(hi): lever from J(lo-1).
     const Eigen::Vector3d lever = nd.leaf() ? d_[nd.hi] : Eigen::Vector3d(p_[nd.hi] + d_[nd.hi] - p_[nd.lo]);
@@ -233,9 +242,34 @@ void Dca::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                           const std::vector<char>& rigid, Eigen::VectorXd& qddot) {
     qddot.setZero(model_.dof());
     if (model_.dof() == 0) return;
+    fext_ = nullptr;
     kinematics(q, qdot);
     up(root_, tau, rigid);
     down(root_, Vec6::Zero(), Vec6::Zero(), tau, rigid, qddot);
+}
+
+void Dca::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
+                          const std::vector<char>& rigid, const std::vector<Vec6>& fext, Eigen::VectorXd& qddot) {
+    if (fext.size() != std::size_t(model_.dof() + 1))
+        throw std::invalid_argument("Dca: fext needs one entry per body (links + 1)");
+    qddot.setZero(model_.dof());
+    if (model_.dof() == 0) return;
+    fext_ = &fext;
+    kinematics(q, qdot);
+    up(root_, tau, rigid);
+    down(root_, Vec6::Zero(), Vec6::Zero(), tau, rigid, qddot);
+    fext_ = nullptr;
+}
+
+void Dca::impulseResponse(const Eigen::VectorXd& q, const std::vector<Vec6>& impulses, const std::vector<char>& rigid,
+                          Eigen::VectorXd& dqdot) {
+    if (impulses.size() != std::size_t(model_.dof() + 1))
+        throw std::invalid_argument("Dca: impulses need one entry per body (links + 1)");
+    zeros_.setZero(model_.dof());
+    const Vec6 ag = ag_;
+    ag_.setZero();
+    forwardDynamics(q, zeros_, zeros_, rigid, impulses, dqdot);
+    ag_ = ag;
 }
 
 }  // namespace protoplan::plugins::dynamics_articulated

@@ -79,6 +79,18 @@ public:
     void forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
                          const std::vector<char>& rigid, Eigen::VectorXd& qddot);
 
+    /// Same, with external spatial forces: `fext` has one entry per body (index 0, the base, is
+    /// ignored; body b = link b-1), [moment; force] at the body's point J(b-1) = the origin of
+    /// link b-1's frame, in model coordinates.
+    void forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
+                         const std::vector<char>& rigid, const std::vector<spatial::Vec6>& fext, Eigen::VectorXd& qddot);
+
+    /// Joint-velocity change caused by spatial impulses `impulses` (laid out like `fext`) on the
+    /// chain at configuration q: dqdot = M^-1 J^T impulses, solved by the same recursion with no
+    /// velocity or gravity terms (joints inside rigid nodes stay locked: the hybrid body).
+    void impulseResponse(const Eigen::VectorXd& q, const std::vector<spatial::Vec6>& impulses,
+                         const std::vector<char>& rigid, Eigen::VectorXd& dqdot);
+
 private:
     struct Data {
         spatial::Mat6 P11, P12, P21, P22;  // Phi blocks
@@ -106,6 +118,8 @@ private:
     std::vector<Eigen::Vector3d> d_, p_, com_;
     std::vector<Eigen::Matrix3d> Icom_;
     spatial::Vec6 ag_;  // [0; g]
+    const std::vector<spatial::Vec6>* fext_ = nullptr;  // during a call, or null
+    Eigen::VectorXd zeros_;
 };
 
 }  // namespace protoplan::plugins::dynamics_articulated

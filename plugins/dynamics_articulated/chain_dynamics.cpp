@@ -1,0 +1,381 @@
+#include "chain_dynamics.h"
+
+#include "protoplan/diagnostics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+
+namespace protoplan::plugins::dynamics_articulated {
+namespace {
+
+Eigen::Isometry3d toIso(const sdk::Pose& p) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = p.orientation.toRotationMatrix();
+    t.translation() = p.position;
+    return t;
+}
+
+sdk::Pose toPose(const Eigen::Isometry3d& t) { return {t.translation(), sdk::Quat(t.linear()).normalized()}; }
+
+}  // namespace
+
+std::vector<ChainRobot> ChainDynamics::buildChains(const sdk::SceneModel& model, sdk::Diagnostics& diag) {
+    std::vector<ChainRobot> out;
+    for (std::size_t r = 0; r < model.robots.size(); ++r) {
+        const auto& robot = model.robots[r];
+        if (robot.type != "chain") continue;
+        const std::string who = "robot \"" + robot.name + "\": ";
+        ChainRobot c;
+        c.robot = int(r);
+        c.bodies = robot.bodies;
+        c.joints = robot.joints;
+        if (c.joints.size() != c.bodies.size() || c.bodies.empty()) {
+            diag.error("", who + "a chain needs one joint per link (" + std::to_string(c.bodies.size()) + " links, " +
+                               std::to_string(c.joints.size()) + " joints)");
+            continue;
+        }
+        c.model.links.resize(c.bodies.size());
+        bool ok = true;
+        for (std::size_t i = 0; i < c.bodies.size() && ok; ++i) {
+            const sdk::Joint& j = model.joints[c.joints[i]];
+            const sdk::Body& b = model.bodies[c.bodies[i]];
+            const int parent = i == 0 ? -1 : c.bodies[i - 1];
+            if (j.child != c.bodies[i] || j.parent != parent) {
+                diag.error("", who + "joint \"" + j.name + "\" does not join link " + std::to_string(i) +
+                                   " to the previous link (a chain is serial, from the world)");
+                ok = false;
+                break;
+            }
+            if (j.type != sdk::JointType::Revolute && j.type != sdk::JointType::Continuous &&
+                j.type != sdk::JointType::Prismatic) {
+                diag.error("", who + "joint \"" + j.name + "\": chains have revolute, continuous or prismatic joints");
+                ok = false;
+                break;
+            }
+            if (i > 0 && sdk::angleBetween(j.origin.orientation, sdk::Quat::Identity()) > 1e-12) {
+                diag.error("", who + "joint \"" + j.name + "\": only the first joint's origin may be rotated");
+                ok = false;
+                break;
+            }
+            Link& l = c.model.links[i];
+            l.parent = int(i) - 1;
+            l.joint = j.type == sdk::JointType::Prismatic ? JointType::Prismatic : JointType::Revolute;
+            l.axis = i == 0 ? j.axis : sdk::Vec3(j.origin.orientation * j.axis);
+            l.offset = i == 0 ? sdk::Vec3::Zero() : j.origin.position;
+            l.mass = b.mass;
+            l.com = b.centerOfMass;
+            l.inertia = b.inertia;
+            // The link's axis segment runs from its joint along x to its bounds' end; the shell
+            // covers the mesh's cross-section.
+            c.length.push_back(std::max(0.0, b.localBounds.max.x()));
+            const double radius = std::max({std::abs(b.localBounds.min.y()), std::abs(b.localBounds.max.y()),
+                                            std::abs(b.localBounds.min.z()), std::abs(b.localBounds.max.z())});
+            // Spheres of radius R every s along the axis cover the cylinder of radius r when
+            // R^2 = r^2 + (s/2)^2; with s <= r, R <= 1.118 r.
+            const int segments = std::max(1, int(std::ceil(c.length.back() / std::max(radius, 1e-9))));
+            const double s = c.length.back() / segments;
+            c.samples.push_back(segments + 1);
+            c.shell.push_back(std::sqrt(radius * radius + 0.25 * s * s));
+        }
+        if (!ok) continue;
+        c.base = model.joints[c.joints[0]].origin;
+        try {
+            c.model.validate();
+        } catch (const std::exception& e) {
+            diag.error("", who + e.what());
+            continue;
+        }
+        out.push_back(std::move(c));
+    }
+    return out;
+}
+
+ChainDynamics::ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOptions& options,
+                             std::vector<ChainRobot> chains)
+    : model_(model), o_(options), chains_(std::move(chains)) {
+    wrenches_.resize(model.bodies.size());
+    std::vector<int> index(model.bodies.size(), -1);
+    for (auto& c : chains_) {
+        c.model.gravity = c.base.orientation.conjugate() * o_.gravity;
+        c.adaptive = std::make_unique<AdaptiveDynamics>(c.model);
+        const int n = c.model.dof();
+        c.q.setZero(n), c.qd.setZero(n), c.qdd.setZero(n), c.dqd.setZero(n), c.tau.setZero(n);
+        c.fext.assign(n + 1, spatial::Vec6::Zero());
+        c.impulses.assign(n + 1, spatial::Vec6::Zero());
+        c.w.assign(n, Eigen::Vector3d::Zero());
+        c.v.assign(n, Eigen::Vector3d::Zero());
+        c.obstacles.assign(n, {});
+        std::set<int> links(c.bodies.begin(), c.bodies.end());
+        std::vector<int> linkOf(model.bodies.size(), -1);
+        for (int i = 0; i < n; ++i) linkOf[c.bodies[i]] = i;
+        for (const auto& [a, b] : model.collisionPairs) {
+            const bool la = links.count(a) > 0, lb = links.count(b) > 0;
+            if (la == lb) continue;  // self-collision of chains is not handled (see the README)
+            const int link = la ? linkOf[a] : linkOf[b];
+            const int obstacle = la ? b : a;
+            if (model.bodies[obstacle].role != sdk::BodyRole::Obstacle || !model.bodies[obstacle].mesh) continue;
+            if (index[obstacle] < 0) {
+                index[obstacle] = int(obstacles_.size());
+                obstacles_.push_back({obstacle, std::make_unique<sdk::MeshDistance>(*model.bodies[obstacle].mesh)});
+            }
+            c.obstacles[link].push_back(index[obstacle]);
+        }
+    }
+}
+
+void ChainDynamics::initialize(sdk::RunState& state) {
+    for (auto& c : chains_) {
+        c.q.setZero(), c.qd.setZero();
+        c.steps = 0;
+        c.selection = {};
+        kinematics(c, c.qd);
+        writeState(c, state);
+    }
+}
+
+void ChainDynamics::kinematics(ChainRobot& c, const Eigen::VectorXd& qd) {
+    c.frames = forwardKinematics(c.model, c.q);
+    const int n = c.model.dof();
+    Eigen::Vector3d w = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(), o = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+        const Link& l = c.model.links[i];
+        const Eigen::Matrix3d Rp = i == 0 ? Eigen::Matrix3d::Identity() : Eigen::Matrix3d(c.frames[i - 1].linear());
+        const Eigen::Vector3d oi = c.frames[i].translation();
+        v += w.cross(oi - o);
+        const Eigen::Vector3d z = Rp * l.axis;
+        if (l.joint == JointType::Revolute) w += z * qd[i];
+        else v += z * qd[i];
+        c.w[i] = w;
+        c.v[i] = v;
+        o = oi;
+    }
+}
+
+void ChainDynamics::writeState(ChainRobot& c, sdk::RunState& state) const {
+    const Eigen::Isometry3d base = toIso(c.base);
+    const Eigen::Matrix3d R = base.linear();
+    for (int i = 0; i < c.model.dof(); ++i) {
+        auto& s = state.bodies[c.bodies[i]];
+        s.pose = toPose(base * c.frames[i]);
+        const Eigen::Vector3d com = c.frames[i].linear() * c.model.links[i].com;  // from the link origin
+        s.angularVelocity = R * c.w[i];
+        s.linearVelocity = R * (c.v[i] + c.w[i].cross(com));
+    }
+    auto& rs = state.robots[c.robot];
+    rs.q.assign(c.q.data(), c.q.data() + c.q.size());
+    rs.qd.assign(c.qd.data(), c.qd.data() + c.qd.size());
+}
+
+void ChainDynamics::selectJoints(ChainRobot& c) {
+    const int n = c.model.dof();
+    if (o_.adaptive == ChainDynamicsOptions::Adaptive::Off) {
+        if (c.selection.active.empty()) {
+            c.selection.active.assign(n, 1);
+            c.selection.rigid.assign(c.adaptive->dca().nodes().size(), 0);
+            c.selection.numActive = n;
+        }
+        return;
+    }
+    if (!c.selection.active.empty() && c.steps % o_.reprioritizeEvery != 0) return;
+    AdaptiveDynamics::Options ao;
+    ao.mode = o_.adaptive == ChainDynamicsOptions::Adaptive::Threshold ? AdaptiveDynamics::Mode::Threshold
+                                                                        : AdaptiveDynamics::Mode::FixedCount;
+    ao.epsilon = o_.epsilon;
+    ao.k = o_.activeJoints;
+    ao.metric = o_.metric;
+    c.adaptive->computeMetrics(c.q, c.qd, c.tau, &c.fext);
+    c.selection = c.adaptive->select(ao);
+}
+
+void ChainDynamics::findContacts(ChainRobot& c, const sdk::RunState& state, double h) {
+    const Eigen::Isometry3d base = toIso(c.base);
+    const Eigen::Matrix3d Rt = base.linear().transpose();
+    for (int i = 0; i < c.model.dof(); ++i) {
+        if (c.obstacles[i].empty()) continue;
+        const Eigen::Isometry3d f = base * c.frames[i];
+        const sdk::Vec3 a = f.translation(), b = f * sdk::Vec3(c.length[i], 0, 0);
+        const double reach = c.shell[i] + (o_.contactMargin > 0 ? o_.contactMargin : c.shell[i]);
+        sdk::Aabb box;
+        box.extend(a);
+        box.extend(b);
+        box = box.grown(reach);
+        for (int k : c.obstacles[i]) {
+            const Obstacle& ob = obstacles_[k];
+            const sdk::Body& body = model_.bodies[ob.body];
+            const sdk::BodyState& os = state.bodies[ob.body];
+            if (!body.localBounds.transformed(os.pose).overlaps(box)) continue;
+            for (int s = 0; s < c.samples[i]; ++s) {
+                const double t = c.samples[i] == 1 ? 0.0 : double(s) / double(c.samples[i] - 1);
+                const sdk::Vec3 p = a + t * (b - a);
+                const sdk::Vec3 local = os.pose.inverseTransformPoint(p);
+                const auto cl = ob.distance->closest(local, reach);
+                if (!std::isfinite(cl.distance) || cl.distance < 1e-12) continue;
+                const sdk::Vec3 surface = os.pose.transformPoint(cl.point);
+                ContactPoint cp;
+                cp.link = i;
+                cp.obstacle = ob.body;
+                cp.normal = Rt * ((p - surface) / cl.distance);
+                cp.lever = Rt * (p - a) - c.shell[i] * cp.normal;  // the shell's point nearest the surface
+                cp.gap = cl.distance - c.shell[i];
+                cp.target = cp.gap >= 0 ? -cp.gap / h : -o_.pushOut * cp.gap / h;
+                // Free-link effective mass at the point: 1 / (1/m + (r x n)^T I^-1 (r x n)).
+                const Link& l = c.model.links[i];
+                const Eigen::Matrix3d Rl = c.frames[i].linear();
+                const Eigen::Vector3d r = cp.lever - Rl * l.com;
+                const Eigen::Vector3d rn = r.cross(cp.normal);
+                const Eigen::Matrix3d Iw = Rl * l.inertia * Rl.transpose();
+                cp.invMass = 1.0 / l.mass + rn.dot(Iw.ldlt().solve(rn));
+                cp.worldPoint = surface;
+                const sdk::Vec3 com = os.pose.transformPoint(body.centerOfMass);
+                cp.obstacleVelocity = Rt * (os.linearVelocity + os.angularVelocity.cross(surface - com));
+                contacts_.push_back(cp);
+            }
+        }
+    }
+}
+
+void ChainDynamics::solveContacts(ChainRobot& c, double h) {
+    if (contacts_.empty()) return;
+    std::vector<int> perLink(c.model.dof(), 0);
+    for (const auto& cp : contacts_) ++perLink[cp.link];
+    const double tolerance = 1e-6 / h;  // normal velocity, m/s: 1 um per step
+    for (int it = 0; it < o_.contactIterations; ++it) {
+        kinematics(c, c.qd);
+        std::fill(c.impulses.begin(), c.impulses.end(), spatial::Vec6::Zero());
+        double worst = 0;
+        bool any = false;
+        for (auto& cp : contacts_) {
+            const Eigen::Vector3d vp = c.v[cp.link] + c.w[cp.link].cross(cp.lever) - cp.obstacleVelocity;
+            const double viol = cp.target - cp.normal.dot(vp);
+            if (viol > worst) worst = viol;
+            // Jacobi: the link's contacts share the correction.
+            const double d = std::max(-cp.lambda, viol / (cp.invMass * perLink[cp.link]));
+            if (d == 0) continue;
+            cp.lambda += d;
+            auto& J = c.impulses[cp.link + 1];  // body = link + 1, at the link origin
+            J.head<3>() += cp.lever.cross(cp.normal * d);
+            J.tail<3>() += cp.normal * d;
+            any = true;
+        }
+        if (worst <= tolerance || !any) break;
+        c.adaptive->dca().impulseResponse(c.q, c.impulses, c.selection.rigid, c.dqd);
+        for (int j = 0; j < c.model.dof(); ++j)
+            if (c.selection.active[j]) c.qd[j] += c.dqd[j];
+    }
+}
+
+void ChainDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, double h) {
+    std::fill(wrenches_.begin(), wrenches_.end(), sdk::Wrench{});
+    forces.evaluate(state, wrenches_);
+    for (auto& c : chains_) {
+        const int n = c.model.dof();
+        const Eigen::Matrix3d Rt = c.base.orientation.conjugate().toRotationMatrix();
+        // Link wrenches (world, at the com) as spatial forces at the link origins (model frame).
+        for (int i = 0; i < n; ++i) {
+            const sdk::Wrench& w = wrenches_[c.bodies[i]];
+            const Eigen::Vector3d f = Rt * w.force;
+            const Eigen::Vector3d com = c.frames[i].linear() * c.model.links[i].com;
+            c.fext[i + 1].head<3>() = Rt * w.torque + com.cross(f);
+            c.fext[i + 1].tail<3>() = f;
+        }
+        c.tau = -o_.jointDamping * c.qd;
+        selectJoints(c);
+        for (int j = 0; j < n; ++j)
+            if (!c.selection.active[j]) c.qd[j] = 0;
+        c.adaptive->reducedAccelerations(c.q, c.qd, c.tau, c.selection, c.qdd, &c.fext);
+        for (int j = 0; j < n; ++j)
+            if (c.selection.active[j]) c.qd[j] += h * c.qdd[j];
+        contacts_.clear();
+        findContacts(c, state, h);
+        solveContacts(c, h);
+        for (int j = 0; j < n; ++j) {
+            if (!c.selection.active[j]) continue;
+            c.q[j] += h * c.qd[j];
+            const sdk::Joint& jt = model_.joints[c.joints[j]];
+            if (!jt.limited || jt.type == sdk::JointType::Continuous) continue;
+            if (c.q[j] > jt.upper) c.q[j] = jt.upper, c.qd[j] = std::min(c.qd[j], 0.0);
+            if (c.q[j] < jt.lower) c.q[j] = jt.lower, c.qd[j] = std::max(c.qd[j], 0.0);
+        }
+        kinematics(c, c.qd);
+        writeState(c, state);
+        for (const auto& cp : contacts_) {
+            if (cp.lambda <= 0) continue;
+            sdk::Contact ct;  // normal from A to B, A the lower index
+            const int link = c.bodies[cp.link];
+            ct.bodyA = std::min(link, cp.obstacle);
+            ct.bodyB = std::max(link, cp.obstacle);
+            ct.point = cp.worldPoint;
+            ct.normal = (cp.obstacle < link ? 1.0 : -1.0) * (c.base.orientation * cp.normal);
+            ct.depth = std::max(0.0, -cp.gap);
+            state.contacts.push_back(ct);
+        }
+        ++c.steps;
+    }
+}
+
+sdk::ProviderInfo ChainDynamicsProvider::info() const {
+    sdk::ProviderInfo i;
+    i.name = "articulated";
+    i.version = PROTOPLAN_PLUGIN_VERSION;
+    i.summary = "serial chains in reduced coordinates: Featherstone's divide-and-conquer dynamics, full or "
+                "adaptive (Redon), impulse contacts on the hybrid body, joint limits";
+    using sdk::ParamType;
+    i.parameters = {
+        sdk::param("gravity", ParamType::Vec3, "gravitational acceleration").withDefault({0, 0, 0}).inUnit("m/s^2"),
+        sdk::param("joint_damping", ParamType::Double, "viscous joint damping, tau = -c qdot")
+            .withDefault(0.0).range(0, 1e6).inUnit("N m s/rad"),
+        sdk::param("adaptive", ParamType::Enum, "off: full DCA; threshold: joints until the remaining motion <= "
+                                                "epsilon; count: the active_joints joints with most motion")
+            .withDefault("off").oneOf({"off", "threshold", "count"}),
+        sdk::param("epsilon", ParamType::Double, "threshold mode: motion left unsimulated")
+            .withDefault(0.0).range(0, 1e12).inUnit("(rad/s^2)^2"),
+        sdk::param("active_joints", ParamType::Int, "count mode: number of active joints").withDefault(-1).range(-1, 1000000),
+        sdk::param("metric", ParamType::Enum, "what ranks the joints: acceleration, velocity or their sum")
+            .withDefault("acceleration").oneOf({"acceleration", "velocity", "sum"}),
+        sdk::param("reprioritize_every", ParamType::Int, "steps between re-selections of the active joints")
+            .withDefault(1).range(1, 100000),
+        sdk::param("contact_iterations", ParamType::Int, "impulse sweeps per step, at most").withDefault(8).range(1, 1000),
+        sdk::param("contact_margin", ParamType::Double, "speculative contact distance; 0 = the link's shell radius")
+            .withDefault(0.0).range(0, 10).inUnit("m"),
+        sdk::param("push_out", ParamType::Double, "fraction of a penetration removed per step").withDefault(0.2).range(0, 1)};
+    i.capabilities = {"chain", "contacts", "joint_limits"};
+    return i;
+}
+
+std::unique_ptr<sdk::Dynamics> ChainDynamicsProvider::create(const sdk::SceneModel& model, const sdk::ParamValues& params,
+                                                             sdk::Diagnostics& diag) const {
+    for (const auto& r : model.robots)
+        if (r.type != "chain") {
+            diag.error("", "dynamics \"articulated\" simulates robots of type chain; robot \"" + r.name + "\" is of type " +
+                               r.type);
+            return nullptr;
+        }
+    ChainDynamicsOptions o;
+    o.gravity = params.getVec3("gravity");
+    o.jointDamping = params.getDouble("joint_damping");
+    const std::string a = params.getString("adaptive");
+    o.adaptive = a == "threshold" ? ChainDynamicsOptions::Adaptive::Threshold
+               : a == "count"     ? ChainDynamicsOptions::Adaptive::Count
+                                  : ChainDynamicsOptions::Adaptive::Off;
+    o.epsilon = params.getDouble("epsilon");
+    o.activeJoints = int(params.getInt("active_joints"));
+    if (o.adaptive == ChainDynamicsOptions::Adaptive::Count && o.activeJoints < 0) {
+        diag.error("/active_joints", "adaptive \"count\" needs active_joints (a number of joints >= 0)");
+        return nullptr;
+    }
+    const std::string m = params.getString("metric");
+    o.metric = m == "velocity" ? AdaptiveDynamics::Metric::Velocity
+             : m == "sum"      ? AdaptiveDynamics::Metric::Sum
+                               : AdaptiveDynamics::Metric::Acceleration;
+    o.reprioritizeEvery = int(params.getInt("reprioritize_every"));
+    o.contactIterations = int(params.getInt("contact_iterations"));
+    o.contactMargin = params.getDouble("contact_margin");
+    o.pushOut = params.getDouble("push_out");
+    auto chains = ChainDynamics::buildChains(model, diag);
+    if (diag.hasErrors()) return nullptr;
+    return std::make_unique<ChainDynamics>(model, o, std::move(chains));
+}
+
+}  // namespace protoplan::plugins::dynamics_articulated

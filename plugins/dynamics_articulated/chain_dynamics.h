@@ -1,0 +1,116 @@
+#pragma once
+
+// The "articulated" dynamics provider (SPEC §3): robots of type "chain" — serial chains of rigid
+// links on 1-DOF joints from a fixed base — in reduced coordinates, advanced by Featherstone's
+// DCA, full or adaptive (Redon), with contacts and joint limits handled here rather than by the
+// hard-constraint solver (a link moved on its own would tear the chain).
+//
+// One step of h seconds, per chain (the seed's Algorithm 1):
+//  1. soft forces: the host's force field gives every link a wrench; joint damping -c qdot;
+//  2. adaptive selection (every `reprioritize_every` steps) from the metrics of the state; the
+//     inactive joints get qdot = 0 and their subtrees are rigidified;
+//  3. reduced accelerations, qdot += h qddot on the active joints;
+//  4. contacts: every link is a swept sphere (its axis segment, shell radius covering its mesh)
+//     tested against the obstacles' surfaces; each contact with gap g (m) and normal velocity
+//     v_n asks v_n >= -g/h (approach no further than the gap; beta g/h out when g < 0).
+//     Impulses along the normals are found by projected Jacobi sweeps, each applied to the
+//     hybrid body (rigidified subtrees act as single links) by one impulse pass of the DCA,
+//     sized with the contact's free-link effective mass, accumulated and kept >= 0;
+//  5. q += h qdot; joints past a limit are put back on it with qdot = 0;
+//  6. link poses and velocities from forward kinematics into the run state, q/qdot into the
+//     robot state.
+
+#include "adaptive.h"
+#include "chain_model.h"
+#include "dca.h"
+
+#include "protoplan/dynamics.h"
+#include "protoplan/mesh_query.h"
+
+#include <memory>
+#include <vector>
+
+namespace protoplan::plugins::dynamics_articulated {
+
+struct ChainDynamicsOptions {
+    sdk::Vec3 gravity = sdk::Vec3::Zero();  ///< m/s^2, world
+    double jointDamping = 0;                ///< N m s/rad (N s/m for a prismatic joint)
+    enum class Adaptive { Off, Threshold, Count } adaptive = Adaptive::Off;
+    double epsilon = 0;         ///< threshold mode, (rad/s^2)^2
+    int activeJoints = -1;      ///< count mode
+    AdaptiveDynamics::Metric metric = AdaptiveDynamics::Metric::Acceleration;
+    int reprioritizeEvery = 1;  ///< steps between selections
+    int contactIterations = 8;  ///< projected Jacobi sweeps per step, at most
+    double contactMargin = 0;   ///< m; 0 = the shell radius (speculative contacts within it)
+    double pushOut = 0.2;       ///< beta: fraction of a penetration removed per step
+};
+
+/// One chain robot's model and scratch.
+struct ChainRobot {
+    int robot = -1;
+    std::vector<int> bodies;  ///< link i's body
+    std::vector<int> joints;  ///< SceneModel joint of link i
+    sdk::Pose base;           ///< world pose of the model frame (joint 0's origin)
+    ChainModel model;         ///< in the model frame
+    std::unique_ptr<AdaptiveDynamics> adaptive;
+    std::vector<double> length;  ///< axis segment of each link, m (from its joint along x)
+    std::vector<double> shell;   ///< swept-sphere radius of each link, m
+    std::vector<int> samples;    ///< points along the axis tested per link
+    std::vector<std::vector<int>> obstacles;  ///< per link: obstacle indices it may touch
+    AdaptiveDynamics::Selection selection;
+    Eigen::VectorXd q, qd, qdd, dqd, tau;
+    std::vector<spatial::Vec6> fext, impulses;
+    std::vector<Eigen::Isometry3d> frames;  ///< model frame
+    std::vector<Eigen::Vector3d> w, v;      ///< angular velocity, velocity of each link origin (model frame)
+    std::int64_t steps = 0;
+};
+
+class ChainDynamics final : public sdk::Dynamics {
+public:
+    ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOptions& options, std::vector<ChainRobot> chains);
+    void initialize(sdk::RunState& state) override;
+    void step(sdk::RunState& state, const sdk::ForceField& forces, double h) override;
+
+    /// Active joints of each chain at the last step (for tests and benchmarks).
+    int activeJoints(std::size_t chain) const { return chains_[chain].selection.numActive; }
+    const ChainRobot& chain(std::size_t i) const { return chains_[i]; }
+
+    /// Builds chains from the model's robots of type "chain": their joints must form one serial
+    /// chain from the world, with unrotated joint origins after the first. Errors go to `diag`.
+    static std::vector<ChainRobot> buildChains(const sdk::SceneModel& model, sdk::Diagnostics& diag);
+
+private:
+    struct Obstacle {
+        int body;
+        std::unique_ptr<sdk::MeshDistance> distance;
+    };
+    struct ContactPoint {
+        int link, obstacle;  ///< link index, obstacle body
+        Eigen::Vector3d normal, lever;  ///< model frame: from the obstacle towards the link; point - link origin
+        double gap, target, invMass, lambda = 0;
+        sdk::Vec3 worldPoint, obstacleVelocity;
+    };
+    void selectJoints(ChainRobot& c);
+    void kinematics(ChainRobot& c, const Eigen::VectorXd& qd);
+    void findContacts(ChainRobot& c, const sdk::RunState& state, double h);
+    void solveContacts(ChainRobot& c, double h);
+    void writeState(ChainRobot& c, sdk::RunState& state) const;
+
+    const sdk::SceneModel& model_;
+    ChainDynamicsOptions o_;
+    std::vector<ChainRobot> chains_;
+    std::vector<Obstacle> obstacles_;
+    std::vector<sdk::Wrench> wrenches_;
+    std::vector<ContactPoint> contacts_;
+    std::vector<sdk::Contact> reported_;
+};
+
+class ChainDynamicsProvider final : public sdk::DynamicsProvider {
+public:
+    sdk::ProviderInfo info() const override;
+    std::vector<std::string> robotTypes() const override { return {"chain"}; }
+    std::unique_ptr<sdk::Dynamics> create(const sdk::SceneModel& model, const sdk::ParamValues& params,
+                                          sdk::Diagnostics& diag) const override;
+};
+
+}  // namespace protoplan::plugins::dynamics_articulated
