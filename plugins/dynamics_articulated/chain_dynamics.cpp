@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 
@@ -105,6 +106,9 @@ ChainDynamics::ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOp
         c.fext.assign(n + 1, spatial::Vec6::Zero());
         c.impulses.assign(n + 1, spatial::Vec6::Zero());
         c.w.assign(n, Eigen::Vector3d::Zero());
+        c.frames.assign(n, Eigen::Isometry3d::Identity());
+        c.turn.assign(n, Eigen::Matrix3d::Identity());
+        c.qTurn.assign(n, std::numeric_limits<double>::quiet_NaN());
         c.v.assign(n, Eigen::Vector3d::Zero());
         c.obstacles.assign(n, {});
         std::set<int> links(c.bodies.begin(), c.bodies.end());
@@ -130,21 +134,39 @@ void ChainDynamics::initialize(sdk::RunState& state) {
         c.q.setZero(), c.qd.setZero();
         c.steps = 0;
         c.selection = {};
-        kinematics(c, c.qd);
+        positions(c);
+        velocities(c, c.qd);
         writeState(c, state);
     }
 }
 
-void ChainDynamics::kinematics(ChainRobot& c, const Eigen::VectorXd& qd) {
-    c.frames = forwardKinematics(c.model, c.q);
+void ChainDynamics::positions(ChainRobot& c) {
+    const int n = c.model.dof();
+    for (int i = 0; i < n; ++i) {
+        const Link& l = c.model.links[i];
+        Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
+        if (l.joint == JointType::Revolute) {
+            if (!(c.qTurn[i] == c.q[i])) {  // locked joints keep their rotation
+                c.turn[i] = Eigen::AngleAxisd(c.q[i], l.axis).toRotationMatrix();
+                c.qTurn[i] = c.q[i];
+            }
+            local.translation() = l.offset;
+            local.linear() = c.turn[i];
+        } else {
+            local.translation() = l.offset + l.axis * c.q[i];
+        }
+        c.frames[i] = i == 0 ? local : c.frames[i - 1] * local;
+    }
+}
+
+void ChainDynamics::velocities(ChainRobot& c, const Eigen::VectorXd& qd) {
     const int n = c.model.dof();
     Eigen::Vector3d w = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(), o = Eigen::Vector3d::Zero();
     for (int i = 0; i < n; ++i) {
         const Link& l = c.model.links[i];
-        const Eigen::Matrix3d Rp = i == 0 ? Eigen::Matrix3d::Identity() : Eigen::Matrix3d(c.frames[i - 1].linear());
         const Eigen::Vector3d oi = c.frames[i].translation();
         v += w.cross(oi - o);
-        const Eigen::Vector3d z = Rp * l.axis;
+        const Eigen::Vector3d z = i == 0 ? l.axis : Eigen::Vector3d(c.frames[i - 1].linear() * l.axis);
         if (l.joint == JointType::Revolute) w += z * qd[i];
         else v += z * qd[i];
         c.w[i] = w;
@@ -241,28 +263,41 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
     std::vector<int> perLink(c.model.dof(), 0);
     for (const auto& cp : contacts_) ++perLink[cp.link];
     const double tolerance = 1e-6 / h;  // normal velocity, m/s: 1 um per step
+    auto normalVelocity = [&](const ContactPoint& cp) {
+        return cp.normal.dot(c.v[cp.link] + c.w[cp.link].cross(cp.lever) - cp.obstacleVelocity);
+    };
+    for (auto& cp : contacts_) cp.compliance = cp.invMass;
+    velocities(c, c.qd);
     for (int it = 0; it < o_.contactIterations; ++it) {
-        kinematics(c, c.qd);
         std::fill(c.impulses.begin(), c.impulses.end(), spatial::Vec6::Zero());
         double worst = 0;
         bool any = false;
         for (auto& cp : contacts_) {
-            const Eigen::Vector3d vp = c.v[cp.link] + c.w[cp.link].cross(cp.lever) - cp.obstacleVelocity;
-            const double viol = cp.target - cp.normal.dot(vp);
+            cp.vn = normalVelocity(cp);
+            const double viol = cp.target - cp.vn;
             if (viol > worst) worst = viol;
             // Jacobi: the link's contacts share the correction.
-            const double d = std::max(-cp.lambda, viol / (cp.invMass * perLink[cp.link]));
-            if (d == 0) continue;
-            cp.lambda += d;
+            cp.delta = std::max(-cp.lambda, viol / (cp.compliance * perLink[cp.link]));
+            if (cp.delta == 0) continue;
+            cp.lambda += cp.delta;
             auto& J = c.impulses[cp.link + 1];  // body = link + 1, at the link origin
-            J.head<3>() += cp.lever.cross(cp.normal * d);
-            J.tail<3>() += cp.normal * d;
+            J.head<3>() += cp.lever.cross(cp.normal * cp.delta);
+            J.tail<3>() += cp.normal * cp.delta;
             any = true;
         }
         if (worst <= tolerance || !any) break;
         c.adaptive->dca().impulseResponse(c.q, c.impulses, c.selection.rigid, c.dqd);
         for (int j = 0; j < c.model.dof(); ++j)
             if (c.selection.active[j]) c.qd[j] += c.dqd[j];
+        velocities(c, c.qd);
+        // Secant estimate of each contact's compliance, from the response just measured (it
+        // includes its neighbours' pushes, so it errs on the side of smaller steps), never above
+        // the free link's, which bounds the true one.
+        for (auto& cp : contacts_) {
+            if (cp.delta == 0) continue;
+            const double measured = (normalVelocity(cp) - cp.vn) / cp.delta;
+            if (measured > 0) cp.compliance = std::clamp(measured, 1e-4 * cp.invMass, cp.invMass);
+        }
     }
 }
 
@@ -298,7 +333,8 @@ void ChainDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, do
             if (c.q[j] > jt.upper) c.q[j] = jt.upper, c.qd[j] = std::min(c.qd[j], 0.0);
             if (c.q[j] < jt.lower) c.q[j] = jt.lower, c.qd[j] = std::max(c.qd[j], 0.0);
         }
-        kinematics(c, c.qd);
+        positions(c);
+        velocities(c, c.qd);
         writeState(c, state);
         for (const auto& cp : contacts_) {
             if (cp.lambda <= 0) continue;

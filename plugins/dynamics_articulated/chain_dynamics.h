@@ -61,6 +61,8 @@ struct ChainRobot {
     Eigen::VectorXd q, qd, qdd, dqd, tau;
     std::vector<spatial::Vec6> fext, impulses;
     std::vector<Eigen::Isometry3d> frames;  ///< model frame
+    std::vector<Eigen::Matrix3d> turn;      ///< Rot(axis_i, q_i), valid for qTurn[i]
+    std::vector<double> qTurn;
     std::vector<Eigen::Vector3d> w, v;      ///< angular velocity, velocity of each link origin (model frame)
     std::int64_t steps = 0;
 };
@@ -88,10 +90,12 @@ private:
         int link, obstacle;  ///< link index, obstacle body
         Eigen::Vector3d normal, lever;  ///< model frame: from the obstacle towards the link; point - link origin
         double gap, target, invMass, lambda = 0;
+        double compliance = 0, vn = 0, delta = 0;  ///< solver scratch
         sdk::Vec3 worldPoint, obstacleVelocity;
     };
     void selectJoints(ChainRobot& c);
-    void kinematics(ChainRobot& c, const Eigen::VectorXd& qd);
+    void positions(ChainRobot& c);  ///< link frames from q (rotations of unchanged joints reused)
+    void velocities(ChainRobot& c, const Eigen::VectorXd& qd);
     void findContacts(ChainRobot& c, const sdk::RunState& state, double h);
     void solveContacts(ChainRobot& c, double h);
     void writeState(ChainRobot& c, sdk::RunState& state) const;

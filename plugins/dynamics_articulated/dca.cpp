@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 
+#include <limits>
 #include <stdexcept>
 
 namespace protoplan::plugins::dynamics_articulated {
@@ -80,8 +81,11 @@ Dca::Dca(const ChainModel& model) : model_(model) {
     nodes_.reserve(2 * n + 1);
     root_ = build(0, n, -1);
     data_.resize(nodes_.size());
-    I_.resize(n + 1), Iinv_.resize(n + 1), v_.resize(n + 1);
-    d_.resize(n + 1), p_.resize(n + 1), com_.resize(n + 1), Icom_.resize(n + 1);
+    v_.resize(n + 1), R_.resize(n + 1);
+    d_.resize(n + 1), p_.resize(n + 1), com_.resize(n + 1);
+    cache_.resize(nodes_.size());
+    turn_.resize(n);
+    qTurn_.assign(n, std::numeric_limits<double>::quiet_NaN());
     S_.resize(n), c_.resize(n);
     ag_ << 0, 0, 0, model.gravity;
 }
@@ -105,9 +109,10 @@ int Dca::build(int lo, int hi, int parent) {
 
 void Dca::kinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
     // Body b (1..n) = link b-1; its reference point is joint b-1's point J(b-1) = origin of link
-    // b-1's frame. All vectors are world-aligned, at that point.
+    // b-1's frame. All vectors are world-aligned, at that point. Only what every body needs is
+    // computed here (O(n), no 6x6 work); spatial inertias are formed when a leaf is visited.
     const int n = model_.dof();
-    I_[0].setZero(), Iinv_[0].setZero(), v_[0].setZero();
+    v_[0].setZero();
     Eigen::Matrix3d Rp = Eigen::Matrix3d::Identity();  // parent link's world rotation
     Eigen::Vector3d pp = Eigen::Vector3d::Zero();       // parent link's world origin
     for (int i = 0; i < n; ++i) {
@@ -115,30 +120,75 @@ void Dca::kinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
         const Eigen::Vector3d t = l.joint == JointType::Revolute ? l.offset : Eigen::Vector3d(l.offset + l.axis * q[i]);
         const Eigen::Vector3d d = Rp * t;  // J(i) - J(i-1), exact in local terms
         const Eigen::Vector3d z = Rp * l.axis;
-        const Eigen::Matrix3d R = l.joint == JointType::Revolute
-                                      ? Eigen::Matrix3d(Rp * Eigen::AngleAxisd(q[i], l.axis).toRotationMatrix())
-                                      : Rp;
+        if (l.joint == JointType::Revolute && !(qTurn_[i] == q[i])) {  // locked joints keep theirs
+            turn_[i] = Eigen::AngleAxisd(q[i], l.axis).toRotationMatrix();
+            qTurn_[i] = q[i];
+        }
+        const Eigen::Matrix3d R = l.joint == JointType::Revolute ? Eigen::Matrix3d(Rp * turn_[i]) : Rp;
         const Eigen::Vector3d p = pp + d;
         d_[i] = d;  // lever from body i's point to J(i) (body i = link i-1; body 0 = base at the origin)
         p_[i + 1] = p;
+        R_[i + 1] = R;
         if (l.joint == JointType::Revolute)
             S_[i] << z, Eigen::Vector3d::Zero();
         else
             S_[i] << Eigen::Vector3d::Zero(), z;
-        const Eigen::Vector3d c = R * l.com;  // com relative to J(i)
-        const Eigen::Matrix3d Ic = R * l.inertia * R.transpose();
-        com_[i + 1] = p + c;
-        Icom_[i + 1] = Ic;
-        I_[i + 1] = spatial::inertia(l.mass, c, Ic);
-        Iinv_[i + 1] = spatial::inverseInertia(l.mass, c, Ic);
+        com_[i + 1] = p + R * l.com;
         v_[i + 1] = spatial::shiftMotion(v_[i], d) + S_[i] * qdot[i];
-        c_[i] = spatial::crm(v_[i + 1]) * (S_[i] * qdot[i]);
+        // v x (S qdot), the velocity-product bias of joint i
+        const Vec6 s = S_[i] * qdot[i];
+        const Vec6& v = v_[i + 1];
+        c_[i].head<3>() = v.head<3>().cross(s.head<3>());
+        c_[i].tail<3>() = v.head<3>().cross(s.tail<3>()) + v.tail<3>().cross(s.head<3>());
         Rp = R;
         pp = p;
     }
     d_[n].setZero();  // the last body's second handle point is its own joint point
     p_[0].setZero();
+    R_[0].setIdentity();
+    lastQ_ = q;
 }
+
+bool Dca::cacheValid(int node, const Eigen::VectorXd& q) const {
+    const Node& nd = nodes_[node];
+    const Cache& k = cache_[node];
+    if (!k.valid) return false;
+    for (int j = nd.lo; j < nd.hi; ++j)
+        if (k.q[j - nd.lo] != q[j]) return false;
+    return true;
+}
+
+void Dca::buildCache(int node, const Eigen::VectorXd& q) {
+    // Composite inertia of the rigid subassembly at J(lo-1), in the frame of body lo (constant
+    // while its joints stay locked), and the lever from J(lo-1) to J(hi) in that frame.
+    const Node& nd = nodes_[node];
+    Cache& k = cache_[node];
+    const Eigen::Matrix3d Rt = R_[nd.lo].transpose();
+    const Eigen::Vector3d& p1 = p_[nd.lo];
+    Mat6 Ic = Mat6::Zero();
+    for (int b = nd.lo; b <= nd.hi; ++b) {
+        const Link& l = model_.links[b - 1];
+        const Eigen::Matrix3d Rl = Rt * R_[b];  // body b in body lo's frame
+        Ic += spatial::inertia(l.mass, Rt * (com_[b] - p1), Rl * l.inertia * Rl.transpose());
+    }
+    k.I = Ic;
+    k.Iinv = Eigen::LLT<Mat6>(Ic).solve(Mat6::Identity());
+    k.lever = Rt * (p_[nd.hi] + d_[nd.hi] - p1);
+    k.q.assign(q.data() + nd.lo, q.data() + nd.hi);
+    k.valid = true;
+}
+
+namespace {
+// X M X^T for X = blockdiag(R, R): a 6x6 spatial matrix from a body frame to world axes.
+Mat6 rotated(const Mat6& M, const Eigen::Matrix3d& R) {
+    Mat6 r;
+    r.topLeftCorner<3, 3>() = R * M.topLeftCorner<3, 3>() * R.transpose();
+    r.topRightCorner<3, 3>() = R * M.topRightCorner<3, 3>() * R.transpose();
+    r.bottomLeftCorner<3, 3>() = R * M.bottomLeftCorner<3, 3>() * R.transpose();
+    r.bottomRightCorner<3, 3>() = R * M.bottomRightCorner<3, 3>() * R.transpose();
+    return r;
+}
+}  // namespace
 
 void Dca::rigidBody(int node) {
     const Node& nd = nodes_[node];
@@ -152,31 +202,38 @@ void Dca::rigidBody(int node) {
         d.b2.setZero();
         return;
     }
+    Eigen::Vector3d lever;
     if (nd.leaf()) {
         const int b = nd.lo;
-        d.P11 = Iinv_[b];
-        Vec6 f = -(spatial::crf(v_[b]) * (I_[b] * v_[b]));
+        const Link& l = model_.links[b - 1];
+        const Eigen::Vector3d c = com_[b] - p_[b];
+        const Eigen::Matrix3d Ic = R_[b] * l.inertia * R_[b].transpose();
+        const Mat6 I = spatial::inertia(l.mass, c, Ic);
+        d.P11 = spatial::inverseInertia(l.mass, c, Ic);
+        Vec6 f = -(spatial::crf(v_[b]) * (I * v_[b]));
         if (fext_) f += (*fext_)[b];
-        d.b1 = ag_ + Iinv_[b] * f;
+        d.b1 = ag_ + d.P11 * f;
+        lever = d_[nd.hi];
     } else {  // rigidified subassembly: composite body moving with v of its first body, at J(lo-1)
-        Mat6 Ic = Mat6::Zero();
-        const Eigen::Vector3d& p1 = p_[nd.lo];
-        for (int b = nd.lo; b <= nd.hi; ++b)
-            Ic += spatial::inertia(model_.links[b - 1].mass, com_[b] - p1, Icom_[b]);
+        if (!cacheValid(node, *q_)) buildCache(node, *q_);
+        const Cache& k = cache_[node];
+        const Eigen::Matrix3d& R = R_[nd.lo];
+        const Mat6 Ic = rotated(k.I, R);
+        d.P11 = rotated(k.Iinv, R);
         const Vec6& v = v_[nd.lo];
-        const Eigen::LLT<Mat6> llt(Ic);
-        d.P11 = llt.solve(Mat6::Identity());
         Vec6 f = -(spatial::crf(v) * (Ic * v));
-        if (fext_)
+        if (fext_) {
+            const Eigen::Vector3d& p1 = p_[nd.lo];
             for (int b = nd.lo; b <= nd.hi; ++b) {  // each body's force moved to p1
                 const Vec6& fb = (*fext_)[b];
                 f.head<3>() += fb.head<3>() + (p_[b] - p1).cross(fb.tail<3>());
                 f.tail<3>() += fb.tail<3>();
             }
-        d.b1 = ag_ + llt.solve(f);
+        }
+        d.b1 = ag_ + d.P11 * f;
+        lever = R * k.lever;
     }
     // Second handle at J(hi): lever from J(lo-1).
-    const Eigen::Vector3d lever = nd.leaf() ? d_[nd.hi] : Eigen::Vector3d(p_[nd.hi] + d_[nd.hi] - p_[nd.lo]);
     d.P12 = spatial::shiftForceCols(d.P11, lever);
     d.P21 = spatial::shiftMotionRows(d.P11, lever);
     d.P22 = spatial::shiftMotionRows(d.P12, lever);
@@ -243,6 +300,7 @@ void Dca::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
     qddot.setZero(model_.dof());
     if (model_.dof() == 0) return;
     fext_ = nullptr;
+    q_ = &q;
     kinematics(q, qdot);
     up(root_, tau, rigid);
     down(root_, Vec6::Zero(), Vec6::Zero(), tau, rigid, qddot);
@@ -255,6 +313,7 @@ void Dca::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
     qddot.setZero(model_.dof());
     if (model_.dof() == 0) return;
     fext_ = &fext;
+    q_ = &q;
     kinematics(q, qdot);
     up(root_, tau, rigid);
     down(root_, Vec6::Zero(), Vec6::Zero(), tau, rigid, qddot);
@@ -265,10 +324,25 @@ void Dca::impulseResponse(const Eigen::VectorXd& q, const std::vector<Vec6>& imp
                           Eigen::VectorXd& dqdot) {
     if (impulses.size() != std::size_t(model_.dof() + 1))
         throw std::invalid_argument("Dca: impulses need one entry per body (links + 1)");
-    zeros_.setZero(model_.dof());
+    const int n = model_.dof();
+    zeros_.setZero(n);
+    dqdot.setZero(n);
+    if (n == 0) return;
+    // No velocity or gravity terms; the positions are those of the last call when q is the same.
+    const bool same = lastQ_.size() == q.size() && lastQ_ == q;
     const Vec6 ag = ag_;
     ag_.setZero();
-    forwardDynamics(q, zeros_, zeros_, rigid, impulses, dqdot);
+    fext_ = &impulses;
+    q_ = &q;
+    if (same) {
+        for (auto& v : v_) v.setZero();
+        for (auto& c : c_) c.setZero();
+    } else {
+        kinematics(q, zeros_);
+    }
+    up(root_, zeros_, rigid);
+    down(root_, Vec6::Zero(), Vec6::Zero(), zeros_, rigid, dqdot);
+    fext_ = nullptr;
     ag_ = ag;
 }
 

@@ -87,7 +87,8 @@ public:
 
     /// Joint-velocity change caused by spatial impulses `impulses` (laid out like `fext`) on the
     /// chain at configuration q: dqdot = M^-1 J^T impulses, solved by the same recursion with no
-    /// velocity or gravity terms (joints inside rigid nodes stay locked: the hybrid body).
+    /// velocity or gravity terms (joints inside rigid nodes stay locked: the hybrid body). At the
+    /// q of the previous call the kinematics are reused.
     void impulseResponse(const Eigen::VectorXd& q, const std::vector<spatial::Vec6>& impulses,
                          const std::vector<char>& rigid, Eigen::VectorXd& dqdot);
 
@@ -102,6 +103,8 @@ private:
     int build(int lo, int hi, int parent);
     void kinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot);
     void rigidBody(int node);
+    bool cacheValid(int node, const Eigen::VectorXd& q) const;
+    void buildCache(int node, const Eigen::VectorXd& q);
     void up(int node, const Eigen::VectorXd& tau, const std::vector<char>& rigid);
     void down(int node, const spatial::Vec6& f1, const spatial::Vec6& f2, const Eigen::VectorXd& tau,
               const std::vector<char>& rigid, Eigen::VectorXd& qddot);
@@ -110,13 +113,26 @@ private:
     std::vector<Node> nodes_;
     int root_ = -1;
     std::vector<Data> data_;
-    // per body b (0 = base), at its point J(b-1): spatial inertia, its inverse, velocity; lever
-    // d_[b] = J(b) - J(b-1) (0 for the last body), world point p_[b] = J(b-1), world com and
-    // inertia about it; per dof j, at J(j): S, bias v x S qdot
-    std::vector<spatial::Mat6> I_, Iinv_;
+    // Per rigidified node: composite inertia and its inverse at J(lo-1) in body lo's frame, the
+    // lever to J(hi) in that frame, and the joint positions they were built at (reused while
+    // those are unchanged: a locked subassembly's shape does not change).
+    struct Cache {
+        bool valid = false;
+        spatial::Mat6 I, Iinv;
+        Eigen::Vector3d lever;
+        std::vector<double> q;
+    };
+    // per body b (0 = base), at its point J(b-1): velocity, world rotation R_, lever
+    // d_[b] = J(b) - J(b-1) (0 for the last body), world point p_[b] = J(b-1), world com; per
+    // dof j, at J(j): S, bias v x S qdot
     std::vector<spatial::Vec6> v_, S_, c_;
     std::vector<Eigen::Vector3d> d_, p_, com_;
-    std::vector<Eigen::Matrix3d> Icom_;
+    std::vector<Eigen::Matrix3d> R_;
+    std::vector<Cache> cache_;
+    const Eigen::VectorXd* q_ = nullptr;  // during a call
+    std::vector<Eigen::Matrix3d> turn_;   // Rot(axis_i, q_i) of each revolute joint, for qTurn_[i]
+    std::vector<double> qTurn_;
+    Eigen::VectorXd lastQ_;               // q of the last kinematics()
     spatial::Vec6 ag_;  // [0; g]
     const std::vector<spatial::Vec6>* fext_ = nullptr;  // during a call, or null
     Eigen::VectorXd zeros_;

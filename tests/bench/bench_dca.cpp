@@ -40,6 +40,26 @@ void BM_AdaptiveStep10pct(benchmark::State& st) {
     }
 }
 
+// The reduced pass alone (selection frozen, as between re-selections): k = range(1) % of the
+// joints active, the rest rigidified with cached composite inertias.
+void BM_AdaptiveReduced(benchmark::State& st) {
+    const int n = static_cast<int>(st.range(0));
+    Setup s(n);
+    AdaptiveDynamics ad(s.model);
+    AdaptiveDynamics::Options o;
+    o.k = n * static_cast<int>(st.range(1)) / 100;
+    ad.computeMetrics(s.q, s.qd, s.tau);
+    const auto sel = ad.select(o);
+    Eigen::VectorXd qd = s.qd, qdd;
+    for (int i = 0; i < n; ++i)
+        if (!sel.active[i]) qd[i] = 0;
+    for (auto _ : st) {
+        ad.reducedAccelerations(s.q, qd, s.tau, sel, qdd);
+        benchmark::DoNotOptimize(qdd.data());
+    }
+    st.counters["active"] = sel.numActive;
+}
+
 void BM_Dense(benchmark::State& st) {
     Setup s(static_cast<int>(st.range(0)));
     for (auto _ : st) benchmark::DoNotOptimize(denseForwardDynamics(s.model, s.q, s.qd, s.tau));
@@ -47,6 +67,7 @@ void BM_Dense(benchmark::State& st) {
 
 BENCHMARK(BM_DcaFull)->Arg(300)->Arg(1000)->Arg(2500)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AdaptiveStep10pct)->Arg(300)->Arg(1000)->Arg(2500)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AdaptiveReduced)->ArgsProduct({{300, 1000, 2500}, {5, 10, 15, 25, 50}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dense)->Arg(300)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -295,3 +295,95 @@ TEST(ArticulatedDca, EnergyDriftOfFreeSwingingChainIsBounded) {
 }
 
 }  // namespace
+
+namespace {
+
+// Joint forces equivalent to spatial forces f_b ([moment; force] at body b's point J(b-1), the
+// origin of link b-1's frame), from the link frames alone: joint j (an ancestor of link b-1)
+// takes z_j . (n + (J(b-1) - J(j)) x F) when revolute and z_j . F when prismatic.
+VectorXd equivalentTorques(const ChainModel& m, const VectorXd& q, const std::vector<spatial::Vec6>& f) {
+    const auto frames = forwardKinematics(m, q);
+    const int n = m.dof();
+    VectorXd tau = VectorXd::Zero(n);
+    for (int b = 1; b <= n; ++b) {
+        const Eigen::Vector3d p = frames[b - 1].translation(), mo = f[b].head<3>(), F = f[b].tail<3>();
+        for (int j = b - 1; j >= 0; j = m.links[j].parent) {
+            const Eigen::Matrix3d Rp = m.links[j].parent < 0 ? Eigen::Matrix3d::Identity()
+                                                             : Eigen::Matrix3d(frames[m.links[j].parent].linear());
+            const Eigen::Vector3d z = Rp * m.links[j].axis, o = frames[j].translation();
+            tau[j] += m.links[j].joint == JointType::Revolute ? z.dot(mo + (p - o).cross(F)) : z.dot(F);
+        }
+    }
+    return tau;
+}
+
+std::vector<spatial::Vec6> randomForces(int n, std::mt19937& rng) {
+    std::vector<spatial::Vec6> f(n + 1, spatial::Vec6::Zero());
+    for (int b = 1; b <= n; ++b) f[b] = randomVec(6, rng, 2);
+    return f;
+}
+
+}  // namespace
+
+TEST(ArticulatedDca, ExternalLinkForcesMatchTheirEquivalentJointTorques) {
+    std::mt19937 rng(21);
+    for (int n : {1, 7, 40}) {
+        const ChainModel m = randomChain(n, rng, true);
+        Dca dca(m);
+        const VectorXd q = randomVec(n, rng, 2), qd = randomVec(n, rng, 1), tau = randomVec(n, rng, 3);
+        const auto f = randomForces(n, rng);
+        VectorXd qdd;
+        dca.forwardDynamics(q, qd, tau, {}, f, qdd);
+        const VectorXd ref = denseForwardDynamics(m, q, qd, tau + equivalentTorques(m, q, f));
+        EXPECT_LT(relErr(qdd, ref), 1e-9) << "n = " << n;
+    }
+}
+
+TEST(ArticulatedDca, ImpulseResponseIsTheInverseMassMatrixTimesTheJacobianTranspose) {
+    std::mt19937 rng(22);
+    const int n = 25;
+    const ChainModel m = randomChain(n, rng, true);
+    Dca dca(m);
+    const VectorXd q = randomVec(n, rng, 2), qd = randomVec(n, rng, 1), tau = randomVec(n, rng, 3);
+    const auto impulse = randomForces(n, rng);
+    VectorXd a, b;
+    dca.forwardDynamics(q, qd, tau, {}, a);  // the kinematics at q are then reused ...
+    dca.impulseResponse(q, impulse, {}, b);
+    const VectorXd ref = massMatrix(m, q).ldlt().solve(equivalentTorques(m, q, impulse));
+    EXPECT_LT(relErr(b, ref), 1e-9);
+    VectorXd q2 = q;  // ... and recomputed at another q
+    q2[3] += 0.4;
+    dca.impulseResponse(q2, impulse, {}, b);
+    EXPECT_LT(relErr(b, massMatrix(m, q2).ldlt().solve(equivalentTorques(m, q2, impulse))), 1e-9);
+}
+
+TEST(ArticulatedDca, CachedRigidBodiesFollowAChangeOfTheirLockedJoints) {
+    // A rigidified node's composite inertia is cached while its joints are unchanged; changing a
+    // locked joint's position must rebuild it (else the accelerations are those of the old shape).
+    const int n = 30;
+    std::mt19937 rng(23);
+    const ChainModel m = randomChain(n, rng, false);
+    AdaptiveDynamics ad(m);
+    VectorXd q = randomVec(n, rng, 3), qd = randomVec(n, rng, 1);
+    const VectorXd tau = randomVec(n, rng, 5);
+    const auto f = randomForces(n, rng);
+    ad.computeMetrics(q, qd, tau, &f);
+    AdaptiveDynamics::Options o;
+    o.k = 5;
+    const auto sel = ad.select(o);
+    std::vector<char> locked(n);
+    int lastLocked = -1;  // on the far side of the base: its subassembly moves
+    for (int i = 0; i < n; ++i) {
+        locked[i] = !sel.active[i];
+        if (locked[i]) qd[i] = 0;
+        if (locked[i]) lastLocked = i;
+    }
+    ASSERT_GT(lastLocked, n / 2);
+    VectorXd qdd;
+    for (int round = 0; round < 3; ++round) {
+        ad.reducedAccelerations(q, qd, tau, sel, qdd, &f);
+        const VectorXd ref = denseForwardDynamicsLocked(m, q, qd, tau + equivalentTorques(m, q, f), locked);
+        EXPECT_LT(relErr(qdd, ref), 1e-9) << "round " << round;
+        q[lastLocked - 1] += 0.7;  // reshape a locked subassembly
+    }
+}
