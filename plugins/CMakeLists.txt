@@ -5,6 +5,7 @@ add_subdirectory(importer_procedural)
 add_subdirectory(importer_urdf)
 add_subdirectory(importer_moveit_scene)
 add_subdirectory(collision_fcl)
+add_subdirectory(collision_overlap25d)
 add_subdirectory(dynamics_rigid)
 add_subdirectory(dynamics_articulated)
 add_subdirectory(constraints_standard)
@@ -15,5 +16,5 @@ add_subdirectory(sampler_raster)
 
 # Everything the host loads, for tests that run the CLI.
 add_custom_target(protoplan_plugins_all DEPENDS importer_assimp importer_procedural importer_urdf importer_moveit_scene
-                  collision_fcl dynamics_rigid dynamics_articulated constraints_standard solver_gauss_seidel sampler_waypoints sampler_prm
+                  collision_fcl collision_overlap25d dynamics_rigid dynamics_articulated constraints_standard solver_gauss_seidel sampler_waypoints sampler_prm
                   sampler_raster)

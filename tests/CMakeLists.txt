@@ -45,6 +45,13 @@ target_link_libraries(test_plugins PRIVATE collision_fcl_core importer_assimp_co
   importer_urdf_core importer_moveit_scene_core protoplan_sdk_testing GTest::gtest_main)
 gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60)
 
+# The "overlap25d" backend (OSMesa occlusion queries) against the "fcl" backend.
+add_executable(test_overlap25d plugins/test_overlap25d.cpp)
+target_compile_definitions(test_overlap25d PRIVATE ${PROTOPLAN_TEST_DEFINES})
+target_link_libraries(test_overlap25d PRIVATE collision_overlap25d_core collision_fcl_core importer_procedural_core
+  protoplan_sdk_testing GTest::gtest_main)
+gtest_discover_tests(test_overlap25d DISCOVERY_TIMEOUT 60)
+
 add_executable(test_app
   app/test_study_loader.cpp
   app/test_plugin_registry.cpp

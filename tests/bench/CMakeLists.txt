@@ -5,6 +5,11 @@ target_compile_definitions(bench_collision PRIVATE PROTOPLAN_SOURCE_DIR="${PROJE
 target_include_directories(bench_collision PRIVATE ${PROJECT_SOURCE_DIR}/sdk/testing/include)
 target_link_libraries(bench_collision PRIVATE collision_fcl_core importer_assimp_core benchmark::benchmark)
 
+# The "overlap25d" backend (OSMesa occlusion queries) side by side with "fcl".
+add_executable(bench_overlap25d bench_overlap25d.cpp)
+target_include_directories(bench_overlap25d PRIVATE ${PROJECT_SOURCE_DIR}/sdk/testing/include)
+target_link_libraries(bench_overlap25d PRIVATE collision_overlap25d_core collision_fcl_core benchmark::benchmark)
+
 add_executable(bench_repulsion bench_repulsion.cpp)
 target_compile_definitions(bench_repulsion PRIVATE PROTOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PROTOPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_include_directories(bench_repulsion PRIVATE ${PROJECT_SOURCE_DIR}/sdk/testing/include)

@@ -210,7 +210,7 @@ TEST_P(CollisionConformance, UpdateMovesBodies) {
         EXPECT_FALSE(collides(0, 1));
     }
     EXPECT_GE(world_->stats().updateCalls, 3);
-    EXPECT_GE(world_->stats().collideCalls, 2);
+    EXPECT_GE(world_->stats().collideCalls, exact() ? 3 : 1);  // a conservative backend is asked once
 }
 
 TEST_P(CollisionConformance, BroadPhaseAgreesWithPairwiseTests) {
