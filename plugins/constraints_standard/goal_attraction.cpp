@@ -21,7 +21,7 @@ void GoalAttraction::computeForces(const sdk::ForceContext& ctx, std::span<sdk::
     const double mass = model_.pullMass(o_.robot);
     // An articulated robot is pulled at its end effector (the reference frame's origin).
     const std::optional<sdk::Vec3> point =
-        o_.point ? o_.point : robot.type == "articulated" ? std::optional<sdk::Vec3>(robot.referenceFrame.position) : std::nullopt;
+        o_.point ? o_.point : robot.type != "rigid" ? std::optional<sdk::Vec3>(robot.referenceFrame.position) : std::nullopt;
     // A goal riding on a body moves: near it, damp the velocity relative to the goal's, or the
     // robot trails it by damping x speed / stiffness.
     const auto& rs = ctx.state.robots[o_.robot];

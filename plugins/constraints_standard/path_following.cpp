@@ -25,7 +25,7 @@ void PathFollowing::computeForces(const sdk::ForceContext& ctx, std::span<sdk::W
     const sdk::Vec3 com = s.pose.transformPoint(body.centerOfMass);
     // Milestones are for the reference frame. A rigid robot follows the path with its centre of
     // mass, offset as the body is now; an articulated one with its end effector, pulled there.
-    const bool articulated = robot.type == "articulated";
+    const bool articulated = robot.type != "rigid";  // articulated arms and chains: the reference frame
     const sdk::Vec3 c = articulated ? robot.reference(s.pose).position : com;
     const sdk::Vec3 offset = articulated ? sdk::Vec3::Zero() : sdk::Vec3(c - s.pose.position);
     auto point = [&](int i) {

@@ -97,6 +97,7 @@ ChainDynamics::ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOp
                              std::vector<ChainRobot> chains)
     : model_(model), o_(options), chains_(std::move(chains)) {
     wrenches_.resize(model.bodies.size());
+    probeWrenches_.resize(model.bodies.size());
     std::vector<int> index(model.bodies.size(), -1);
     for (auto& c : chains_) {
         c.model.gravity = c.base.orientation.conjugate() * o_.gravity;
@@ -106,6 +107,8 @@ ChainDynamics::ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOp
         c.fext.assign(n + 1, spatial::Vec6::Zero());
         c.impulses.assign(n + 1, spatial::Vec6::Zero());
         c.w.assign(n, Eigen::Vector3d::Zero());
+        c.damping.assign(n + 1, 0.0), c.angularDamping.assign(n + 1, 0.0);
+        c.addedMass.assign(n + 1, 0.0), c.addedRot.assign(n + 1, 0.0);
         c.frames.assign(n, Eigen::Isometry3d::Identity());
         c.turn.assign(n, Eigen::Matrix3d::Identity());
         c.qTurn.assign(n, std::numeric_limits<double>::quiet_NaN());
@@ -258,8 +261,47 @@ void ChainDynamics::findContacts(ChainRobot& c, const sdk::RunState& state, doub
     }
 }
 
+void ChainDynamics::findLimits(ChainRobot& c, double h) {
+    // A limited joint within reach of a limit this step (at its current rate, or one limit-band)
+    // gets a unilateral joint constraint s qdot >= s (limit - q) / h, s = +1 at the lower limit.
+    limits_.clear();
+    for (int j = 0; j < c.model.dof(); ++j) {
+        if (!c.selection.active[j]) continue;
+        const sdk::Joint& jt = model_.joints[c.joints[j]];
+        if (!jt.limited || jt.type == sdk::JointType::Continuous) continue;
+        const double reach = std::abs(c.qd[j]) * h * 2 + 1e-9;
+        for (int s : {1, -1}) {
+            const double limit = s > 0 ? jt.lower : jt.upper;
+            if (s * (c.q[j] - limit) > reach) continue;
+            JointLimit l;
+            l.joint = j;
+            l.sign = s;
+            l.target = s * (limit - c.q[j]) / h;
+            limits_.push_back(l);
+        }
+    }
+}
+
+void ChainDynamics::addJointImpulse(ChainRobot& c, int j, double mu) {
+    // +mu along the axis on the child, -mu on the parent: pure moments for a hinge; for a slider
+    // forces along one line through the child's point J(j), the parent's share moved to its own
+    // point J(j-1). The base (parent of joint 0) takes none.
+    const Link& k = c.model.links[j];
+    const Eigen::Vector3d z = j == 0 ? k.axis : Eigen::Vector3d(c.frames[j - 1].linear() * k.axis);
+    if (k.joint == JointType::Revolute) {
+        c.impulses[j + 1].head<3>() += mu * z;
+        if (j > 0) c.impulses[j].head<3>() -= mu * z;
+    } else {
+        c.impulses[j + 1].tail<3>() += mu * z;
+        if (j > 0) {
+            c.impulses[j].tail<3>() -= mu * z;
+            c.impulses[j].head<3>() -= (c.frames[j].translation() - c.frames[j - 1].translation()).cross(mu * z);
+        }
+    }
+}
+
 void ChainDynamics::solveContacts(ChainRobot& c, double h) {
-    if (contacts_.empty()) return;
+    if (contacts_.empty() && limits_.empty()) return;
     std::vector<int> perLink(c.model.dof(), 0);
     for (const auto& cp : contacts_) ++perLink[cp.link];
     const double tolerance = 1e-6 / h;  // normal velocity, m/s: 1 um per step
@@ -267,6 +309,14 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
         return cp.normal.dot(c.v[cp.link] + c.w[cp.link].cross(cp.lever) - cp.obstacleVelocity);
     };
     for (auto& cp : contacts_) cp.compliance = cp.invMass;
+    // A joint's compliance (M^-1)_jj on the hybrid body, exactly: one impulse pass per limit
+    // (a free-link guess can be orders of magnitude off: the joint turns all that hangs on it).
+    for (auto& l : limits_) {
+        std::fill(c.impulses.begin(), c.impulses.end(), spatial::Vec6::Zero());
+        addJointImpulse(c, l.joint, 1.0);
+        c.adaptive->dca().impulseResponse(c.q, c.impulses, c.selection.rigid, c.dqd);
+        l.invMass = l.compliance = std::max(c.dqd[l.joint], 1e-300);
+    }
     velocities(c, c.qd);
     for (int it = 0; it < o_.contactIterations; ++it) {
         std::fill(c.impulses.begin(), c.impulses.end(), spatial::Vec6::Zero());
@@ -285,6 +335,17 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
             J.tail<3>() += cp.normal * cp.delta;
             any = true;
         }
+        for (auto& l : limits_) {
+            l.v = l.sign * c.qd[l.joint];
+            const double viol = l.target - l.v;
+            // In the contacts' units: the speed it gives the child link's far end (a slider's: itself).
+            worst = std::max(worst, viol * (c.model.links[l.joint].joint == JointType::Revolute ? c.length[l.joint] : 1.0));
+            l.delta = std::max(-l.lambda, viol / l.compliance);
+            if (l.delta == 0) continue;
+            l.lambda += l.delta;
+            addJointImpulse(c, l.joint, l.sign * l.delta);
+            any = true;
+        }
         if (worst <= tolerance || !any) break;
         c.adaptive->dca().impulseResponse(c.q, c.impulses, c.selection.rigid, c.dqd);
         for (int j = 0; j < c.model.dof(); ++j)
@@ -296,15 +357,46 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
         for (auto& cp : contacts_) {
             if (cp.delta == 0) continue;
             const double measured = (normalVelocity(cp) - cp.vn) / cp.delta;
-            if (measured > 0) cp.compliance = std::clamp(measured, 1e-4 * cp.invMass, cp.invMass);
+            if (measured > 0) cp.compliance = std::clamp(measured, 0.1 * cp.invMass, cp.invMass);
         }
+        for (auto& l : limits_) {
+            if (l.delta == 0) continue;
+            const double measured = (l.sign * c.qd[l.joint] - l.v) / l.delta;
+            if (measured > 0) l.compliance = std::clamp(measured, 0.1 * l.invMass, 10 * l.invMass);
+        }
+    }
+}
+
+void ChainDynamics::estimateDamping(const sdk::RunState& state, const sdk::ForceField& forces) {
+    // -dF/dv of every link along one direction, by a forward difference in its velocity (and the
+    // same for torque and angular velocity): the soft forces' damping, taken implicitly below.
+    const double delta = 1e-4;  // m/s, rad/s: inside any saturation a damping law has
+    const sdk::Vec3 e = sdk::Vec3::Ones().normalized();
+    for (int pass = 0; pass < 2; ++pass) {
+        probe_ = state;
+        for (const auto& c : chains_)
+            for (int b : c.bodies) (pass == 0 ? probe_.bodies[b].linearVelocity : probe_.bodies[b].angularVelocity) += delta * e;
+        std::fill(probeWrenches_.begin(), probeWrenches_.end(), sdk::Wrench{});
+        forces.evaluate(probe_, probeWrenches_);
+        for (auto& c : chains_)
+            for (int i = 0; i < c.model.dof(); ++i) {
+                const int b = c.bodies[i];
+                const double d = pass == 0 ? -(probeWrenches_[b].force - wrenches_[b].force).dot(e) / delta
+                                           : -(probeWrenches_[b].torque - wrenches_[b].torque).dot(e) / delta;
+                (pass == 0 ? c.damping : c.angularDamping)[i + 1] = std::max(0.0, d);
+            }
     }
 }
 
 void ChainDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, double h) {
     std::fill(wrenches_.begin(), wrenches_.end(), sdk::Wrench{});
     forces.evaluate(state, wrenches_);
+    if (o_.implicitDamping) estimateDamping(state, forces);
     for (auto& c : chains_) {
+        if (o_.implicitDamping) {  // backward Euler in the soft forces' damping: added inertia h D
+            for (std::size_t b = 1; b < c.damping.size(); ++b) c.addedMass[b] = h * c.damping[b], c.addedRot[b] = h * c.angularDamping[b];
+            c.adaptive->dca().setAddedInertia(c.addedMass, c.addedRot);
+        }
         const int n = c.model.dof();
         const Eigen::Matrix3d Rt = c.base.orientation.conjugate().toRotationMatrix();
         // Link wrenches (world, at the com) as spatial forces at the link origins (model frame).
@@ -315,7 +407,12 @@ void ChainDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, do
             c.fext[i + 1].head<3>() = Rt * w.torque + com.cross(f);
             c.fext[i + 1].tail<3>() = f;
         }
+        // Joint damping, implicit: armature h c with tau = -c qdot (see Dca::setArmature).
         c.tau = -o_.jointDamping * c.qd;
+        if (c.steps == 0 || h != c.armatureStep) {
+            c.adaptive->dca().setArmature(Eigen::VectorXd::Constant(n, h * o_.jointDamping));
+            c.armatureStep = h;
+        }
         selectJoints(c);
         for (int j = 0; j < n; ++j)
             if (!c.selection.active[j]) c.qd[j] = 0;
@@ -324,14 +421,15 @@ void ChainDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, do
             if (c.selection.active[j]) c.qd[j] += h * c.qdd[j];
         contacts_.clear();
         findContacts(c, state, h);
+        findLimits(c, h);
         solveContacts(c, h);
         for (int j = 0; j < n; ++j) {
             if (!c.selection.active[j]) continue;
             c.q[j] += h * c.qd[j];
             const sdk::Joint& jt = model_.joints[c.joints[j]];
             if (!jt.limited || jt.type == sdk::JointType::Continuous) continue;
-            if (c.q[j] > jt.upper) c.q[j] = jt.upper, c.qd[j] = std::min(c.qd[j], 0.0);
-            if (c.q[j] < jt.lower) c.q[j] = jt.lower, c.qd[j] = std::max(c.qd[j], 0.0);
+            // Position only: zeroing the rate here would jolt everything hanging on the joint.
+            c.q[j] = std::clamp(c.q[j], jt.lower, jt.upper);
         }
         positions(c);
         velocities(c, c.qd);
@@ -375,7 +473,10 @@ sdk::ProviderInfo ChainDynamicsProvider::info() const {
         sdk::param("contact_iterations", ParamType::Int, "impulse sweeps per step, at most").withDefault(8).range(1, 1000),
         sdk::param("contact_margin", ParamType::Double, "speculative contact distance; 0 = the link's shell radius")
             .withDefault(0.0).range(0, 10).inUnit("m"),
-        sdk::param("push_out", ParamType::Double, "fraction of a penetration removed per step").withDefault(0.2).range(0, 1)};
+        sdk::param("push_out", ParamType::Double, "fraction of a penetration removed per step").withDefault(0.2).range(0, 1),
+        sdk::param("implicit_damping", ParamType::Bool, "take the soft forces' damping (-dF/dv, estimated per link by a "
+                                                        "difference) implicitly, so that stiff pulls on light links stay stable")
+            .withDefault(true)};
     i.capabilities = {"chain", "contacts", "joint_limits"};
     return i;
 }
@@ -409,6 +510,7 @@ std::unique_ptr<sdk::Dynamics> ChainDynamicsProvider::create(const sdk::SceneMod
     o.contactIterations = int(params.getInt("contact_iterations"));
     o.contactMargin = params.getDouble("contact_margin");
     o.pushOut = params.getDouble("push_out");
+    o.implicitDamping = params.getBool("implicit_damping");
     auto chains = ChainDynamics::buildChains(model, diag);
     if (diag.hasErrors()) return nullptr;
     return std::make_unique<ChainDynamics>(model, o, std::move(chains));

@@ -6,7 +6,10 @@
 // hard-constraint solver (a link moved on its own would tear the chain).
 //
 // One step of h seconds, per chain (the seed's Algorithm 1):
-//  1. soft forces: the host's force field gives every link a wrench; joint damping -c qdot;
+//  1. soft forces: the host's force field gives every link a wrench; their damping D = -dF/dv
+//     (estimated per link by a velocity difference, two more evaluations) is taken implicitly as
+//     added inertia h D at the link (explicitly, a gain D on a link of effective mass m/4 would
+//     need D h < m/2); joint damping -c qdot, implicit as joint armature h c;
 //  2. adaptive selection (every `reprioritize_every` steps) from the metrics of the state; the
 //     inactive joints get qdot = 0 and their subtrees are rigidified;
 //  3. reduced accelerations, qdot += h qddot on the active joints;
@@ -16,7 +19,11 @@
 //     Impulses along the normals are found by projected Jacobi sweeps, each applied to the
 //     hybrid body (rigidified subtrees act as single links) by one impulse pass of the DCA,
 //     sized with the contact's free-link effective mass, accumulated and kept >= 0;
-//  5. q += h qdot; joints past a limit are put back on it with qdot = 0;
+//     Joint limits take part as unilateral joint constraints (a joint impulse: a moment pair
+//     about a hinge's axis, a force pair along a slider's);
+//     (their compliance (M^-1)_jj exact, from one impulse pass each);
+//  5. q += h qdot; a joint still past a limit (the sweeps stopped early) is put back on it
+//     (its position only);
 //  6. link poses and velocities from forward kinematics into the run state, q/qdot into the
 //     robot state.
 
@@ -43,6 +50,7 @@ struct ChainDynamicsOptions {
     int contactIterations = 8;  ///< projected Jacobi sweeps per step, at most
     double contactMargin = 0;   ///< m; 0 = the shell radius (speculative contacts within it)
     double pushOut = 0.2;       ///< beta: fraction of a penetration removed per step
+    bool implicitDamping = true;  ///< soft forces' -dF/dv per link, taken as added inertia h D
 };
 
 /// One chain robot's model and scratch.
@@ -65,6 +73,9 @@ struct ChainRobot {
     std::vector<double> qTurn;
     std::vector<Eigen::Vector3d> w, v;      ///< angular velocity, velocity of each link origin (model frame)
     std::int64_t steps = 0;
+    double armatureStep = 0;  ///< h the armature was set for
+    std::vector<double> damping, angularDamping;  ///< per body (index link + 1): -dF/dv, -dT/dw
+    std::vector<double> addedMass, addedRot;
 };
 
 class ChainDynamics final : public sdk::Dynamics {
@@ -94,9 +105,12 @@ private:
         sdk::Vec3 worldPoint, obstacleVelocity;
     };
     void selectJoints(ChainRobot& c);
+    void estimateDamping(const sdk::RunState& state, const sdk::ForceField& forces);
     void positions(ChainRobot& c);  ///< link frames from q (rotations of unchanged joints reused)
     void velocities(ChainRobot& c, const Eigen::VectorXd& qd);
     void findContacts(ChainRobot& c, const sdk::RunState& state, double h);
+    void findLimits(ChainRobot& c, double h);
+    static void addJointImpulse(ChainRobot& c, int joint, double mu);
     void solveContacts(ChainRobot& c, double h);
     void writeState(ChainRobot& c, sdk::RunState& state) const;
 
@@ -104,8 +118,14 @@ private:
     ChainDynamicsOptions o_;
     std::vector<ChainRobot> chains_;
     std::vector<Obstacle> obstacles_;
-    std::vector<sdk::Wrench> wrenches_;
+    std::vector<sdk::Wrench> wrenches_, probeWrenches_;
+    sdk::RunState probe_;
     std::vector<ContactPoint> contacts_;
+    struct JointLimit {
+        int joint, sign;  ///< s = +1 at the lower limit (s qdot >= target), -1 at the upper
+        double target, invMass, compliance = 0, lambda = 0, v = 0, delta = 0;
+    };
+    std::vector<JointLimit> limits_;
     std::vector<sdk::Contact> reported_;
 };
 

@@ -88,6 +88,28 @@ Dca::Dca(const ChainModel& model) : model_(model) {
     qTurn_.assign(n, std::numeric_limits<double>::quiet_NaN());
     S_.resize(n), c_.resize(n);
     ag_ << 0, 0, 0, model.gravity;
+    armature_.setZero(n);
+    addedMass_.assign(n + 1, 0.0);
+    addedRot_.assign(n + 1, 0.0);
+}
+
+void Dca::setAddedInertia(const std::vector<double>& mass, const std::vector<double>& rotational) {
+    const std::size_t n = std::size_t(model_.dof()) + 1;
+    if (mass.size() != n || rotational.size() != n)
+        throw std::invalid_argument("Dca: added inertia needs one mass and one rotational inertia per body (links + 1)");
+    addedMass_ = mass;
+    addedRot_ = rotational;
+    anyAdded_ = false;
+    for (std::size_t b = 1; b < n; ++b) {
+        if (!(mass[b] >= 0) || !(rotational[b] >= 0)) throw std::invalid_argument("Dca: added inertia must be >= 0");
+        anyAdded_ = anyAdded_ || mass[b] > 0 || rotational[b] > 0;
+    }
+}
+
+void Dca::setArmature(const Eigen::VectorXd& armature) {
+    if (armature.size() != model_.dof() || (armature.array() < 0).any())
+        throw std::invalid_argument("Dca: armature needs one value >= 0 per joint");
+    armature_ = armature;
 }
 
 int Dca::build(int lo, int hi, int parent) {
@@ -209,28 +231,46 @@ void Dca::rigidBody(int node) {
         const Eigen::Vector3d c = com_[b] - p_[b];
         const Eigen::Matrix3d Ic = R_[b] * l.inertia * R_[b].transpose();
         const Mat6 I = spatial::inertia(l.mass, c, Ic);
-        d.P11 = spatial::inverseInertia(l.mass, c, Ic);
         Vec6 f = -(spatial::crf(v_[b]) * (I * v_[b]));
         if (fext_) f += (*fext_)[b];
-        d.b1 = ag_ + d.P11 * f;
+        if (addedMass_[b] > 0 || addedRot_[b] > 0) {  // implicit damping: the body weighs more
+            d.P11 = spatial::inverseInertia(l.mass + addedMass_[b], c, Ic + addedRot_[b] * Eigen::Matrix3d::Identity());
+            d.b1 = d.P11 * (f + I * ag_);
+        } else {
+            d.P11 = spatial::inverseInertia(l.mass, c, Ic);
+            d.b1 = ag_ + d.P11 * f;
+        }
         lever = d_[nd.hi];
     } else {  // rigidified subassembly: composite body moving with v of its first body, at J(lo-1)
         if (!cacheValid(node, *q_)) buildCache(node, *q_);
         const Cache& k = cache_[node];
         const Eigen::Matrix3d& R = R_[nd.lo];
         const Mat6 Ic = rotated(k.I, R);
-        d.P11 = rotated(k.Iinv, R);
         const Vec6& v = v_[nd.lo];
         Vec6 f = -(spatial::crf(v) * (Ic * v));
+        const Eigen::Vector3d& p1 = p_[nd.lo];
         if (fext_) {
-            const Eigen::Vector3d& p1 = p_[nd.lo];
             for (int b = nd.lo; b <= nd.hi; ++b) {  // each body's force moved to p1
                 const Vec6& fb = (*fext_)[b];
                 f.head<3>() += fb.head<3>() + (p_[b] - p1).cross(fb.tail<3>());
                 f.tail<3>() += fb.tail<3>();
             }
         }
-        d.b1 = ag_ + d.P11 * f;
+        Mat6 added = Mat6::Zero();
+        bool anyAdded = false;
+        if (anyAdded_)
+            for (int b = nd.lo; b <= nd.hi; ++b)
+                if (addedMass_[b] > 0 || addedRot_[b] > 0) {
+                    added += spatial::inertia(addedMass_[b], com_[b] - p1, addedRot_[b] * Eigen::Matrix3d::Identity());
+                    anyAdded = true;
+                }
+        if (anyAdded) {
+            d.P11 = Eigen::LLT<Mat6>(Ic + added).solve(Mat6::Identity());
+            d.b1 = d.P11 * (f + Ic * ag_);
+        } else {
+            d.P11 = rotated(k.Iinv, R);
+            d.b1 = ag_ + d.P11 * f;
+        }
         lever = R * k.lever;
     }
     // Second handle at J(hi): lever from J(lo-1).
@@ -261,7 +301,7 @@ void Dca::up(int node, const Eigen::VectorXd& tau, const std::vector<char>& rigi
     const Mat6 Wi = Eigen::LLT<Mat6>(W).solve(Mat6::Identity());
     d.beta = B.b1 - A.b2 - c_[j];
     d.WiS = Wi * S;
-    d.Dinv = 1.0 / S.dot(d.WiS);
+    d.Dinv = 1.0 / (S.dot(d.WiS) + armature_[j]);
     d.K = Wi - d.Dinv * d.WiS * d.WiS.transpose();  // = T (T^T W T)^-1 T^T, T spanning S's complement
     // f = K Phi^A_21 f1 - K Phi^B_12 f2 + g
     d.g = d.WiS * (d.Dinv * tau[j]) - d.K * d.beta;

@@ -65,6 +65,16 @@ public:
     /// Throws std::invalid_argument unless model is a valid serial chain. Keeps a reference.
     explicit Dca(const ChainModel& model);
 
+    /// Armature a_j added to each joint's inertia (N m s^2/rad or kg; size dof(), default 0): the
+    /// joint equation becomes tau_j - a_j qddot_j = S_j^T f_j. With a_j = h c_j and tau_j - c_j qdot_j
+    /// this makes joint damping c_j implicit (backward Euler): (M + h C) qddot = tau - C qdot - ...
+    void setArmature(const Eigen::VectorXd& armature);
+
+    /// Extra mass (kg, at the centre of mass) and rotational inertia (kg m^2, isotropic) per body
+    /// (index 0 ignored), seen by the solve but not by gravity or the velocity terms: with h D for
+    /// a force -D v at a body this is backward Euler in D (linearly implicit damping). Zero by default.
+    void setAddedInertia(const std::vector<double>& mass, const std::vector<double>& rotational);
+
     const std::vector<Node>& nodes() const { return nodes_; }
     int root() const { return root_; }
     const ChainModel& model() const { return model_; }
@@ -135,7 +145,9 @@ private:
     Eigen::VectorXd lastQ_;               // q of the last kinematics()
     spatial::Vec6 ag_;  // [0; g]
     const std::vector<spatial::Vec6>* fext_ = nullptr;  // during a call, or null
-    Eigen::VectorXd zeros_;
+    Eigen::VectorXd zeros_, armature_;
+    std::vector<double> addedMass_, addedRot_;
+    bool anyAdded_ = false;
 };
 
 }  // namespace protoplan::plugins::dynamics_articulated
