@@ -354,6 +354,17 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         auto t = Clock::now();
         c_.dynamics->step(state_, forces, h);
         const double dynTotal = since(t);
+        for (std::size_t b = 0; b < model_.bodies.size() && failure.empty(); ++b) {
+            const auto& s = state_.bodies[b];
+            if (model_.bodies[b].role == sdk::BodyRole::Robot &&
+                !(s.pose.position.allFinite() && s.pose.orientation.coeffs().allFinite() && s.linearVelocity.allFinite()))
+                failure = "dynamics \"" + model_.dynamics.name + "\" diverged at step " + std::to_string(previous_.step + 1) +
+                          ": body \"" + model_.bodies[b].name + "\" has a non-finite pose or velocity (try a smaller time step)";
+        }
+        if (!failure.empty()) {
+            state_ = previous_;  // keep the last finite state as the run's end
+            break;
+        }
         const double forceTime = forces.seconds() - force0;
         const double collInForces = c_.collision->stats().seconds - coll0;
         // 3. obstacles at the new time

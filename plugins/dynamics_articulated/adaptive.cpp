@@ -53,7 +53,33 @@ AdaptiveDynamics::Selection AdaptiveDynamics::select(const Options& o) const {
         queue.emplace(m, -node);
         remaining += m;
     };
-    if (n > 0) push(dca_.root());
+    // Forced joints and their ancestors first (the active set stays a connected top of the tree).
+    std::vector<char> forced(nodes.size(), 0);
+    for (int j : o.alwaysActive) {
+        if (j < 0 || j >= n) continue;
+        int node = -1;
+        for (std::size_t i = 0; i < nodes.size(); ++i)
+            if (nodes[i].joint == j) node = int(i);
+        for (; node >= 0; node = nodes[node].parent) forced[node] = 1;
+    }
+    if (n > 0) {
+        if (forced[dca_.root()]) {
+            std::vector<int> stack{dca_.root()};
+            while (!stack.empty()) {
+                const int node = stack.back();
+                stack.pop_back();
+                s.active[nodes[node].joint] = 1;
+                ++s.numActive;
+                for (int child : {nodes[node].left, nodes[node].right}) {
+                    if (nodes[child].leaf()) continue;
+                    if (forced[child]) stack.push_back(child);
+                    else push(child);
+                }
+            }
+        } else {
+            push(dca_.root());
+        }
+    }
     while (!queue.empty() && s.numActive < k && (o.mode == Mode::FixedCount || remaining > o.epsilon)) {
         const int node = -queue.top().second;
         remaining -= queue.top().first;

@@ -35,6 +35,9 @@ public:
         double epsilon = 0;  ///< Threshold: stop once remaining motion <= epsilon ((rad/s^2)^2 for A)
         int k = -1;          ///< FixedCount: number of active joints (< 0 or > n: all)
         Metric metric = Metric::Acceleration;
+        /// Joints kept active whatever their motion (a chain's feed): they and their ancestors in
+        /// the assembly tree are taken first and count towards k.
+        std::vector<int> alwaysActive;
     };
     struct Selection {
         std::vector<char> active;  ///< per joint (dof)

@@ -210,6 +210,9 @@ void ChainDynamics::selectJoints(ChainRobot& c) {
     ao.epsilon = o_.epsilon;
     ao.k = o_.activeJoints;
     ao.metric = o_.metric;
+    if (o_.feedAlwaysActive)
+        for (int j = 0; j < n; ++j)
+            if (c.model.links[j].joint == JointType::Prismatic) ao.alwaysActive.push_back(j);
     c.adaptive->computeMetrics(c.q, c.qd, c.tau, &c.fext);
     c.selection = c.adaptive->select(ao);
 }
@@ -308,14 +311,21 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
     auto normalVelocity = [&](const ContactPoint& cp) {
         return cp.normal.dot(c.v[cp.link] + c.w[cp.link].cross(cp.lever) - cp.obstacleVelocity);
     };
-    for (auto& cp : contacts_) cp.compliance = cp.invMass;
+    // Each contact's first guess: the free compliance of the rigid piece of the hybrid body its
+    // link belongs to (the link, or its rigidified subassembly), at its point along its normal.
+    for (auto& cp : contacts_) {
+        const Eigen::Vector3d point = c.frames[cp.link].translation() + cp.lever;
+        const double g = c.adaptive->dca().freeCompliance(cp.link + 1, point, cp.normal, c.selection.rigid);
+        cp.invMass = g > 0 ? g : cp.invMass;
+        cp.compliance = cp.invMass;
+    }
     // A joint's compliance (M^-1)_jj on the hybrid body, exactly: one impulse pass per limit
     // (a free-link guess can be orders of magnitude off: the joint turns all that hangs on it).
     for (auto& l : limits_) {
         std::fill(c.impulses.begin(), c.impulses.end(), spatial::Vec6::Zero());
         addJointImpulse(c, l.joint, 1.0);
         c.adaptive->dca().impulseResponse(c.q, c.impulses, c.selection.rigid, c.dqd);
-        l.invMass = l.compliance = std::max(c.dqd[l.joint], 1e-300);
+        l.invMass = l.compliance = c.dqd[l.joint];
     }
     velocities(c, c.qd);
     for (int it = 0; it < o_.contactIterations; ++it) {
@@ -336,6 +346,7 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
             any = true;
         }
         for (auto& l : limits_) {
+            if (!(l.compliance > 0)) continue;  // cannot move (welded to the base)
             l.v = l.sign * c.qd[l.joint];
             const double viol = l.target - l.v;
             // In the contacts' units: the speed it gives the child link's far end (a slider's: itself).
@@ -357,7 +368,7 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
         for (auto& cp : contacts_) {
             if (cp.delta == 0) continue;
             const double measured = (normalVelocity(cp) - cp.vn) / cp.delta;
-            if (measured > 0) cp.compliance = std::clamp(measured, 0.1 * cp.invMass, cp.invMass);
+            if (measured > 0) cp.compliance = std::clamp(measured, 0.02 * cp.invMass, cp.invMass);
         }
         for (auto& l : limits_) {
             if (l.delta == 0) continue;
@@ -476,6 +487,8 @@ sdk::ProviderInfo ChainDynamicsProvider::info() const {
         sdk::param("push_out", ParamType::Double, "fraction of a penetration removed per step").withDefault(0.2).range(0, 1),
         sdk::param("implicit_damping", ParamType::Bool, "take the soft forces' damping (-dF/dv, estimated per link by a "
                                                         "difference) implicitly, so that stiff pulls on light links stay stable")
+            .withDefault(true),
+        sdk::param("feed_always_active", ParamType::Bool, "adaptive modes keep prismatic joints (a chain's feed) active")
             .withDefault(true)};
     i.capabilities = {"chain", "contacts", "joint_limits"};
     return i;
@@ -511,6 +524,7 @@ std::unique_ptr<sdk::Dynamics> ChainDynamicsProvider::create(const sdk::SceneMod
     o.contactMargin = params.getDouble("contact_margin");
     o.pushOut = params.getDouble("push_out");
     o.implicitDamping = params.getBool("implicit_damping");
+    o.feedAlwaysActive = params.getBool("feed_always_active");
     auto chains = ChainDynamics::buildChains(model, diag);
     if (diag.hasErrors()) return nullptr;
     return std::make_unique<ChainDynamics>(model, o, std::move(chains));

@@ -81,6 +81,9 @@ Dca::Dca(const ChainModel& model) : model_(model) {
     nodes_.reserve(2 * n + 1);
     root_ = build(0, n, -1);
     data_.resize(nodes_.size());
+    leafOf_.assign(n + 1, -1);
+    for (std::size_t i = 0; i < nodes_.size(); ++i)
+        if (nodes_[i].leaf()) leafOf_[nodes_[i].lo] = int(i);
     v_.resize(n + 1), R_.resize(n + 1);
     d_.resize(n + 1), p_.resize(n + 1), com_.resize(n + 1);
     cache_.resize(nodes_.size());
@@ -91,6 +94,18 @@ Dca::Dca(const ChainModel& model) : model_(model) {
     armature_.setZero(n);
     addedMass_.assign(n + 1, 0.0);
     addedRot_.assign(n + 1, 0.0);
+}
+
+double Dca::freeCompliance(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& n, const std::vector<char>& rigid) const {
+    if (body <= 0 || body > model_.dof()) return 0;
+    int node = leafOf_[body];
+    for (int a = nodes_[node].parent; a >= 0; a = nodes_[a].parent)
+        if (!rigid.empty() && rigid[a]) node = a;  // the highest rigidified ancestor
+    if (nodes_[node].lo == 0) return 0;  // welded to the base
+    Vec6 f;
+    f.head<3>() = (p - p_[nodes_[node].lo]).cross(n);
+    f.tail<3>() = n;
+    return f.dot(data_[node].P11 * f);
 }
 
 void Dca::setAddedInertia(const std::vector<double>& mass, const std::vector<double>& rotational) {

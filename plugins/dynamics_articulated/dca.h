@@ -102,6 +102,13 @@ public:
     void impulseResponse(const Eigen::VectorXd& q, const std::vector<spatial::Vec6>& impulses,
                          const std::vector<char>& rigid, Eigen::VectorXd& dqdot);
 
+    /// After a forwardDynamics() call with these `rigid` flags: n^T Phi f for a unit force along n
+    /// (model frame) at point p on body b, Phi being the inverse inertia of the rigid piece of the
+    /// hybrid body that b belongs to (b itself, or its rigidified subassembly) as if it were free:
+    /// the normal velocity a unit impulse there would give it, an upper bound of the articulated
+    /// one (m/s per N s). 0 for the base.
+    double freeCompliance(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& n, const std::vector<char>& rigid) const;
+
 private:
     struct Data {
         spatial::Mat6 P11, P12, P21, P22;  // Phi blocks
@@ -121,6 +128,7 @@ private:
 
     const ChainModel& model_;
     std::vector<Node> nodes_;
+    std::vector<int> leafOf_;  // node of each body's leaf
     int root_ = -1;
     std::vector<Data> data_;
     // Per rigidified node: composite inertia and its inverse at J(lo-1) in body lo's frame, the
