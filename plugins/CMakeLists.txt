@@ -13,8 +13,9 @@ add_subdirectory(solver_gauss_seidel)
 add_subdirectory(sampler_waypoints)
 add_subdirectory(sampler_prm)
 add_subdirectory(sampler_raster)
+add_subdirectory(sampler_medial_axis)
 
 # Everything the host loads, for tests that run the CLI.
 add_custom_target(protoplan_plugins_all DEPENDS importer_assimp importer_procedural importer_urdf importer_moveit_scene
                   collision_fcl collision_overlap25d dynamics_rigid dynamics_articulated constraints_standard solver_gauss_seidel sampler_waypoints sampler_prm
-                  sampler_raster)
+                  sampler_raster sampler_medial_axis)

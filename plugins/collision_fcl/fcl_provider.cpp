@@ -13,13 +13,23 @@ sdk::ProviderInfo FclCollisionProvider::info() const {
     i.parameters = {sdk::param("containment", sdk::ParamType::Bool,
                                "also report a body wholly inside a closed mesh (FCL alone "
                                "tests surfaces only)")
-                        .withDefault(true)};
-    i.capabilities = {"exact", "distance", "containment", "broadphase"};
+                        .withDefault(true),
+                    sdk::param("deform_update", sdk::ParamType::Enum,
+                               "how a deforming body's BVH follows its vertices: refit (rebuilt "
+                               "when degraded) or rebuild on every update")
+                        .withDefault("refit")
+                        .oneOf({"refit", "rebuild"}),
+                    sdk::param("rebuild_factor", sdk::ParamType::Double,
+                               "rebuild a refitted BVH when its cost (node box areas over the "
+                               "mesh's box area) exceeds this factor times its cost when built")
+                        .withDefault(2.0)
+                        .atLeast(1)};
+    i.capabilities = {"exact", "distance", "containment", "broadphase", "deformable"};
     return i;
 }
 
 sdk::CollisionCapabilities FclCollisionProvider::capabilities(const sdk::ParamValues& params) const {
-    return {sdk::CollisionAccuracy::Exact, true, params.getBool("containment"), false};
+    return {sdk::CollisionAccuracy::Exact, true, params.getBool("containment"), true};
 }
 
 std::unique_ptr<sdk::CollisionWorld> FclCollisionProvider::createWorld(
@@ -33,6 +43,14 @@ std::unique_ptr<sdk::CollisionWorld> FclCollisionProvider::createWorld(
         }
     FclOptions options;
     options.containment = params.getBool("containment");
+    // Hand-built parameter sets (tests, tools) may predate these two: the defaults apply.
+    if (params.has("deform_update") && params.getString("deform_update") == "rebuild")
+        options.deformUpdate = FclOptions::DeformUpdate::Rebuild;
+    if (params.has("rebuild_factor")) options.rebuildFactor = params.getDouble("rebuild_factor");
+    if (!(options.rebuildFactor >= 1)) {
+        diag.error("/rebuild_factor", "fcl: rebuild_factor must be at least 1");
+        return nullptr;
+    }
     return makeFclWorld(model, options);
 }
 

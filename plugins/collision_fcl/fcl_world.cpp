@@ -3,10 +3,13 @@
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/utility.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <limits>
 #include <map>
+#include <stdexcept>
 #include <unordered_set>
 
 namespace protoplan::plugins::collision_fcl {
@@ -23,6 +26,98 @@ std::shared_ptr<Bvh> buildBvh(const sdk::Mesh& mesh) {
     bvh->addSubModel(mesh.vertices, tris);
     bvh->endModel();
     return bvh;
+}
+
+// Cost of a hierarchy (FclDeformStats::quality): the oriented boxes' surface areas summed over
+// every node, over the surface area of the vertices' axis-aligned box.
+double bvhQuality(const Bvh& bvh, const std::vector<sdk::Vec3>& vertices) {
+    double sum = 0;
+    for (int i = 0; i < bvh.getNumBVs(); ++i) {
+        const auto& e = bvh.getBV(i).bv.obb.extent;  // half extents
+        sum += 8 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]);
+    }
+    sdk::Aabb box;
+    for (const auto& v : vertices) box.extend(v);
+    const sdk::Vec3 d = box.extents();
+    const double area = 2 * (d.x() * d.y() + d.y() * d.z() + d.z() * d.x());
+    return area > 0 ? sum / area : 0;
+}
+
+// The rectangle-swept sphere around an oriented box: the rectangle spans the box's two longest
+// axes through its centre, the radius is the half extent along the third (every point of the box
+// projects into the rectangle and lies within that half extent of it).
+fcl::RSSd rssAround(const fcl::OBBd& b) {
+    int i0 = 0, i1 = 1, i2 = 2;
+    if (b.extent[i0] < b.extent[i1]) std::swap(i0, i1);
+    if (b.extent[i1] < b.extent[i2]) std::swap(i1, i2);
+    if (b.extent[i0] < b.extent[i1]) std::swap(i0, i1);
+    fcl::RSSd r;
+    r.axis.col(0) = b.axis.col(i0);
+    r.axis.col(1) = b.axis.col(i1);
+    r.axis.col(2) = r.axis.col(0).cross(r.axis.col(1));
+    r.l[0] = 2 * b.extent[i0];
+    r.l[1] = 2 * b.extent[i1];
+    r.r = b.extent[i2];
+    r.To = b.To - b.extent[i0] * r.axis.col(0) - b.extent[i1] * r.axis.col(1);
+    return r;
+}
+
+// Refits an inner node around its children's boxes, keeping the node's own axes (those of the
+// tree as built): centre and extents from the children's 16 corners projected on them. Cheap
+// (no eigen-decomposition per node) and enclosing; how far the kept axes drift from a good fit
+// shows in the tree's cost. FCL's own merges are not used: its RSS::operator+ (0.7) takes the
+// third axis from the wrong operand, a non-orthogonal frame whose distance bounds cull the true
+// closest pair.
+void refitInner(fcl::OBBRSSd& bv, const fcl::OBBd& a, const fcl::OBBd& b) {
+    const fcl::Matrix3d& axis = bv.obb.axis;
+    fcl::Vector3d lo = fcl::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const fcl::OBBd* c : {&a, &b}) {
+        const fcl::Vector3d centre = axis.transpose() * c->To;
+        const fcl::Matrix3d m = axis.transpose() * c->axis;  // the child's axes in the node's frame
+        const fcl::Vector3d reach = m.cwiseAbs() * c->extent;
+        lo = lo.cwiseMin(centre - reach);
+        hi = hi.cwiseMax(centre + reach);
+    }
+    bv.obb.To = axis * (0.5 * (lo + hi));
+    bv.obb.extent = 0.5 * (hi - lo);
+    bv.rss = rssAround(bv.obb);
+}
+
+// Bottom-up refit over the BVH's current vertices: leaves boxed in their triangle's frame, inner
+// nodes to their children (children always come after their parent in FCL's node array).
+void refitBottomUp(Bvh& bvh) {
+    for (int i = bvh.getNumBVs() - 1; i >= 0; --i) {
+        auto& node = bvh.getBV(i);
+        if (node.isLeaf()) {
+            const fcl::Triangle& t = bvh.tri_indices[-(node.first_child + 1)];
+            const fcl::Vector3d p[3] = {bvh.vertices[t[0]], bvh.vertices[t[1]], bvh.vertices[t[2]]};
+            fcl::fit(p, 3, node.bv.obb);  // the triangle's own frame, closed form
+            node.bv.rss = rssAround(node.bv.obb);
+        } else {
+            refitInner(node.bv, bvh.getBV(node.leftChild()).bv.obb, bvh.getBV(node.rightChild()).bv.obb);
+        }
+    }
+}
+
+// Replaces the BVH's vertices, then refits or rebuilds it. A rebuild goes through FCL's update
+// calls (its tree builder is private) with the previous frame dropped: FCL fits every box of an
+// updated model around both frames (for continuous collision, which this world does not use,
+// and with the faulty RSS merge), and with no previous frame its boxes fit the current one.
+void updateBvh(Bvh& bvh, const std::vector<sdk::Vec3>& vertices, bool refit) {
+    if (refit) {
+        std::copy(vertices.begin(), vertices.end(), bvh.vertices);
+        refitBottomUp(bvh);
+    } else {
+        bvh.beginUpdateModel();
+        bvh.updateSubModel(vertices);
+        delete[] bvh.prev_vertices;  // allocated by FCL with new[]
+        bvh.prev_vertices = nullptr;
+        bvh.endUpdateModel(false, false);  // build the tree (and fit each node top-down)
+        // Boxes as a refit makes them, so the cost measured now is what later refits compare
+        // with: equal for the same shape, however it was scaled or moved.
+        refitBottomUp(bvh);
+    }
+    bvh.computeLocalAABB();
 }
 
 std::uint64_t pairKey(int a, int b) {
@@ -46,6 +141,7 @@ public:
             }
             objects_.back()->setUserData(reinterpret_cast<void*>(std::intptr_t(i)));
             world_.emplace_back();
+            deform_.emplace_back();
         }
         for (const auto& [a, b] : model.collisionPairs) allowed_.insert(pairKey(a, b));
         std::vector<fcl::CollisionObjectd*> raw;
@@ -56,7 +152,14 @@ public:
     }
 
     sdk::CollisionCapabilities capabilities() const override {
-        return {sdk::CollisionAccuracy::Exact, true, options_.containment, false};
+        return {sdk::CollisionAccuracy::Exact, true, options_.containment, true};
+    }
+
+    FclDeformStats deformStats(int body) const {
+        if (body < 0 || body >= int(deform_.size())) throw std::invalid_argument("fclDeformStats: no body " + std::to_string(body));
+        FclDeformStats st;
+        if (const auto& d = deform_[std::size_t(body)]) st = d->stats;
+        return st;
     }
 
 protected:
@@ -67,6 +170,40 @@ protected:
 
     void doUpdateBody(int body, const sdk::Pose& pose) override {
         place(body, pose);
+        broadPhaseStale_ = true;
+    }
+
+    // The body gets a BVH of its own on its first update (its mesh may be shared with others),
+    // then each update refits it bottom-up; when the refitted tree's cost exceeds rebuildFactor
+    // times its cost after the last rebuild, it is rebuilt from the current vertices.
+    void doUpdateVertices(int body, std::span<const sdk::Vec3> vertices) override {
+        auto& d = deform_[std::size_t(body)];
+        const bool first = !d;
+        if (first) {
+            d = std::make_unique<Deforming>();
+            d->mesh = std::make_shared<sdk::Mesh>(*model().bodies[std::size_t(body)].mesh);
+        }
+        d->mesh->vertices.assign(vertices.begin(), vertices.end());
+        auto& st = d->stats;
+        st.deformed = true;
+        ++st.updates;
+        if (first) {
+            d->bvh = buildBvh(*d->mesh);
+            replaceObject(body, d->bvh);
+        }
+        bool rebuild = first || options_.deformUpdate == FclOptions::DeformUpdate::Rebuild;
+        if (!rebuild) {
+            updateBvh(*d->bvh, d->mesh->vertices, true);
+            ++st.refits;
+            st.quality = bvhQuality(*d->bvh, d->mesh->vertices);
+            rebuild = st.quality > options_.rebuildFactor * st.baseline;
+        }
+        if (rebuild) {
+            updateBvh(*d->bvh, d->mesh->vertices, false);
+            ++st.rebuilds;
+            st.quality = st.baseline = bvhQuality(*d->bvh, d->mesh->vertices);
+        }
+        objects_[std::size_t(body)]->computeAABB();
         broadPhaseStale_ = true;
     }
 
@@ -120,6 +257,30 @@ protected:
     }
 
 private:
+    struct Deforming {
+        std::shared_ptr<Bvh> bvh;
+        std::shared_ptr<sdk::Mesh> mesh;  ///< the current vertices, the model's triangles
+        FclDeformStats stats;
+    };
+
+    // The mesh a body has now: its deformed one, else the model's.
+    const sdk::Mesh& meshOf(int body) const {
+        const auto& d = deform_[std::size_t(body)];
+        return d ? *d->mesh : *model().bodies[std::size_t(body)].mesh;
+    }
+
+    // FCL objects cannot change geometry: a new object takes the old one's place, pose and
+    // slot in the broad phase.
+    void replaceObject(int body, const std::shared_ptr<Bvh>& geom) {
+        auto& old = objects_[std::size_t(body)];
+        auto fresh = std::make_unique<fcl::CollisionObjectd>(geom);
+        fresh->setUserData(old->getUserData());
+        manager_.unregisterObject(old.get());
+        old = std::move(fresh);
+        place(body, world_[std::size_t(body)]);
+        manager_.registerObject(old.get());
+    }
+
     void place(int i, const sdk::Pose& pose) {
         world_[i] = pose;
         objects_[i]->setTransform(pose.orientation.toRotationMatrix(), pose.position);
@@ -177,10 +338,11 @@ private:
             const fcl::AABBd& bi = objects_[inner]->getAABB();
             const fcl::AABBd& bo = objects_[outer]->getAABB();
             if (!bo.contain(bi)) continue;
-            const sdk::Vec3 v = world_[inner].transformPoint(model().bodies[inner].mesh->vertices.front());
+            const sdk::Mesh& outerMesh = meshOf(outer);
+            const sdk::Vec3 v = world_[inner].transformPoint(meshOf(inner).vertices.front());
             const sdk::Vec3 local = world_[outer].inverseTransformPoint(v);
-            if (!sdk::containsPoint(*ob.mesh, local)) continue;
-            const sdk::Vec3 surface = world_[outer].transformPoint(sdk::closestSurfacePoint(*ob.mesh, local));
+            if (!sdk::containsPoint(outerMesh, local)) continue;
+            const sdk::Vec3 surface = world_[outer].transformPoint(sdk::closestSurfacePoint(outerMesh, local));
             c.bodyA = a;
             c.bodyB = b;
             c.point = v;
@@ -196,6 +358,7 @@ private:
     FclOptions options_;
     std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects_;
     std::vector<sdk::Pose> world_;
+    std::vector<std::unique_ptr<Deforming>> deform_;  ///< per body; null until it first deforms
     std::unordered_set<std::uint64_t> allowed_;
     fcl::DynamicAABBTreeCollisionManagerd manager_;
     std::vector<std::pair<int, int>> candidates_;
@@ -207,6 +370,12 @@ private:
 std::unique_ptr<sdk::CollisionWorld> makeFclWorld(const sdk::SceneModel& model,
                                                   const FclOptions& options) {
     return std::make_unique<FclWorld>(model, options);
+}
+
+FclDeformStats fclDeformStats(const sdk::CollisionWorld& world, int body) {
+    const auto* w = dynamic_cast<const FclWorld*>(&world);
+    if (!w) throw std::invalid_argument("fclDeformStats: not a world of the \"fcl\" backend");
+    return w->deformStats(body);
 }
 
 }  // namespace protoplan::plugins::collision_fcl

@@ -5,6 +5,11 @@ target_compile_definitions(bench_collision PRIVATE PROTOPLAN_SOURCE_DIR="${PROJE
 target_include_directories(bench_collision PRIVATE ${PROJECT_SOURCE_DIR}/sdk/testing/include)
 target_link_libraries(bench_collision PRIVATE collision_fcl_core importer_assimp_core benchmark::benchmark)
 
+# A deforming 320-triangle sphere against plates of 2k..80k triangles: BVH refit vs rebuild.
+add_executable(bench_fcl_refit bench_fcl_refit.cpp)
+target_include_directories(bench_fcl_refit PRIVATE ${PROJECT_SOURCE_DIR}/sdk/testing/include)
+target_link_libraries(bench_fcl_refit PRIVATE collision_fcl_core benchmark::benchmark)
+
 # The "overlap25d" backend (OSMesa occlusion queries) side by side with "fcl".
 add_executable(bench_overlap25d bench_overlap25d.cpp)
 target_include_directories(bench_overlap25d PRIVATE ${PROJECT_SOURCE_DIR}/sdk/testing/include)

@@ -1,7 +1,9 @@
 #include "fcl_provider.h"
+#include "fcl_world.h"
 #include "assimp_importer.h"
 #include "protoplan/testing/collision_conformance.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace {
@@ -91,6 +93,205 @@ TEST(FclContainment, WithoutTheContainmentTestFclMissesABodyInside) {
     // its distance to the nearest face is in [0.5 - 0.1, 0.5 - 0.1 / sqrt(3)].
     EXPECT_GE(res.contacts[0].depth, 0.4 - 1e-9);
     EXPECT_LE(res.contacts[0].depth, 0.5 - 0.1 / std::sqrt(3.0) + 1e-9);
+}
+
+}  // namespace
+
+// ---- Deforming meshes: updateVertices() refits the body's own BVH, rebuilt when degraded ----
+
+namespace {
+
+using plugins::collision_fcl::fclDeformStats;
+using protoplan::testing::at;
+
+const sdk::Mesh kRestSphere = sdk::makeIcosphere(0.1, 2);  // 320 triangles
+
+// A deformable sphere (body 0) among a plate, a block and a small box, all paired with it.
+sdk::SceneModel deformScene(const sdk::Mesh& robot) {
+    sdk::SceneModel m;
+    m.bodies.push_back(makeTestBody("sphere", robot, {}, true));
+    m.bodies.push_back(makeTestBody("plate", sdk::makeBox({0.8, 0.8, 0.05}), at(0, 0, -0.25), false));
+    m.bodies.push_back(makeTestBody("block", sdk::makeBox({0.1, 0.1, 0.1}), at(0.3, 0, 0), false));
+    m.bodies.push_back(makeTestBody("small", sdk::makeBox({0.04, 0.04, 0.04}), at(0, 0.3, 0), false));
+    protoplan::testing::addAllPairs(m);
+    return m;
+}
+
+sdk::Mesh withVertices(std::vector<sdk::Vec3> v) {
+    sdk::Mesh m = kRestSphere;
+    m.vertices = std::move(v);
+    return m;
+}
+
+std::vector<sdk::Vec3> scaledRest(double s) {
+    std::vector<sdk::Vec3> v = kRestSphere.vertices;
+    for (auto& p : v) p *= s;
+    return v;
+}
+
+std::unique_ptr<sdk::CollisionWorld> fclWorld(const sdk::SceneModel& m, nlohmann::json params = nlohmann::json::object()) {
+    params["containment"] = true;
+    sdk::Diagnostics d;
+    auto w = plugins::collision_fcl::FclCollisionProvider().createWorld(m, sdk::ParamValues(params), d);
+    EXPECT_TRUE(w) << d.format();
+    return w;
+}
+
+// `deformed` (body 0 updated to `vertices`) answers like a world built from the deformed mesh,
+// with the sphere at a row of positions through the obstacles: the same colliding pairs (explicit
+// pairs and broad phase) and the same distances (the same triangles: to rounding).
+void expectSameAsRebuilt(sdk::CollisionWorld& deformed, const std::vector<sdk::Vec3>& vertices, int* collisions = nullptr) {
+    const sdk::SceneModel freshModel = deformScene(withVertices(vertices));
+    auto fresh = fclWorld(freshModel);
+    for (double x = -0.4; x <= 0.4 + 1e-12; x += 0.05)
+        for (double y : {0.0, 0.25}) {
+            const sdk::Pose p = at(x, y, 0.02 * x);
+            deformed.updateBody(0, p);
+            fresh->updateBody(0, p);
+            for (bool broad : {false, true}) {
+                sdk::CollisionRequest req;
+                if (!broad) req.pairs = {{0, 1}, {0, 2}, {0, 3}};
+                sdk::CollisionResult a, b;
+                deformed.collide(req, a);
+                fresh->collide(req, b);
+                EXPECT_EQ(a.collidingPairs, b.collidingPairs) << "x " << x << " y " << y << (broad ? " broad phase" : "");
+                if (collisions && !broad) *collisions += int(a.collidingPairs.size());
+            }
+            sdk::DistanceResult da, db;
+            deformed.distance({{{0, 1}, {0, 2}, {0, 3}}, true}, da);
+            fresh->distance({{{0, 1}, {0, 2}, {0, 3}}, true}, db);
+            ASSERT_EQ(da.pairs.size(), db.pairs.size());
+            for (std::size_t k = 0; k < da.pairs.size(); ++k) {
+                EXPECT_EQ(da.pairs[k].penetrating, db.pairs[k].penetrating) << "x " << x << " pair " << k;
+                EXPECT_NEAR(da.pairs[k].distance, db.pairs[k].distance, 1e-12) << "x " << x << " pair " << k;
+            }
+        }
+}
+
+TEST(FclDeformable, DeclaresTheCapability) {
+    const auto caps = plugins::collision_fcl::FclCollisionProvider().capabilities(sdk::ParamValues(nlohmann::json{{"containment", true}}));
+    EXPECT_TRUE(caps.deformable);
+    const sdk::SceneModel m = deformScene(kRestSphere);
+    auto w = fclWorld(m);
+    EXPECT_TRUE(w->capabilities().deformable);
+    EXPECT_FALSE(fclDeformStats(*w, 0).deformed);
+    EXPECT_THROW(w->updateVertices(0, std::vector<sdk::Vec3>(3)), std::invalid_argument);  // count checked by the SDK
+}
+
+TEST(FclDeformable, InflatingSphereAnswersLikeAWorldBuiltFromTheDeformedMesh) {
+    const sdk::SceneModel m = deformScene(kRestSphere);
+    auto w = fclWorld(m);
+    int collisions = 0;
+    int updates = 0;
+    for (double s : {1.0, 1.5, 2.0, 3.0, 0.5, 4.0}) {
+        const auto v = scaledRest(s);
+        w->updateVertices(0, v);
+        ++updates;
+        expectSameAsRebuilt(*w, v, &collisions);
+        // Uniform inflation keeps the tree's scale-free cost (up to the box fits' sensitivity to
+        // rounding where a node's points have nearly equal principal moments, a few per cent):
+        // refitted every time, never rebuilt.
+        const auto st = fclDeformStats(*w, 0);
+        EXPECT_EQ(st.updates, updates);
+        EXPECT_EQ(st.rebuilds, 1);
+        EXPECT_EQ(st.refits, updates - 1);
+        EXPECT_NEAR(st.quality / st.baseline, 1, 0.1) << "scale " << s;
+    }
+    EXPECT_GT(collisions, 10);  // the row of positions does meet the obstacles
+    // At radius 0.4 the small box (corners within 0.3213 m of the centre; the icosphere's
+    // facets are at least 0.4 cos(21°) = 0.373 m from it) lies wholly inside: containment is
+    // tested on the deformed mesh, not the rest one.
+    w->updateBody(0, at(0, 0, 0));
+    sdk::CollisionResult res;
+    w->collide({{{0, 3}}, true}, res);
+    ASSERT_TRUE(res.colliding());
+    ASSERT_EQ(res.contacts.size(), 1u);
+    // The contact is the small box's vertex inside the sphere, its depth the vertex's distance
+    // to the sphere's surface: between 0.4 cos(21°) - 0.3213 and 0.4 - (0.3 - 0.02 sqrt(3)).
+    EXPECT_GT(res.contacts[0].depth, 0.4 * std::cos(21 * M_PI / 180) - 0.3213);
+    EXPECT_LT(res.contacts[0].depth, 0.1 + 0.02 * std::sqrt(3.0));
+}
+
+TEST(FclDeformable, MovingVerticesAnswerLikeAWorldBuiltFromTheDeformedMesh) {
+    const sdk::SceneModel m = deformScene(kRestSphere);
+    auto w = fclWorld(m);
+    sdk::Rng rng(7);
+    for (int step = 0; step < 4; ++step) {
+        // A bulge growing along +x and a few millimetres of noise on every vertex.
+        std::vector<sdk::Vec3> v = kRestSphere.vertices;
+        for (auto& p : v) {
+            p.x() *= 1 + 0.5 * step * std::max(0.0, p.x() / 0.1);
+            p += 0.003 * sdk::Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        }
+        w->updateVertices(0, v);
+        expectSameAsRebuilt(*w, v);
+    }
+}
+
+// The upper half of the sphere lifted off by 1 m (ten radii), the equator's triangles stretched
+// across the gap: nodes of the rest shape's tree that hold triangles of both halves now span the
+// gap, while a tree built for the new shape keeps the halves apart.
+std::vector<sdk::Vec3> split() {
+    std::vector<sdk::Vec3> v = kRestSphere.vertices;
+    for (auto& p : v)
+        if (p.z() > 1e-9) p.z() += 1.0;
+    return v;
+}
+
+TEST(FclDeformable, RebuildsWhenRefittingHasDegradedTheTree) {
+    const sdk::SceneModel m = deformScene(kRestSphere);
+    // With an unreachable factor the refitted tree is kept: its cost shows the degradation.
+    auto keep = fclWorld(m, {{"rebuild_factor", 1e9}});
+    keep->updateVertices(0, scaledRest(1.0));
+    keep->updateVertices(0, split());
+    const auto kept = fclDeformStats(*keep, 0);
+    EXPECT_EQ(kept.rebuilds, 1);
+    EXPECT_GT(kept.quality, 2 * kept.baseline) << kept.quality << " vs " << kept.baseline;
+    expectSameAsRebuilt(*keep, split());  // a degraded tree is slower, never wrong
+
+    // With the default factor (2) the same update rebuilds, and the rebuilt tree's cost is the
+    // baseline again.
+    auto w = fclWorld(m);
+    w->updateVertices(0, scaledRest(1.0));
+    w->updateVertices(0, scaledRest(1.2));
+    EXPECT_EQ(fclDeformStats(*w, 0).rebuilds, 1);
+    w->updateVertices(0, split());
+    const auto st = fclDeformStats(*w, 0);
+    EXPECT_EQ(st.updates, 3);
+    EXPECT_EQ(st.refits, 2);
+    EXPECT_EQ(st.rebuilds, 2);
+    EXPECT_EQ(st.quality, st.baseline);
+    EXPECT_LT(st.baseline, kept.quality / 2);
+    expectSameAsRebuilt(*w, split());
+
+    // deform_update "rebuild" rebuilds on every update.
+    auto always = fclWorld(m, {{"deform_update", "rebuild"}});
+    for (double s : {1.0, 1.1, 1.2}) always->updateVertices(0, scaledRest(s));
+    const auto as = fclDeformStats(*always, 0);
+    EXPECT_EQ(as.rebuilds, 3);
+    EXPECT_EQ(as.refits, 0);
+    expectSameAsRebuilt(*always, scaledRest(1.2));
+}
+
+TEST(FclDeformable, BodiesSharingAMeshDeformApart) {
+    // Two obstacles with the same mesh share one BVH; deforming a robot with that mesh too
+    // must leave them as they are.
+    sdk::SceneModel m;
+    m.bodies.push_back(makeTestBody("sphere", kRestSphere, {}, true));
+    m.bodies.push_back(makeTestBody("twin", kRestSphere, at(0.5, 0, 0), false));
+    protoplan::testing::addAllPairs(m);
+    auto w = fclWorld(m);
+    w->updateVertices(0, scaledRest(4.5));  // radius 0.45: reaches the twin at 0.5 (radius 0.1)
+    sdk::CollisionResult res;
+    w->collide({{{0, 1}}, false}, res);
+    EXPECT_TRUE(res.colliding());
+    sdk::DistanceResult d;
+    w->updateBody(0, at(-0.3, 0, 0));
+    w->distance({{{0, 1}}, false}, d);
+    // Sphere of radius 0.45 at -0.3, the twin of radius 0.1 at 0.5: 0.25 apart (a twin
+    // inflated with the robot would overlap it); facets lie within 3 % of the radii.
+    EXPECT_NEAR(d.pairs[0].distance, 0.25, 0.02);
+    EXPECT_FALSE(fclDeformStats(*w, 1).deformed);
 }
 
 }  // namespace
