@@ -264,6 +264,42 @@ void ChainDynamics::findContacts(ChainRobot& c, const sdk::RunState& state, doub
     }
 }
 
+void ChainDynamics::lockJoints(ChainRobot& c) {
+    // Joints leaving the active set stop as in a perfectly inelastic joint collision: impulses mu
+    // on them, on the hybrid body of the old and new active joints, with M^-1 S mu cancelling
+    // their rates. Zeroing a rate alone would jolt everything that hangs on the joint (it can
+    // raise the kinetic energy); the projection can only lower it.
+    const int n = c.model.dof();
+    std::vector<int> leaving;
+    for (int j = 0; j < n; ++j)
+        if (!c.selection.active[j] && c.qd[j] != 0) leaving.push_back(j);
+    if (!leaving.empty() && !c.wasActive.empty() && leaving.size() <= 256) {
+        const auto& nodes = c.adaptive->dca().nodes();
+        std::vector<char> rigid(nodes.size(), 0);
+        for (std::size_t i = 0; i < nodes.size(); ++i)
+            rigid[i] = !nodes[i].leaf() && !c.selection.active[nodes[i].joint] && !c.wasActive[nodes[i].joint];
+        const int m = int(leaving.size());
+        Eigen::MatrixXd cols(n, m);
+        for (int k = 0; k < m; ++k) {
+            std::fill(c.impulses.begin(), c.impulses.end(), spatial::Vec6::Zero());
+            addJointImpulse(c, leaving[k], 1.0);
+            c.adaptive->dca().impulseResponse(c.q, c.impulses, rigid, c.dqd);
+            cols.col(k) = c.dqd;
+        }
+        Eigen::MatrixXd G(m, m);
+        Eigen::VectorXd rate(m);
+        for (int i = 0; i < m; ++i) {
+            rate[i] = c.qd[leaving[i]];
+            for (int k = 0; k < m; ++k) G(i, k) = cols(leaving[i], k);
+        }
+        const Eigen::VectorXd mu = G.ldlt().solve(-rate);
+        if (mu.allFinite()) c.qd += cols * mu;
+    }
+    for (int j = 0; j < n; ++j)
+        if (!c.selection.active[j]) c.qd[j] = 0;
+    c.wasActive = c.selection.active;
+}
+
 void ChainDynamics::findLimits(ChainRobot& c, double h) {
     // A limited joint within reach of a limit this step (at its current rate, or one limit-band)
     // gets a unilateral joint constraint s qdot >= s (limit - q) / h, s = +1 at the lower limit.
@@ -305,8 +341,10 @@ void ChainDynamics::addJointImpulse(ChainRobot& c, int j, double mu) {
 
 void ChainDynamics::solveContacts(ChainRobot& c, double h) {
     if (contacts_.empty() && limits_.empty()) return;
-    std::vector<int> perLink(c.model.dof(), 0);
-    for (const auto& cp : contacts_) ++perLink[cp.link];
+    // Jacobi: the contacts on one rigid piece of the hybrid body (a link, or a rigidified
+    // subassembly) share its correction, or together they would push it several times too far.
+    std::vector<int> perPiece(c.adaptive->dca().nodes().size(), 0);
+    for (auto& cp : contacts_) ++perPiece[cp.piece = c.adaptive->dca().pieceOf(cp.link + 1, c.selection.rigid)];
     const double tolerance = 1e-6 / h;  // normal velocity, m/s: 1 um per step
     auto normalVelocity = [&](const ContactPoint& cp) {
         return cp.normal.dot(c.v[cp.link] + c.w[cp.link].cross(cp.lever) - cp.obstacleVelocity);
@@ -336,8 +374,7 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
             cp.vn = normalVelocity(cp);
             const double viol = cp.target - cp.vn;
             if (viol > worst) worst = viol;
-            // Jacobi: the link's contacts share the correction.
-            cp.delta = std::max(-cp.lambda, viol / (cp.compliance * perLink[cp.link]));
+            cp.delta = std::max(-cp.lambda, viol / (cp.compliance * perPiece[cp.piece]));
             if (cp.delta == 0) continue;
             cp.lambda += cp.delta;
             auto& J = c.impulses[cp.link + 1];  // body = link + 1, at the link origin
@@ -425,8 +462,7 @@ void ChainDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, do
             c.armatureStep = h;
         }
         selectJoints(c);
-        for (int j = 0; j < n; ++j)
-            if (!c.selection.active[j]) c.qd[j] = 0;
+        lockJoints(c);
         c.adaptive->reducedAccelerations(c.q, c.qd, c.tau, c.selection, c.qdd, &c.fext);
         for (int j = 0; j < n; ++j)
             if (c.selection.active[j]) c.qd[j] += h * c.qdd[j];

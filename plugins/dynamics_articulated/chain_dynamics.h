@@ -11,7 +11,9 @@
 //     added inertia h D at the link (explicitly, a gain D on a link of effective mass m/4 would
 //     need D h < m/2); joint damping -c qdot, implicit as joint armature h c;
 //  2. adaptive selection (every `reprioritize_every` steps) from the metrics of the state; the
-//     inactive joints get qdot = 0 and their subtrees are rigidified;
+//     inactive joints get qdot = 0 — joints leaving the active set through joint impulses that
+//     stop them as an inelastic lock would (the rest of the chain takes the momentum) — and
+//     their subtrees are rigidified;
 //  3. reduced accelerations, qdot += h qddot on the active joints;
 //  4. contacts: every link is a swept sphere (its axis segment, shell radius covering its mesh)
 //     tested against the obstacles' surfaces; each contact with gap g (m) and normal velocity
@@ -67,6 +69,7 @@ struct ChainRobot {
     std::vector<int> samples;    ///< points along the axis tested per link
     std::vector<std::vector<int>> obstacles;  ///< per link: obstacle indices it may touch
     AdaptiveDynamics::Selection selection;
+    std::vector<char> wasActive;  ///< active joints of the previous step
     Eigen::VectorXd q, qd, qdd, dqd, tau;
     std::vector<spatial::Vec6> fext, impulses;
     std::vector<Eigen::Isometry3d> frames;  ///< model frame
@@ -100,12 +103,14 @@ private:
     };
     struct ContactPoint {
         int link, obstacle;  ///< link index, obstacle body
+        int piece = -1;      ///< assembly node of its rigid piece of the hybrid body
         Eigen::Vector3d normal, lever;  ///< model frame: from the obstacle towards the link; point - link origin
         double gap, target, invMass, lambda = 0;
         double compliance = 0, vn = 0, delta = 0;  ///< solver scratch
         sdk::Vec3 worldPoint, obstacleVelocity;
     };
     void selectJoints(ChainRobot& c);
+    void lockJoints(ChainRobot& c);
     void estimateDamping(const sdk::RunState& state, const sdk::ForceField& forces);
     void positions(ChainRobot& c);  ///< link frames from q (rotations of unchanged joints reused)
     void velocities(ChainRobot& c, const Eigen::VectorXd& qd);

@@ -96,11 +96,16 @@ Dca::Dca(const ChainModel& model) : model_(model) {
     addedRot_.assign(n + 1, 0.0);
 }
 
-double Dca::freeCompliance(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& n, const std::vector<char>& rigid) const {
-    if (body <= 0 || body > model_.dof()) return 0;
+int Dca::pieceOf(int body, const std::vector<char>& rigid) const {
     int node = leafOf_[body];
     for (int a = nodes_[node].parent; a >= 0; a = nodes_[a].parent)
         if (!rigid.empty() && rigid[a]) node = a;  // the highest rigidified ancestor
+    return node;
+}
+
+double Dca::freeCompliance(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& n, const std::vector<char>& rigid) const {
+    if (body <= 0 || body > model_.dof()) return 0;
+    const int node = pieceOf(body, rigid);
     if (nodes_[node].lo == 0) return 0;  // welded to the base
     Vec6 f;
     f.head<3>() = (p - p_[nodes_[node].lo]).cross(n);

@@ -108,6 +108,8 @@ public:
     /// the normal velocity a unit impulse there would give it, an upper bound of the articulated
     /// one (m/s per N s). 0 for the base.
     double freeCompliance(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& n, const std::vector<char>& rigid) const;
+    /// The assembly node of that rigid piece: body b's leaf or its highest rigidified ancestor.
+    int pieceOf(int body, const std::vector<char>& rigid) const;
 
 private:
     struct Data {
