@@ -357,7 +357,8 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         for (std::size_t b = 0; b < model_.bodies.size() && failure.empty(); ++b) {
             const auto& s = state_.bodies[b];
             if (model_.bodies[b].role == sdk::BodyRole::Robot &&
-                !(s.pose.position.allFinite() && s.pose.orientation.coeffs().allFinite() && s.linearVelocity.allFinite()))
+                !(s.pose.position.allFinite() && s.pose.orientation.coeffs().allFinite() && s.linearVelocity.allFinite() &&
+                  s.angularVelocity.allFinite()))
                 failure = "dynamics \"" + model_.dynamics.name + "\" diverged at step " + std::to_string(previous_.step + 1) +
                           ": body \"" + model_.bodies[b].name + "\" has a non-finite pose or velocity (try a smaller time step)";
         }

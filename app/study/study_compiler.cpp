@@ -377,6 +377,11 @@ void StudyCompiler::robot(const nlohmann::json& j, const std::string& ptr, std::
     sdk::Robot robot;
     robot.name = name;
     robot.type = v.getString("type");
+    if (robot.type == "chain") {
+        diag_.error(childPointer(ptr, "type"), owner + ": a robot of type chain is described by a \"chain\" object "
+                                                       "({links, link_length, radius, ...}), not a mesh");
+        return;
+    }
     sdk::Body body;
     body.name = name;
     body.role = sdk::BodyRole::Robot;
@@ -666,6 +671,23 @@ void StudyCompiler::chainRobot(const nlohmann::json& j, const std::string& ptr, 
     const sdk::Pose base = sdk::parsePose(v.get("base"), childPointer(ptr, "base"), owner + " base", {}, diag_);
     if (diag_.errorCount() != before) return;
 
+    // The goal first: nothing is added to the model unless the whole robot is valid.
+    const std::string gptr = childPointer(ptr, "goal");
+    const std::vector<sdk::ParamSpec> gs = {
+        param("tolerance", ParamType::Double, "tip position tolerance").withDefault(1e-2).above(0).inUnit("m"),
+        param("hold_time", ParamType::Double, "stay within tolerance this long before the goal counts").withDefault(0.0).atLeast(0).inUnit("s")};
+    if (!v.get("goal").contains("position")) diag_.error(gptr, owner + " goal needs \"position\" (the chain's tip, m)");
+    for (const char* k : {"rpy", "rpy_deg", "quaternion_wxyz"})
+        if (v.get("goal").contains(k))
+            diag_.error(childPointer(gptr, k), owner + " goal: a chain's goal is a tip position; it has no orientation");
+    sdk::ParamValues g;
+    const sdk::Pose goal = sdk::parsePose(v.get("goal"), gptr, owner + " goal", gs, diag_, &g);
+    if (diag_.errorCount() != before) return;
+    if (std::find(names_.bodies.begin(), names_.bodies.end(), name + "/link_0") != names_.bodies.end()) {
+        diag_.error(childPointer(ptr, "name"), "duplicate name \"" + name + "\"; robots and obstacles need unique names");
+        return;
+    }
+
     auto mesh = std::make_shared<sdk::Mesh>();
     for (int e = 0; e < 2; ++e)
         for (int s = 0; s < sides; ++s) {
@@ -734,14 +756,6 @@ void StudyCompiler::chainRobot(const nlohmann::json& j, const std::string& ptr, 
     robot.waypoints = v.getVec3List("waypoints");
     robot.options = {{"links", n}, {"link_length", L}, {"radius", r}, {"link_mass", m}, {"sides", sides},
                      {"bend_limit_rad", limit}, {"insertion", travel}};
-    const std::string gptr = childPointer(ptr, "goal");
-    const std::vector<sdk::ParamSpec> gs = {
-        param("tolerance", ParamType::Double, "tip position tolerance").withDefault(1e-2).above(0).inUnit("m"),
-        param("hold_time", ParamType::Double, "stay within tolerance this long before the goal counts").withDefault(0.0).atLeast(0).inUnit("s")};
-    if (!v.get("goal").contains("position")) diag_.error(gptr, owner + " goal needs \"position\" (the chain's tip, m)");
-    sdk::ParamValues g;
-    const sdk::Pose goal = sdk::parsePose(v.get("goal"), gptr, owner + " goal", gs, diag_, &g);
-    if (diag_.errorCount() != before) return;
     robot.goal.position = goal.position;
     robot.goal.local = sdk::Pose{goal.position, sdk::Quat::Identity()};
     robot.goal.positionTolerance = g.getDouble("tolerance");

@@ -22,6 +22,53 @@ double vertexMotion(const sdk::Body& body, const sdk::Pose& a, const sdk::Pose& 
     return (b.position - a.position).norm() + sdk::angleBetween(a.orientation, b.orientation) * reach;
 }
 
+// A chain robot's links between two recorded states, moved through the joint positions
+// interpolated linearly (the way the chain moves) rather than each link's pose on its own (a
+// link gliding round a curved surface would cut the chord into it).
+struct ChainInterpolation {
+    struct Link {
+        int body, joint, column;  // body, its joint in SceneModel::joints, the joint's column in the trajectory
+    };
+    std::vector<std::vector<Link>> chains;
+
+    ChainInterpolation(const sdk::SceneModel& model, const Trajectory& t) {
+        for (const auto& r : model.robots) {
+            if (r.type != "chain" || r.joints.size() != r.bodies.size()) continue;
+            std::vector<Link> links;
+            for (std::size_t i = 0; i < r.bodies.size(); ++i) {
+                const auto& name = model.joints[r.joints[i]].name;
+                const auto it = std::find(t.joints.begin(), t.joints.end(), name);
+                if (it == t.joints.end()) break;
+                links.push_back({r.bodies[i], r.joints[i], int(it - t.joints.begin())});
+            }
+            if (links.size() == r.bodies.size()) chains.push_back(std::move(links));
+        }
+    }
+    // poses[] of the chains' links at fraction u from a to b (other bodies untouched).
+    void apply(const sdk::SceneModel& model, const TrajectoryState& a, const TrajectoryState& b, double u,
+               std::vector<sdk::Pose>& poses) const {
+        for (const auto& links : chains) {
+            sdk::Pose parent;
+            for (std::size_t i = 0; i < links.size(); ++i) {
+                const sdk::Joint& j = model.joints[links[i].joint];
+                double d = b.joints[links[i].column] - a.joints[links[i].column];
+                if (j.type == sdk::JointType::Continuous) d = std::remainder(d, 2 * M_PI);
+                const double q = a.joints[links[i].column] + u * d - j.initialPosition;
+                const sdk::Pose base = j.parent >= 0 ? parent : sdk::Pose{};
+                const sdk::Vec3 axis = j.axis.normalized();
+                const sdk::Pose motion = j.type == sdk::JointType::Prismatic
+                                             ? sdk::Pose{axis * q, sdk::Quat::Identity()}
+                                             : sdk::Pose{sdk::Vec3::Zero(), sdk::Quat(Eigen::AngleAxisd(q, axis))};
+                // The child's mesh frame relative to the joint frame, as at the start.
+                const sdk::Pose parentStart = j.parent >= 0 ? model.bodies[j.parent].initialPose : sdk::Pose{};
+                const sdk::Pose rest = (parentStart * j.origin).inverse() * model.bodies[j.child].initialPose;
+                poses[links[i].body] = base * j.origin * motion * rest;
+                parent = poses[links[i].body];
+            }
+        }
+    }
+};
+
 }  // namespace
 
 VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
@@ -52,6 +99,7 @@ VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
     std::vector<sdk::BodyPair> suspended = model.initialContactPairs;
     auto isSuspended = [&](const sdk::BodyPair& p) { return std::find(suspended.begin(), suspended.end(), p) != suspended.end(); };
     std::vector<sdk::BodyPair> bad;
+    const ChainInterpolation chains(model, t);
     auto check = [&](const std::vector<sdk::Pose>& p, const std::string& where) {
         ++rep.samples;
         world.update(p);
@@ -80,6 +128,7 @@ VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
             for (int j = 1; j < n; ++j) {
                 const double u = double(j) / n;
                 for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = sdk::interpolate(prev.poses[i], s.poses[i], u);
+                chains.apply(model, prev, s, u, poses);
                 std::ostringstream w;
                 w << "between steps " << prev.step << " and " << s.step << " (fraction " << u << ")";
                 if (check(poses, w.str())) break;  // one report per motion

@@ -101,6 +101,7 @@ ChainDynamics::ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOp
     std::vector<int> index(model.bodies.size(), -1);
     for (auto& c : chains_) {
         c.model.gravity = c.base.orientation.conjugate() * o_.gravity;
+        for (double& s : c.shell) s += o_.contactSkin;
         c.adaptive = std::make_unique<AdaptiveDynamics>(c.model);
         const int n = c.model.dof();
         c.q.setZero(n), c.qd.setZero(n), c.qdd.setZero(n), c.dqd.setZero(n), c.tau.setZero(n);
@@ -520,6 +521,9 @@ sdk::ProviderInfo ChainDynamicsProvider::info() const {
         sdk::param("contact_iterations", ParamType::Int, "impulse sweeps per step, at most").withDefault(8).range(1, 1000),
         sdk::param("contact_margin", ParamType::Double, "speculative contact distance; 0 = the link's shell radius")
             .withDefault(0.0).range(0, 10).inUnit("m"),
+        sdk::param("contact_skin", ParamType::Double, "clearance kept between each link's shell and the obstacles (a planning "
+                                                    "margin; it also absorbs the chord of motions between recorded states)")
+            .withDefault(0.0).range(0, 1).inUnit("m"),
         sdk::param("push_out", ParamType::Double, "fraction of a penetration removed per step").withDefault(0.2).range(0, 1),
         sdk::param("implicit_damping", ParamType::Bool, "take the soft forces' damping (-dF/dv, estimated per link by a "
                                                         "difference) implicitly, so that stiff pulls on light links stay stable")
@@ -559,6 +563,7 @@ std::unique_ptr<sdk::Dynamics> ChainDynamicsProvider::create(const sdk::SceneMod
     o.contactIterations = int(params.getInt("contact_iterations"));
     o.contactMargin = params.getDouble("contact_margin");
     o.pushOut = params.getDouble("push_out");
+    o.contactSkin = params.getDouble("contact_skin");
     o.implicitDamping = params.getBool("implicit_damping");
     o.feedAlwaysActive = params.getBool("feed_always_active");
     auto chains = ChainDynamics::buildChains(model, diag);

@@ -52,6 +52,7 @@ struct ChainDynamicsOptions {
     int contactIterations = 8;  ///< projected Jacobi sweeps per step, at most
     double contactMargin = 0;   ///< m; 0 = the shell radius (speculative contacts within it)
     double pushOut = 0.2;       ///< beta: fraction of a penetration removed per step
+    double contactSkin = 0;     ///< m added to every link's shell radius (a clearance kept)
     bool implicitDamping = true;
     bool feedAlwaysActive = true;  ///< adaptive modes keep prismatic joints active  ///< soft forces' -dF/dv per link, taken as added inertia h D
 };

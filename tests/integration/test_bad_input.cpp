@@ -46,13 +46,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"wrong_type.json", "15:114", "\"max_iterations\" must be an integer, got string \"thirty\""},
         BadCase{"out_of_range.json", "16:32", "\"time_step\" must be in [1e-07, 0.1] s, got 0.5"},
         BadCase{"missing_mesh.json", "7:32", "mesh file \"meshes/no_such_peg.obj\" does not exist"},
-        BadCase{"unknown_component.json", "15:53", "unknown collision backend \"fcll\"; available: fcl"},
+        BadCase{"unknown_component.json", "15:53", "unknown collision backend \"fcll\"; available: fcl, overlap25d"},
         BadCase{"rejected_mesh_stl.json", "7:32", "could not be read by assimp: STL: Invalid number of vertices"},
         BadCase{"rejected_mesh_glb.json", "7:32", "car-compact_meshopt.glb\" could not be read by assimp"},
         BadCase{"empty.json", "1:1", "the study file is empty"},
         BadCase{"not_json.json", "1:1", "not valid JSON"},
         BadCase{"library_path.json", "15:53", "looks like a library path"},
         BadCase{"bad_material.json", "6:47", "material: \"opacity\" must be in [0, 1], got 1.5"},
+        BadCase{"chain_goal_orientation.json", "9:58", "a chain's goal is a tip position; it has no orientation"},
         BadCase{"provider_refuses.json", "161:17", "sampler \"raster_strokes\": body \"car\" has no region named \"hood\"; its regions: driver_side"}),
     [](const auto& info) {
         std::string n = info.param.file.substr(0, info.param.file.find('.'));
