@@ -8,6 +8,7 @@ add_subdirectory(collision_fcl)
 add_subdirectory(collision_overlap25d)
 add_subdirectory(dynamics_rigid)
 add_subdirectory(dynamics_articulated)
+add_subdirectory(dynamics_mass_spring)
 add_subdirectory(constraints_standard)
 add_subdirectory(solver_gauss_seidel)
 add_subdirectory(sampler_waypoints)
@@ -17,5 +18,5 @@ add_subdirectory(sampler_medial_axis)
 
 # Everything the host loads, for tests that run the CLI.
 add_custom_target(protoplan_plugins_all DEPENDS importer_assimp importer_procedural importer_urdf importer_moveit_scene
-                  collision_fcl collision_overlap25d dynamics_rigid dynamics_articulated constraints_standard solver_gauss_seidel sampler_waypoints sampler_prm
+                  collision_fcl collision_overlap25d dynamics_rigid dynamics_articulated dynamics_mass_spring constraints_standard solver_gauss_seidel sampler_waypoints sampler_prm
                   sampler_raster sampler_medial_axis)

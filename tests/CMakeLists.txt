@@ -39,10 +39,11 @@ add_executable(test_plugins
   plugins/test_prm.cpp
   plugins/test_sampler_raster.cpp
   plugins/test_sampler_medial_axis.cpp
-  plugins/test_articulated_dynamics.cpp)
+  plugins/test_articulated_dynamics.cpp
+  plugins/test_mass_spring.cpp)
 target_compile_definitions(test_plugins PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_plugins PRIVATE collision_fcl_core importer_assimp_core dynamics_rigid_core
-  constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core sampler_prm_core sampler_raster_core sampler_medial_axis_core importer_procedural_core dynamics_articulated_core
+  constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core sampler_prm_core sampler_raster_core sampler_medial_axis_core importer_procedural_core dynamics_articulated_core dynamics_mass_spring_core
   importer_urdf_core importer_moveit_scene_core protoplan_sdk_testing GTest::gtest_main)
 gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60)
 

@@ -21,7 +21,7 @@ public:
     struct Closest {
         double distance = std::numeric_limits<double>::infinity();  ///< m; inf: nothing within the limit
         Vec3 point = Vec3::Zero();  ///< closest surface point, mesh frame
-        int triangle = -1;
+        int triangle = -1;  ///< -1: none found; else an index in the hierarchy's own (reordered) triangle order, not the mesh's
     };
     /// Closest surface point to `p` (mesh frame), looking no farther than `maxDistance`.
     Closest closest(const Vec3& p, double maxDistance = std::numeric_limits<double>::infinity()) const;
