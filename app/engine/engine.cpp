@@ -297,6 +297,7 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
     result.trajectory.timeStep = model_.simulation.timeStep;
     for (const auto& b : model_.bodies) result.trajectory.bodies.push_back(b.name);
     movableJoints_.clear();
+    fromQ_.assign(model_.joints.size(), 0);
     for (std::size_t k = 0; k < model_.joints.size(); ++k)
         if (model_.joints[k].type == sdk::JointType::Revolute || model_.joints[k].type == sdk::JointType::Continuous ||
             model_.joints[k].type == sdk::JointType::Prismatic) {
@@ -400,7 +401,23 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         if (jointSeries >= 0) {
             state_.copyPoses(poses_);
             double excess = 0;
-            for (const auto& j : model_.joints) excess = std::max(excess, model_.jointLimitExcess(j, poses_));
+            // A robot whose dynamics keeps its joint coordinates (a chain) is judged on them: the
+            // same positions, without an atan2 per joint from the link poses.
+            std::fill(fromQ_.begin(), fromQ_.end(), 0);
+            for (std::size_t r = 0; r < model_.robots.size(); ++r) {
+                const auto& robot = model_.robots[r];
+                const auto& q = state_.robots[r].q;
+                if (q.size() != robot.joints.size()) continue;
+                for (std::size_t k = 0; k < q.size(); ++k) {
+                    const sdk::Joint& j = model_.joints[robot.joints[k]];
+                    fromQ_[robot.joints[k]] = 1;
+                    if (!j.limited || j.type == sdk::JointType::Continuous) continue;
+                    const double p = j.initialPosition + q[k];
+                    excess = std::max({excess, p - j.upper, j.lower - p});
+                }
+            }
+            for (std::size_t k = 0; k < model_.joints.size(); ++k)
+                if (!fromQ_[k]) excess = std::max(excess, model_.jointLimitExcess(model_.joints[k], poses_));
             result.maxJointLimitExcess = std::max(result.maxJointLimitExcess, excess);
             result.series.extra[jointSeries].values.push_back(excess);
         }

@@ -130,6 +130,7 @@ private:
     std::vector<sdk::Pose> poses_;  ///< scratch
     std::unique_ptr<sdk::PointSystem> points_;
     std::vector<int> movableJoints_;  ///< revolute, continuous and prismatic: recorded per state
+    std::vector<char> fromQ_;         ///< per joint: judged on its robot's joint coordinates this step
 };
 
 }  // namespace protoplan::app

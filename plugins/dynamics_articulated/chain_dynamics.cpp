@@ -417,24 +417,26 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
 }
 
 void ChainDynamics::estimateDamping(const sdk::RunState& state, const sdk::ForceField& forces) {
-    // -dF/dv of every link along one direction, by a forward difference in its velocity (and the
-    // same for torque and angular velocity): the soft forces' damping, taken implicitly below.
+    // -dF/dv and -dT/dw of every link along one direction, by a forward difference in its
+    // velocity and angular velocity together (one more evaluation): the soft forces' damping,
+    // taken implicitly below. Moving both at once leaves each estimate unchanged for a damping
+    // force at an offset point r: the linear probe adds no torque along e, (r x e) . e = 0.
     const double delta = 1e-4;  // m/s, rad/s: inside any saturation a damping law has
     const sdk::Vec3 e = sdk::Vec3::Ones().normalized();
-    for (int pass = 0; pass < 2; ++pass) {
-        probe_ = state;
-        for (const auto& c : chains_)
-            for (int b : c.bodies) (pass == 0 ? probe_.bodies[b].linearVelocity : probe_.bodies[b].angularVelocity) += delta * e;
-        std::fill(probeWrenches_.begin(), probeWrenches_.end(), sdk::Wrench{});
-        forces.evaluate(probe_, probeWrenches_);
-        for (auto& c : chains_)
-            for (int i = 0; i < c.model.dof(); ++i) {
-                const int b = c.bodies[i];
-                const double d = pass == 0 ? -(probeWrenches_[b].force - wrenches_[b].force).dot(e) / delta
-                                           : -(probeWrenches_[b].torque - wrenches_[b].torque).dot(e) / delta;
-                (pass == 0 ? c.damping : c.angularDamping)[i + 1] = std::max(0.0, d);
-            }
-    }
+    probe_ = state;
+    for (const auto& c : chains_)
+        for (int b : c.bodies) {
+            probe_.bodies[b].linearVelocity += delta * e;
+            probe_.bodies[b].angularVelocity += delta * e;
+        }
+    std::fill(probeWrenches_.begin(), probeWrenches_.end(), sdk::Wrench{});
+    forces.evaluate(probe_, probeWrenches_);
+    for (auto& c : chains_)
+        for (int i = 0; i < c.model.dof(); ++i) {
+            const int b = c.bodies[i];
+            c.damping[i + 1] = std::max(0.0, -(probeWrenches_[b].force - wrenches_[b].force).dot(e) / delta);
+            c.angularDamping[i + 1] = std::max(0.0, -(probeWrenches_[b].torque - wrenches_[b].torque).dot(e) / delta);
+        }
 }
 
 void ChainDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, double h) {

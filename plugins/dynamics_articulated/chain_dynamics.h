@@ -7,7 +7,7 @@
 //
 // One step of h seconds, per chain (the seed's Algorithm 1):
 //  1. soft forces: the host's force field gives every link a wrench; their damping D = -dF/dv
-//     (estimated per link by a velocity difference, two more evaluations) is taken implicitly as
+//     (estimated per link by a velocity difference, one more evaluation) is taken implicitly as
 //     added inertia h D at the link (explicitly, a gain D on a link of effective mass m/4 would
 //     need D h < m/2); joint damping -c qdot, implicit as joint armature h c;
 //  2. adaptive selection (every `reprioritize_every` steps) from the metrics of the state; the
