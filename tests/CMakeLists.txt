@@ -31,6 +31,7 @@ add_executable(test_plugins
   plugins/test_importer_assimp.cpp
   plugins/test_importer_urdf.cpp
   plugins/test_importer_moveit_scene.cpp
+  plugins/test_importer_sdf_world.cpp
   plugins/test_dynamics_rigid.cpp
   plugins/test_constraints.cpp
   plugins/test_solver.cpp
@@ -40,11 +41,12 @@ add_executable(test_plugins
   plugins/test_sampler_raster.cpp
   plugins/test_sampler_medial_axis.cpp
   plugins/test_articulated_dynamics.cpp
-  plugins/test_mass_spring.cpp)
+  plugins/test_mass_spring.cpp
+  plugins/test_sampler_prm_contact.cpp)
 target_compile_definitions(test_plugins PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_plugins PRIVATE collision_fcl_core importer_assimp_core dynamics_rigid_core
-  constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core sampler_prm_core sampler_raster_core sampler_medial_axis_core importer_procedural_core dynamics_articulated_core dynamics_mass_spring_core
-  importer_urdf_core importer_moveit_scene_core protoplan_sdk_testing GTest::gtest_main)
+  constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core sampler_prm_core sampler_raster_core sampler_medial_axis_core sampler_prm_contact_core importer_procedural_core dynamics_articulated_core dynamics_mass_spring_core
+  importer_urdf_core importer_moveit_scene_core importer_sdf_world_core protoplan_sdk_testing GTest::gtest_main)
 gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60)
 
 # The "overlap25d" backend (OSMesa occlusion queries) against the "fcl" backend.

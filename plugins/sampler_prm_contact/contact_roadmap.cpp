@@ -1,0 +1,503 @@
+#include "contact_roadmap.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <queue>
+
+namespace protoplan::plugins::sampler_prm_contact {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Group {
+    sdk::Vec3 normalSum = sdk::Vec3::Zero();  // area-weighted
+    double offsetSum = 0;                     // area-weighted n_i·c_i
+    double area = 0;
+    std::vector<int> tris;
+    sdk::Vec3 normal() const { return normalSum.normalized(); }
+    double offset() const { return offsetSum / area; }
+};
+
+bool agrees(const sdk::Vec3& n, double off, const sdk::Vec3& m, double offM, double cosTol, double distTol) {
+    return n.dot(m) >= cosTol && std::abs(off - offM) <= distTol;
+}
+
+std::string fmt(double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", x);
+    return b;
+}
+
+std::string fmtVec(const sdk::Vec3& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.z()) + ")"; }
+
+// Clips the line p + t u to the box: [t0, t1], false when it misses.
+bool clipLine(const sdk::Vec3& p, const sdk::Vec3& u, const sdk::Aabb& box, double& t0, double& t1) {
+    t0 = -kInf;
+    t1 = kInf;
+    for (int a = 0; a < 3; ++a) {
+        if (std::abs(u[a]) < 1e-12) {
+            if (p[a] < box.min[a] || p[a] > box.max[a]) return false;
+            continue;
+        }
+        double lo = (box.min[a] - p[a]) / u[a], hi = (box.max[a] - p[a]) / u[a];
+        if (lo > hi) std::swap(lo, hi);
+        t0 = std::max(t0, lo);
+        t1 = std::min(t1, hi);
+    }
+    return t0 <= t1;
+}
+
+sdk::Aabb intersect(const sdk::Aabb& a, const sdk::Aabb& b) { return {a.min.cwiseMax(b.min), a.max.cwiseMin(b.max)}; }
+
+bool inBox(const sdk::Aabb& b, const sdk::Vec3& p) { return (p.array() >= b.min.array()).all() && (p.array() <= b.max.array()).all(); }
+
+double seconds(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string roadmapSummary(const Roadmap& m) {
+    return std::to_string(m.nodes.size()) + " milestones (" + std::to_string(m.count(MilestoneKind::Corner)) + " corner, " +
+           std::to_string(m.count(MilestoneKind::Edge)) + " edge, " + std::to_string(m.count(MilestoneKind::Ray)) + " ray, " +
+           std::to_string(m.count(MilestoneKind::Random)) + " random, " + std::to_string(m.count(MilestoneKind::Query)) +
+           " query), " + std::to_string(m.edgeCount()) + " edges";
+}
+
+// Start and goal checks shared by both plans; empty when both are usable.
+std::string queryProblem(const Obstacles& obstacles, const LocalPlannerOptions& o, const sdk::Vec3& start, const sdk::Vec3& goal) {
+    for (const auto& [name, p] : {std::pair{"start", start}, std::pair{"goal", goal}}) {
+        const double c = obstacles.clearance(p, o.cableRadius + 1);
+        if (c < o.cableRadius)
+            return std::string("the ") + name + " " + fmtVec(p) + " is in collision for the cable radius " + fmt(o.cableRadius) +
+                   " m (clearance " + fmt(c) + " m)";
+    }
+    return "";
+}
+
+}  // namespace
+
+// ---- planes ---------------------------------------------------------------------------------
+
+std::vector<Plane> extractPlanes(const sdk::Mesh& mesh, const PlaneOptions& o) {
+    const double cosTol = std::cos(o.angleTolerance);
+    struct TriInfo {
+        sdk::Vec3 n, c;
+        double area;
+    };
+    std::vector<TriInfo> info(mesh.triangles.size());
+    std::vector<int> order;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const auto& tr = mesh.triangles[t];
+        const sdk::Vec3 &a = mesh.vertices[tr[0]], &b = mesh.vertices[tr[1]], &c = mesh.vertices[tr[2]];
+        const sdk::Vec3 cr = (b - a).cross(c - a);
+        const double area = 0.5 * cr.norm();
+        info[t] = {area > 0 ? sdk::Vec3(cr / (2 * area)) : sdk::Vec3::Zero(), (a + b + c) / 3, area};
+        if (area > 1e-16) order.push_back(int(t));
+    }
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return info[a].area > info[b].area; });
+    std::vector<Group> groups;
+    for (int t : order) {
+        const auto& ti = info[t];
+        Group* found = nullptr;
+        for (auto& g : groups) {
+            const sdk::Vec3 n = g.normal();
+            if (agrees(n, g.offset(), ti.n, n.dot(ti.c), cosTol, o.distanceTolerance)) {
+                found = &g;
+                break;
+            }
+        }
+        if (!found) found = &groups.emplace_back();
+        found->normalSum += ti.area * ti.n;
+        found->offsetSum += ti.area * ti.n.dot(ti.c);
+        found->area += ti.area;
+        found->tris.push_back(t);
+    }
+    // Merge groups that agree with each other (their means may have drifted together).
+    for (bool merged = true; merged;) {
+        merged = false;
+        for (std::size_t i = 0; i < groups.size() && !merged; ++i)
+            for (std::size_t j = i + 1; j < groups.size() && !merged; ++j) {
+                const sdk::Vec3 ni = groups[i].normal(), nj = groups[j].normal();
+                // Offsets compared in i's frame: j's offset re-measured along ni at j's centroid.
+                sdk::Vec3 cj = sdk::Vec3::Zero();
+                for (int t : groups[j].tris) cj += info[t].area * info[t].c;
+                cj /= groups[j].area;
+                if (ni.dot(nj) >= cosTol && std::abs(ni.dot(cj) - groups[i].offset()) <= o.distanceTolerance) {
+                    groups[i].normalSum += groups[j].normalSum;
+                    groups[i].offsetSum += groups[j].offsetSum;
+                    groups[i].area += groups[j].area;
+                    groups[i].tris.insert(groups[i].tris.end(), groups[j].tris.begin(), groups[j].tris.end());
+                    groups.erase(groups.begin() + long(j));
+                    merged = true;
+                }
+            }
+    }
+    double largest = 0;
+    for (const auto& g : groups) largest = std::max(largest, g.area);
+    const double minArea = o.minArea > 0 ? o.minArea : 1e-3 * largest;
+    std::vector<Plane> planes;
+    for (const auto& g : groups) {
+        if (g.area < minArea) continue;
+        Plane p;
+        p.normal = g.normal();
+        p.offset = g.offset();
+        p.area = g.area;
+        std::vector<int> tris = g.tris;
+        std::sort(tris.begin(), tris.end());
+        for (int t : tris) {
+            const auto& tr = mesh.triangles[t];
+            const auto base = std::int32_t(p.patch.vertices.size());
+            for (int k = 0; k < 3; ++k) {
+                p.patch.vertices.push_back(mesh.vertices[tr[k]]);
+                p.bounds.extend(mesh.vertices[tr[k]]);
+            }
+            p.patch.triangles.push_back({base, base + 1, base + 2});
+        }
+        planes.push_back(std::move(p));
+    }
+    std::stable_sort(planes.begin(), planes.end(), [](const Plane& a, const Plane& b) {
+        if (a.area != b.area) return a.area > b.area;
+        for (int k = 0; k < 3; ++k)
+            if (a.normal[k] != b.normal[k]) return a.normal[k] < b.normal[k];
+        return a.offset < b.offset;
+    });
+    return planes;
+}
+
+PlaneSet::PlaneSet(std::vector<Plane> planes) : planes_(std::move(planes)) {
+    for (const auto& p : planes_) query_.push_back(std::make_unique<sdk::MeshDistance>(p.patch));
+}
+
+double PlaneSet::patchDistance(int i, const sdk::Vec3& p) const { return query_[i]->closest(p).distance; }
+
+// ---- obstacles ----------------------------------------------------------------------------
+
+void Obstacles::add(const sdk::Mesh& worldMesh, bool closed) {
+    if (worldMesh.empty()) return;
+    meshes_.push_back(worldMesh);
+    closed_.push_back(closed);
+    boxes_.push_back(sdk::bounds(worldMesh));
+    query_.push_back(std::make_unique<sdk::MeshDistance>(worldMesh));
+    sdk::append(combined_, worldMesh);
+}
+
+double Obstacles::clearance(const sdk::Vec3& p, double limit) const {
+    double best = limit;
+    bool any = false;
+    for (std::size_t k = 0; k < meshes_.size(); ++k) {
+        const auto c = query_[k]->closest(p, best);
+        if (c.triangle >= 0 && c.distance < best) {
+            best = c.distance;
+            any = true;
+        }
+    }
+    for (std::size_t k = 0; k < meshes_.size(); ++k)
+        if (closed_[k] && inBox(boxes_[k], p) && sdk::containsPoint(meshes_[k], p)) return 0;
+    return any ? best : kInf;
+}
+
+sdk::Aabb Obstacles::bounds() const {
+    sdk::Aabb b;
+    for (const auto& x : boxes_) b.extend(x);
+    return b;
+}
+
+// ---- candidates ---------------------------------------------------------------------------
+
+std::vector<Candidate> cornerCandidates(const PlaneSet& set, double offset, double tolerance) {
+    const auto& P = set.planes();
+    const int n = int(P.size());
+    std::vector<char> nearPair(std::size_t(n) * n, 0);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) nearPair[i * n + j] = P[i].bounds.grown(tolerance).overlaps(P[j].bounds.grown(tolerance));
+    std::vector<Candidate> out;
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+            if (!nearPair[i * n + j]) continue;
+            for (int k = j + 1; k < n; ++k) {
+                if (!nearPair[i * n + k] || !nearPair[j * n + k]) continue;
+                sdk::Mat3 A;
+                A.row(0) = P[i].normal.transpose();
+                A.row(1) = P[j].normal.transpose();
+                A.row(2) = P[k].normal.transpose();
+                if (std::abs(A.determinant()) < 1e-3) continue;  // (nearly) dependent normals
+                const sdk::Vec3 p = A.fullPivLu().solve(sdk::Vec3(P[i].offset, P[j].offset, P[k].offset));
+                if (set.patchDistance(i, p) > tolerance || set.patchDistance(j, p) > tolerance || set.patchDistance(k, p) > tolerance)
+                    continue;
+                const sdk::Vec3 s = P[i].normal + P[j].normal + P[k].normal;
+                if (s.norm() < 1e-9) continue;
+                out.push_back({p + offset * s.normalized(), MilestoneKind::Corner});
+            }
+        }
+    return out;
+}
+
+std::vector<Candidate> edgeCandidates(const PlaneSet& set, double offset, double spacing, double tolerance) {
+    const auto& P = set.planes();
+    const int n = int(P.size());
+    std::vector<Candidate> out;
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+            const sdk::Vec3 cr = P[i].normal.cross(P[j].normal);
+            if (cr.norm() < 1e-3) continue;  // (nearly) parallel
+            const sdk::Aabb box = intersect(P[i].bounds.grown(tolerance), P[j].bounds.grown(tolerance));
+            if (box.empty()) continue;
+            const sdk::Vec3 u = cr.normalized();
+            sdk::Mat3 A;
+            A.row(0) = P[i].normal.transpose();
+            A.row(1) = P[j].normal.transpose();
+            A.row(2) = u.transpose();
+            const sdk::Vec3 p0 = A.fullPivLu().solve(sdk::Vec3(P[i].offset, P[j].offset, 0));
+            double t0, t1;
+            if (!clipLine(p0, u, box, t0, t1)) continue;
+            const sdk::Vec3 s = (P[i].normal + P[j].normal).normalized();
+            const int count = std::max(1, int(std::ceil((t1 - t0) / spacing)));
+            for (int c = 0; c < count; ++c) {
+                const sdk::Vec3 p = p0 + u * (t0 + (c + 0.5) * (t1 - t0) / count);
+                if (set.patchDistance(i, p) > tolerance || set.patchDistance(j, p) > tolerance) continue;
+                out.push_back({p + offset * s, MilestoneKind::Edge});
+            }
+        }
+    return out;
+}
+
+bool shootRay(const PlaneSet& set, const sdk::Vec3& origin, const sdk::Vec3& dir, double offset, double tolerance, sdk::Vec3& out) {
+    double best = kInf;
+    for (int i = 0; i < int(set.size()); ++i) {
+        const auto& pl = set.planes()[i];
+        const double denom = pl.normal.dot(dir);
+        if (std::abs(denom) < 1e-12) continue;
+        const double t = (pl.offset - pl.normal.dot(origin)) / denom;
+        if (t <= 1e-9 || t >= best) continue;
+        const sdk::Vec3 hit = origin + t * dir;
+        if (set.patchDistance(i, hit) > tolerance) continue;
+        best = t;
+        out = hit - offset * (denom > 0 ? 1.0 : -1.0) * pl.normal;
+    }
+    return best < kInf;
+}
+
+std::vector<sdk::Vec3> latticeDirections() {
+    std::vector<sdk::Vec3> d;
+    for (int x = -1; x <= 1; ++x)
+        for (int y = -1; y <= 1; ++y)
+            for (int z = -1; z <= 1; ++z)
+                if (x || y || z) d.push_back(sdk::Vec3(x, y, z).normalized());
+    return d;
+}
+
+// ---- roadmap ------------------------------------------------------------------------------
+
+std::size_t Roadmap::edgeCount() const {
+    std::size_t n = 0;
+    for (const auto& e : edges) n += e.size();
+    return n / 2;
+}
+
+int Roadmap::count(MilestoneKind k) const { return int(std::count(kinds.begin(), kinds.end(), k)); }
+
+bool LocalPlanner::milestoneFree(const sdk::Vec3& p) const {
+    if (!inBox(o_.bounds, p)) return false;
+    return obstacles_.clearance(p, o_.clearance + 1) >= o_.clearance;
+}
+
+bool LocalPlanner::segmentFree(const sdk::Vec3& a, const sdk::Vec3& b) const {
+    const double len = (b - a).norm();
+    const double r = o_.cableRadius;
+    double t = 0;
+    while (true) {
+        const sdk::Vec3 p = len > 0 ? sdk::Vec3(a + (b - a) * (t / len)) : a;
+        const double c = obstacles_.clearance(p, r + len + 1);
+        if (c < r) return false;
+        if (t >= len) return true;
+        // The ball of radius c - r about p holds no surface and p is outside every obstacle,
+        // so the sphere is free that far along.
+        t = std::min(len, t + std::max(o_.resolution, c - r));
+    }
+}
+
+int LocalPlanner::add(Roadmap& map, const sdk::Vec3& p, MilestoneKind kind) const {
+    const int self = int(map.nodes.size());
+    map.nodes.push_back(p);
+    map.kinds.push_back(kind);
+    map.edges.emplace_back();
+    for (int i = 0; i < self; ++i) {
+        const double d = (map.nodes[i] - p).norm();
+        if (d > o_.radius) continue;
+        if (!segmentFree(map.nodes[i], p)) continue;
+        map.edges[self].emplace_back(i, d);
+        map.edges[i].emplace_back(self, d);
+    }
+    return self;
+}
+
+bool LocalPlanner::near(const Roadmap& map, const sdk::Vec3& p, double distance) {
+    for (const auto& n : map.nodes)
+        if ((n - p).squaredNorm() <= distance * distance) return true;
+    return false;
+}
+
+std::vector<int> shortestPath(const Roadmap& map, int from, int to) {
+    const int n = int(map.nodes.size());
+    std::vector<double> dist(n, kInf);
+    std::vector<int> prev(n, -1);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    dist[from] = 0;
+    queue.emplace(0.0, from);
+    while (!queue.empty()) {
+        const auto [d, u] = queue.top();
+        queue.pop();
+        if (d > dist[u]) continue;
+        if (u == to) break;
+        for (const auto& [v, len] : map.edges[u])
+            if (d + len < dist[v]) {
+                dist[v] = d + len;
+                prev[v] = u;
+                queue.emplace(dist[v], v);
+            }
+    }
+    if (!std::isfinite(dist[to])) return {};
+    std::vector<int> path;
+    for (int v = to; v >= 0; v = prev[v]) path.push_back(v);
+    std::reverse(path.begin(), path.end());
+    return path;
+}
+
+bool joined(const Roadmap& map, int a, int b) {
+    std::vector<char> seen(map.nodes.size(), 0);
+    std::vector<int> stack{a};
+    seen[a] = 1;
+    while (!stack.empty()) {
+        const int u = stack.back();
+        stack.pop_back();
+        if (u == b) return true;
+        for (const auto& [v, len] : map.edges[u])
+            if (!seen[v]) {
+                seen[v] = 1;
+                stack.push_back(v);
+            }
+    }
+    return false;
+}
+
+// ---- whole plans --------------------------------------------------------------------------
+
+namespace {
+
+// Dijkstra and the report shared by both plans.
+void finish(PlanReport& r, int s, int g, const std::string& what, std::chrono::steady_clock::time_point t0) {
+    const auto ids = shortestPath(r.roadmap, s, g);
+    r.seconds = seconds(t0);
+    if (ids.empty()) {
+        r.status = PlanStatus::NotFound;
+        r.message = what + ": start and goal are not joined in a roadmap of " + roadmapSummary(r.roadmap) + "; " + fmt(r.seconds) + " s";
+        return;
+    }
+    for (std::size_t k = 1; k < ids.size(); ++k) r.path.push_back(r.roadmap.nodes[ids[k]]);
+    if (r.path.empty()) r.path.push_back(r.roadmap.nodes[g]);
+    r.status = PlanStatus::Found;
+    r.message = what + ": roadmap of " + roadmapSummary(r.roadmap) + ", path of " + std::to_string(r.path.size()) + " milestones, " +
+                fmt(r.seconds) + " s";
+}
+
+}  // namespace
+
+PlanReport planContact(const Obstacles& obstacles, const sdk::Vec3& start, const sdk::Vec3& goal, const ContactOptions& o,
+                       sdk::Rng& rng, const sdk::Termination& termination) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PlanReport r;
+    if (auto problem = queryProblem(obstacles, o.local, start, goal); !problem.empty()) {
+        r.message = problem;
+        return r;
+    }
+    const LocalPlanner lp(obstacles, o.local);
+    const PlaneSet planes(extractPlanes(obstacles.combined(), o.planes));
+    r.planes = int(planes.size());
+    const double tPlanes = seconds(t0);
+    const std::string what = "contact-space roadmap, " + std::to_string(r.planes) + " planes";
+    auto interrupted = [&] {
+        r.status = PlanStatus::Interrupted;
+        r.seconds = seconds(t0);
+        r.message = what + ": interrupted after " + roadmapSummary(r.roadmap) + ", " + fmt(r.seconds) + " s";
+        return r;
+    };
+    std::vector<Candidate> cands = cornerCandidates(planes, o.offset, o.patchTolerance);
+    const auto edges = edgeCandidates(planes, o.offset, o.edgeSpacing, o.patchTolerance);
+    cands.insert(cands.end(), edges.begin(), edges.end());
+    const double dedupe = 1e-3 * o.local.resolution;
+    Roadmap& map = r.roadmap;
+    for (const auto& c : cands) {
+        if (termination.shouldStop()) return interrupted();
+        if (!lp.milestoneFree(c.point) || LocalPlanner::near(map, c.point, dedupe)) continue;
+        lp.add(map, c.point, c.kind);
+    }
+    const int s = lp.add(map, start, MilestoneKind::Query);
+    const int g = lp.add(map, goal, MilestoneKind::Query);
+    const double tBuild = seconds(t0);
+    // Ray shooting from the milestones (start and goal included), then from the new ones.
+    const auto lattice = latticeDirections();
+    std::vector<int> sources(map.nodes.size());
+    std::iota(sources.begin(), sources.end(), 0);
+    for (int round = 0; round < o.rayRounds && !joined(map, s, g) && !sources.empty(); ++round) {
+        r.rayRoundsUsed = round + 1;
+        std::vector<int> added;
+        for (int src : sources) {
+            std::vector<sdk::Vec3> dirs = lattice;
+            for (int k = 0; k < o.rayCount; ++k) {
+                sdk::Vec3 d(rng.normal(), rng.normal(), rng.normal());
+                if (d.norm() < 1e-12) continue;
+                dirs.push_back(d.normalized());
+            }
+            for (const auto& d : dirs) {
+                if (termination.shouldStop()) return interrupted();
+                sdk::Vec3 hit;
+                if (!shootRay(planes, map.nodes[src], d, o.offset, o.patchTolerance, hit)) continue;
+                if (!lp.milestoneFree(hit) || LocalPlanner::near(map, hit, o.mergeDistance)) continue;
+                added.push_back(lp.add(map, hit, MilestoneKind::Ray));
+            }
+        }
+        sources = added;
+    }
+    finish(r, s, g, what, t0);
+    if (r.status == PlanStatus::NotFound)
+        r.message += " (after " + std::to_string(r.rayRoundsUsed) + " of " + std::to_string(o.rayRounds) +
+                     " rounds of ray shooting; try a larger radius, a smaller edge_spacing or more ray_rounds)";
+    r.message += " (planes " + fmt(tPlanes) + " s, corners and edges " + fmt(tBuild - tPlanes) + " s, rays and search " +
+                 fmt(r.seconds - tBuild) + " s)";
+    return r;
+}
+
+PlanReport planRandom(const Obstacles& obstacles, const sdk::Vec3& start, const sdk::Vec3& goal, const RandomOptions& o,
+                      sdk::Rng& rng, const sdk::Termination& termination) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PlanReport r;
+    if (auto problem = queryProblem(obstacles, o.local, start, goal); !problem.empty()) {
+        r.message = problem;
+        return r;
+    }
+    const LocalPlanner lp(obstacles, o.local);
+    const std::string what = "random roadmap, " + std::to_string(o.samples) + " samples";
+    for (int i = 0; i < o.samples; ++i) {
+        if (termination.shouldStop()) {
+            r.status = PlanStatus::Interrupted;
+            r.seconds = seconds(t0);
+            r.message = what + ": interrupted after " + roadmapSummary(r.roadmap) + ", " + fmt(r.seconds) + " s";
+            return r;
+        }
+        const sdk::Vec3 p = rng.uniformIn(o.local.bounds);
+        if (lp.milestoneFree(p)) lp.add(r.roadmap, p, MilestoneKind::Random);
+    }
+    const int s = lp.add(r.roadmap, start, MilestoneKind::Query);
+    const int g = lp.add(r.roadmap, goal, MilestoneKind::Query);
+    finish(r, s, g, what, t0);
+    if (r.status == PlanStatus::NotFound) r.message += " (try more samples or a larger radius)";
+    return r;
+}
+
+}  // namespace protoplan::plugins::sampler_prm_contact
