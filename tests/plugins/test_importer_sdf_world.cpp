@@ -1,4 +1,4 @@
-// importer_sdf_world on the AWS RoboMaker small house (shared/data/building_aws_small_house:
+// importer_sdf_world on the AWS RoboMaker small house (resources/worlds/small_house, copied from shared/data/building_aws_small_house:
 // 87 included models with Collada collision meshes) and on the small worlds of tests/data/sdf:
 // include resolution, pose composition (include, model, link, collision, frames), primitives,
 // mesh scale, and located errors and warnings.
@@ -58,13 +58,10 @@ const sdk::Diagnostic* find(const sdk::Diagnostics& d, sdk::Severity severity, c
     return nullptr;
 }
 
-std::optional<fs::path> smallHouse() {
-    for (const fs::path& base : {fs::path(PROTOPLAN_SOURCE_DIR) / "shared/data", fs::path(PROTOPLAN_SOURCE_DIR) / "../shared/data"}) {
-        const fs::path w = base / "building_aws_small_house/worlds/small_house.world";
-        std::error_code ec;
-        if (fs::is_regular_file(w, ec)) return w.lexically_normal();
-    }
-    return std::nullopt;
+// The world as copied into the repository (resources/worlds/small_house, MIT-0, from
+// shared/data/building_aws_small_house).
+fs::path smallHouse() {
+    return (fs::path(PROTOPLAN_SOURCE_DIR) / "resources/worlds/small_house/worlds/small_house.world").lexically_normal();
 }
 
 TEST(SdfWorldImporter, ClaimsWorldAndSdfFilesOnly) {
@@ -88,8 +85,8 @@ TEST(SdfWorldImporter, ClaimsWorldAndSdfFilesOnly) {
 }
 
 TEST(SdfWorldImporter, SmallHouse) {
-    const auto world = smallHouse();
-    if (!world) GTEST_SKIP() << "shared/data/building_aws_small_house is not in this checkout";
+    const std::optional<fs::path> world = smallHouse();
+    ASSERT_TRUE(fs::is_regular_file(*world)) << *world;
     const auto r = importSdf(*world);
     ASSERT_EQ(r.status, sdk::ImportStatus::Loaded) << r.diagnostics.format();
     EXPECT_FALSE(r.diagnostics.hasErrors());
@@ -125,8 +122,8 @@ TEST(SdfWorldImporter, SmallHouse) {
 // The bed's include (pose -6.165067 2.030560 -0.000010, no rotation) and a folding door turned
 // by 3.14159 about z: their meshes land where their own bounds, moved by the pose, say.
 TEST(SdfWorldImporter, SmallHouseIncludePosesAreApplied) {
-    const auto world = smallHouse();
-    if (!world) GTEST_SKIP() << "shared/data/building_aws_small_house is not in this checkout";
+    const std::optional<fs::path> world = smallHouse();
+    ASSERT_TRUE(fs::is_regular_file(*world)) << *world;
     const auto r = importSdf(*world);
     ASSERT_EQ(r.status, sdk::ImportStatus::Loaded) << r.diagnostics.format();
     const fs::path models = world->parent_path().parent_path() / "models";
