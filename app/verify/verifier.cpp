@@ -28,6 +28,7 @@ double vertexMotion(const sdk::Body& body, const sdk::Pose& a, const sdk::Pose& 
 struct ChainInterpolation {
     struct Link {
         int body, joint, column;  // body, its joint in SceneModel::joints, the joint's column in the trajectory
+        sdk::Pose rest;           // the body's mesh frame in its joint frame, as at the start
     };
     std::vector<std::vector<Link>> chains;
 
@@ -39,7 +40,10 @@ struct ChainInterpolation {
                 const auto& name = model.joints[r.joints[i]].name;
                 const auto it = std::find(t.joints.begin(), t.joints.end(), name);
                 if (it == t.joints.end()) break;
-                links.push_back({r.bodies[i], r.joints[i], int(it - t.joints.begin())});
+                const sdk::Joint& j = model.joints[r.joints[i]];
+                const sdk::Pose parentStart = j.parent >= 0 ? model.bodies[j.parent].initialPose : sdk::Pose{};
+                links.push_back({r.bodies[i], r.joints[i], int(it - t.joints.begin()),
+                                 (parentStart * j.origin).inverse() * model.bodies[j.child].initialPose});
             }
             if (links.size() == r.bodies.size()) chains.push_back(std::move(links));
         }
@@ -59,10 +63,7 @@ struct ChainInterpolation {
                 const sdk::Pose motion = j.type == sdk::JointType::Prismatic
                                              ? sdk::Pose{axis * q, sdk::Quat::Identity()}
                                              : sdk::Pose{sdk::Vec3::Zero(), sdk::Quat(Eigen::AngleAxisd(q, axis))};
-                // The child's mesh frame relative to the joint frame, as at the start.
-                const sdk::Pose parentStart = j.parent >= 0 ? model.bodies[j.parent].initialPose : sdk::Pose{};
-                const sdk::Pose rest = (parentStart * j.origin).inverse() * model.bodies[j.child].initialPose;
-                poses[links[i].body] = base * j.origin * motion * rest;
+                poses[links[i].body] = base * j.origin * motion * links[i].rest;
                 parent = poses[links[i].body];
             }
         }

@@ -249,13 +249,6 @@ void ChainDynamics::findContacts(ChainRobot& c, const sdk::RunState& state, doub
                 cp.lever = Rt * (p - a) - c.shell[i] * cp.normal;  // the shell's point nearest the surface
                 cp.gap = cl.distance - c.shell[i];
                 cp.target = cp.gap >= 0 ? -cp.gap / h : -o_.pushOut * cp.gap / h;
-                // Free-link effective mass at the point: 1 / (1/m + (r x n)^T I^-1 (r x n)).
-                const Link& l = c.model.links[i];
-                const Eigen::Matrix3d Rl = c.frames[i].linear();
-                const Eigen::Vector3d r = cp.lever - Rl * l.com;
-                const Eigen::Vector3d rn = r.cross(cp.normal);
-                const Eigen::Matrix3d Iw = Rl * l.inertia * Rl.transpose();
-                cp.invMass = 1.0 / l.mass + rn.dot(Iw.ldlt().solve(rn));
                 cp.worldPoint = surface;
                 const sdk::Vec3 com = os.pose.transformPoint(body.centerOfMass);
                 cp.obstacleVelocity = Rt * (os.linearVelocity + os.angularVelocity.cross(surface - com));
@@ -341,6 +334,14 @@ void ChainDynamics::addJointImpulse(ChainRobot& c, int j, double mu) {
 }
 
 void ChainDynamics::solveContacts(ChainRobot& c, double h) {
+    // Each contact's first guess: the free compliance of the rigid piece of the hybrid body its
+    // link belongs to (the link, or its rigidified subassembly), at its point along its normal.
+    // A piece welded to the base (compliance 0) cannot be moved: its contacts are left out.
+    for (auto& cp : contacts_) {
+        const Eigen::Vector3d point = c.frames[cp.link].translation() + cp.lever;
+        cp.invMass = cp.compliance = c.adaptive->dca().freeCompliance(cp.link + 1, point, cp.normal, c.selection.rigid);
+    }
+    std::erase_if(contacts_, [](const ContactPoint& cp) { return !(cp.invMass > 0); });
     if (contacts_.empty() && limits_.empty()) return;
     // Jacobi: the contacts on one rigid piece of the hybrid body (a link, or a rigidified
     // subassembly) share its correction, or together they would push it several times too far.
@@ -350,14 +351,6 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
     auto normalVelocity = [&](const ContactPoint& cp) {
         return cp.normal.dot(c.v[cp.link] + c.w[cp.link].cross(cp.lever) - cp.obstacleVelocity);
     };
-    // Each contact's first guess: the free compliance of the rigid piece of the hybrid body its
-    // link belongs to (the link, or its rigidified subassembly), at its point along its normal.
-    for (auto& cp : contacts_) {
-        const Eigen::Vector3d point = c.frames[cp.link].translation() + cp.lever;
-        const double g = c.adaptive->dca().freeCompliance(cp.link + 1, point, cp.normal, c.selection.rigid);
-        cp.invMass = g > 0 ? g : cp.invMass;
-        cp.compliance = cp.invMass;
-    }
     // A joint's compliance (M^-1)_jj on the hybrid body, exactly: one impulse pass per limit
     // (a free-link guess can be orders of magnitude off: the joint turns all that hangs on it).
     for (auto& l : limits_) {

@@ -20,10 +20,11 @@
 //     v_n asks v_n >= -g/h (approach no further than the gap; beta g/h out when g < 0).
 //     Impulses along the normals are found by projected Jacobi sweeps, each applied to the
 //     hybrid body (rigidified subtrees act as single links) by one impulse pass of the DCA,
-//     sized with the contact's free-link effective mass, accumulated and kept >= 0;
-//     Joint limits take part as unilateral joint constraints (a joint impulse: a moment pair
-//     about a hinge's axis, a force pair along a slider's);
-//     (their compliance (M^-1)_jj exact, from one impulse pass each);
+//     sized first with the free compliance of the contact's rigid piece (its link or its
+//     rigidified subassembly; pieces welded to the base are left out), then with the response
+//     measured (secant), accumulated and kept >= 0. Joint limits take part as unilateral joint
+//     constraints (a joint impulse: a moment pair about a hinge's axis, a force pair along a
+//     slider's), their compliance (M^-1)_jj exact, from one impulse pass each;
 //  5. q += h qdot; a joint still past a limit (the sweeps stopped early) is put back on it
 //     (its position only);
 //  6. link poses and velocities from forward kinematics into the run state, q/qdot into the
@@ -106,7 +107,7 @@ private:
         int link, obstacle;  ///< link index, obstacle body
         int piece = -1;      ///< assembly node of its rigid piece of the hybrid body
         Eigen::Vector3d normal, lever;  ///< model frame: from the obstacle towards the link; point - link origin
-        double gap, target, invMass, lambda = 0;
+        double gap, target, invMass = 0, lambda = 0;  ///< invMass: the free compliance of its rigid piece
         double compliance = 0, vn = 0, delta = 0;  ///< solver scratch
         sdk::Vec3 worldPoint, obstacleVelocity;
     };

@@ -357,22 +357,21 @@ Eigen::VectorXd Dca::forwardDynamics(const Eigen::VectorXd& q, const Eigen::Vect
 
 void Dca::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
                           const std::vector<char>& rigid, Eigen::VectorXd& qddot) {
-    qddot.setZero(model_.dof());
-    if (model_.dof() == 0) return;
-    fext_ = nullptr;
-    q_ = &q;
-    kinematics(q, qdot);
-    up(root_, tau, rigid);
-    down(root_, Vec6::Zero(), Vec6::Zero(), tau, rigid, qddot);
+    pass(q, qdot, tau, rigid, nullptr, qddot);
 }
 
 void Dca::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
                           const std::vector<char>& rigid, const std::vector<Vec6>& fext, Eigen::VectorXd& qddot) {
     if (fext.size() != std::size_t(model_.dof() + 1))
         throw std::invalid_argument("Dca: fext needs one entry per body (links + 1)");
+    pass(q, qdot, tau, rigid, &fext, qddot);
+}
+
+void Dca::pass(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
+               const std::vector<char>& rigid, const std::vector<Vec6>* fext, Eigen::VectorXd& qddot) {
     qddot.setZero(model_.dof());
     if (model_.dof() == 0) return;
-    fext_ = &fext;
+    fext_ = fext;
     q_ = &q;
     kinematics(q, qdot);
     up(root_, tau, rigid);

@@ -120,6 +120,9 @@ private:
         double Dinv = 0;                   // D^-1 = (S^T W^-1 S)^-1
     };
     int build(int lo, int hi, int parent);
+    /// One forward pass; `fext` may be null (no external forces).
+    void pass(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
+              const std::vector<char>& rigid, const std::vector<spatial::Vec6>* fext, Eigen::VectorXd& qddot);
     void kinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot);
     void rigidBody(int node);
     bool cacheValid(int node, const Eigen::VectorXd& q) const;

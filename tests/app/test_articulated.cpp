@@ -3,8 +3,8 @@
 // joint limits held while a goal forces the arm against them, and URDF errors located in the
 // study.
 
+#include "run_study.h"
 #include "engine/components.h"
-#include "engine/engine.h"
 #include "study/study_loader.h"
 
 #include <gtest/gtest.h>
@@ -55,16 +55,7 @@ protected:
         return app::loadStudy(file.string(), *registry_);
     }
 
-    static app::RunResult run(const sdk::SceneModel& model) {
-        sdk::Diagnostics diag;
-        auto components = app::createComponents(model, *registry_, diag);
-        EXPECT_TRUE(components) << diag.format();
-        if (!components) return {};
-        app::Engine engine(model, *components, {});
-        std::vector<std::string> log;
-        EXPECT_TRUE(engine.prepare(diag, log)) << diag.format();
-        return engine.run([](const app::Progress&) {});
-    }
+    static app::RunResult run(const sdk::SceneModel& model) { return testing_support::runStudy(model, *registry_); }
 
     static nlohmann::json arm(const nlohmann::json& goal, const nlohmann::json& start = nlohmann::json::object()) {
         return {{"name", "arm"},

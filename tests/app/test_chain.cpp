@@ -6,8 +6,8 @@
 
 #include "chain_model.h"
 #include "dca.h"
+#include "run_study.h"
 #include "engine/components.h"
-#include "engine/engine.h"
 #include "study/study_loader.h"
 
 #include <gtest/gtest.h>
@@ -63,16 +63,7 @@ protected:
         return app::loadStudy(file.string(), *registry_);
     }
 
-    static app::RunResult run(const sdk::SceneModel& model) {
-        sdk::Diagnostics diag;
-        auto components = app::createComponents(model, *registry_, diag);
-        EXPECT_TRUE(components) << diag.format();
-        if (!components) return {};
-        app::Engine engine(model, *components, {});
-        std::vector<std::string> log;
-        EXPECT_TRUE(engine.prepare(diag, log)) << diag.format();
-        return engine.run([](const app::Progress&) {});
-    }
+    static app::RunResult run(const sdk::SceneModel& model) { return testing_support::runStudy(model, *registry_); }
 
     // The chain model the compiler describes: link i at the tip of link i-1, hinges about
     // alternating z and y.
