@@ -1,26 +1,64 @@
 #include "gpu_overlap.h"
 
+#include "gl_context.h"
+
 #include <GL/osmesa.h>
 #include <GL/glcorearb.h>
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 
 namespace protoplan::plugins::collision_overlap25d {
 
 OverlapTester::~OverlapTester() = default;
+GlContext::~GlContext() = default;
+
+const char* contextKindName(GlContextKind kind) {
+    switch (kind) {
+        case GlContextKind::Egl: return "egl";
+        case GlContextKind::Auto: return "auto";
+        case GlContextKind::Osmesa: break;
+    }
+    return "osmesa";
+}
+
+std::optional<GlContextKind> contextKindFromName(const std::string& name) {
+    if (name == "osmesa") return GlContextKind::Osmesa;
+    if (name == "egl") return GlContextKind::Egl;
+    if (name == "auto") return GlContextKind::Auto;
+    return std::nullopt;
+}
+
+std::string GlContextInfo::describe() const {
+    std::string s = api.empty() ? std::string("no context") : api;
+    if (!platform.empty()) s += " (" + platform + ")";
+    if (!renderer.empty()) s += ", GL_RENDERER \"" + renderer + "\"";
+    if (!version.empty()) s += ", GL_VERSION \"" + version + "\"";
+    if (!note.empty()) s += "; " + note;
+    return s;
+}
+
+bool isSoftwareRenderer(const std::string& renderer) {
+    std::string r = renderer;
+    for (auto& c : r) c = char(std::tolower(static_cast<unsigned char>(c)));
+    for (const char* sw : {"llvmpipe", "softpipe", "swrast", "software rasterizer"})
+        if (r.find(sw) != std::string::npos) return true;
+    return false;
+}
 
 namespace {
 
-// Every GL function this file calls, resolved through OSMesa (never through libGL).
+// Every GL function this file calls, resolved through the context (OSMesaGetProcAddress or
+// eglGetProcAddress; never through libGL).
 struct Gl {
 #define PP_GL(ret, name, args) ret(APIENTRY* name) args = nullptr;
 #include "gl_functions.inc"
 #undef PP_GL
-    bool load(std::string& missing) {
+    bool load(GlContext& ctx, std::string& missing) {
 #define PP_GL(ret, name, args)                                                          \
-    name = reinterpret_cast<ret(APIENTRY*) args>(OSMesaGetProcAddress("gl" #name));      \
+    name = reinterpret_cast<ret(APIENTRY*) args>(ctx.procAddress("gl" #name));           \
     if (!name) {                                                                         \
         missing = "gl" #name;                                                            \
         return false;                                                                    \
@@ -40,11 +78,15 @@ void main() { gl_Position = proj * vec4(position, 1.0); })";
 const char* kFs = R"(#version 330 core
 void main() {})";
 
-class OsmesaTester final : public OverlapTester {
+// The 2.5D overlap tester on any GlContext: the shaders, the framebuffer and the passes.
+class GlOverlapTester final : public OverlapTester {
 public:
-    ~OsmesaTester() override {
+    explicit GlOverlapTester(std::unique_ptr<GlContext> ctx) : ctx_(std::move(ctx)) {}
+
+    ~GlOverlapTester() override {
         if (!ctx_) return;
-        if (OSMesaMakeCurrent(ctx_, dummy_.data(), GL_UNSIGNED_BYTE, 1, 1) && gl_.DeleteBuffers) {
+        std::string ignored;
+        if (gl_.DeleteBuffers && ctx_->makeCurrent(ignored)) {
             if (!queries_.empty()) gl_.DeleteQueries(GLsizei(queries_.size()), queries_.data());
             if (vbo_) gl_.DeleteBuffers(1, &vbo_);
             if (vao_) gl_.DeleteVertexArrays(1, &vao_);
@@ -52,37 +94,42 @@ public:
             if (depth_) gl_.DeleteRenderbuffers(1, &depth_);
             if (program_) gl_.DeleteProgram(program_);
         }
-        OSMesaDestroyContext(ctx_);
+        ctx_.reset();  // destroys the context
     }
 
-    bool init(int resolution, int major, int minor, std::string& error) {
+    bool init(int resolution, std::string& error) {
         res_ = resolution;
-        const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                               OSMESA_CONTEXT_MAJOR_VERSION, major, OSMESA_CONTEXT_MINOR_VERSION, minor, 0};
-        ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
-        if (!ctx_) {
-            error = "OSMesa could not create an off-screen core-profile OpenGL " + std::to_string(major) + "." +
-                    std::to_string(minor) + " context (is Mesa's libOSMesa with llvmpipe installed?)";
-            return false;
-        }
+        const std::string api = ctx_->info.api == "egl" ? "EGL" : "OSMesa";
         std::string why;
-        if (!makeCurrent(why)) {
+        if (!ctx_->makeCurrent(why)) {
             error = why;
             return false;
         }
         std::string missing;
-        if (!gl_.load(missing)) {
-            error = "OpenGL function " + missing + " is not available through OSMesaGetProcAddress";
+        if (!gl_.load(*ctx_, missing)) {
+            error = "OpenGL function " + missing + " is not available through " + api + "GetProcAddress";
+            if (!ctx_->info.platform.empty()) error += " (" + ctx_->info.platform + ")";
             return false;
         }
+        auto str = [&](GLenum e) {
+            const GLubyte* s = gl_.GetString(e);
+            return s ? std::string(reinterpret_cast<const char*>(s)) : std::string();
+        };
+        ctx_->info.renderer = str(GL_RENDERER);
+        ctx_->info.version = str(GL_VERSION);
+        // Every later failure names the context, so that a driver's limits are traceable.
+        const std::string on = " (on " + ctx_->info.describe() + ")";
         GLint maxSize = 0;
         gl_.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxSize);
         if (maxSize < res_) {
             error = "the OpenGL context allows depth buffers of at most " + std::to_string(maxSize) +
-                    " pixels, fewer than the resolution " + std::to_string(res_);
+                    " pixels, fewer than the resolution " + std::to_string(res_) + on;
             return false;
         }
-        if (!(program_ = buildProgram(error))) return false;
+        if (!(program_ = buildProgram(error))) {
+            error += on;
+            return false;
+        }
         projLoc_ = gl_.GetUniformLocation(program_, "proj");
         gl_.GenRenderbuffers(1, &depth_);
         gl_.BindRenderbuffer(GL_RENDERBUFFER, depth_);
@@ -93,7 +140,7 @@ public:
         gl_.DrawBuffer(GL_NONE);
         gl_.ReadBuffer(GL_NONE);
         if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-            error = "the 32-bit float depth framebuffer for the overlap tests is incomplete";
+            error = "the 32-bit float depth framebuffer for the overlap tests is incomplete" + on;
             return false;
         }
         gl_.GenVertexArrays(1, &vao_);
@@ -103,7 +150,7 @@ public:
         gl_.EnableVertexAttribArray(0);
         gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
         if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) {
-            error = "OpenGL error " + std::to_string(e) + " while setting up the overlap tests";
+            error = "OpenGL error " + std::to_string(e) + " while setting up the overlap tests" + on;
             return false;
         }
         return true;
@@ -111,12 +158,11 @@ public:
 
     int resolution() const override { return res_; }
     const OverlapStats& stats() const override { return stats_; }
+    const GlContextInfo& contextInfo() const override { return ctx_->info; }
+    void setNote(std::string note) { ctx_->info.note = std::move(note); }
 
     bool makeCurrent(std::string& error) override {
-        if (!OSMesaMakeCurrent(ctx_, dummy_.data(), GL_UNSIGNED_BYTE, 1, 1)) {
-            error = "OSMesa could not make the overlap-test context current";
-            return false;
-        }
+        if (!ctx_->makeCurrent(error)) return false;
         if (fbo_) {
             // State another user of this context could not have changed, but a fresh make-
             // current resets nothing either: set what the tests rely on every time.
@@ -327,8 +373,7 @@ private:
         gl_.EndQuery(GL_ANY_SAMPLES_PASSED);
     }
 
-    OSMesaContext ctx_ = nullptr;
-    std::array<unsigned char, 16> dummy_{};  // the 1x1 default framebuffer OSMesa insists on
+    std::unique_ptr<GlContext> ctx_;
     Gl gl_;
     int res_ = 0;
     GLuint program_ = 0, vao_ = 0, vbo_ = 0, fbo_ = 0, depth_ = 0;
@@ -337,12 +382,90 @@ private:
     OverlapStats stats_;
 };
 
+// OSMesa: an off-screen context with a 1x1 default framebuffer (never drawn to: the tester
+// renders into its own framebuffer object).
+class OsmesaContext final : public GlContext {
+public:
+    ~OsmesaContext() override {
+        if (ctx_) OSMesaDestroyContext(ctx_);
+    }
+
+    bool create(int major, int minor, std::string& error) {
+        const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                               OSMESA_CONTEXT_MAJOR_VERSION, major, OSMESA_CONTEXT_MINOR_VERSION, minor, 0};
+        ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
+        if (!ctx_) {
+            error = "OSMesa could not create an off-screen core-profile OpenGL " + std::to_string(major) + "." +
+                    std::to_string(minor) + " context (is Mesa's libOSMesa with llvmpipe installed?)";
+            return false;
+        }
+        info.api = "osmesa";
+        info.platform = "OSMesa off-screen";
+        return true;
+    }
+
+    bool makeCurrent(std::string& error) override {
+        if (!OSMesaMakeCurrent(ctx_, dummy_.data(), GL_UNSIGNED_BYTE, 1, 1)) {
+            error = "OSMesa could not make the overlap-test context current";
+            return false;
+        }
+        return true;
+    }
+
+    void* procAddress(const char* name) override { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); }
+
+private:
+    OSMesaContext ctx_ = nullptr;
+    std::array<unsigned char, 16> dummy_{};  // the 1x1 default framebuffer OSMesa insists on
+};
+
+std::unique_ptr<OverlapTester> testerOn(std::unique_ptr<GlContext> ctx, int resolution, std::string& error) {
+    auto t = std::make_unique<GlOverlapTester>(std::move(ctx));
+    if (!t->init(resolution, error)) return nullptr;
+    return t;
+}
+
 }  // namespace
 
 std::unique_ptr<OverlapTester> createOsmesaTester(int resolution, int glMajor, int glMinor, std::string& error) {
-    auto t = std::make_unique<OsmesaTester>();
-    if (!t->init(resolution, glMajor, glMinor, error)) return nullptr;
-    return t;
+    auto ctx = std::make_unique<OsmesaContext>();
+    if (!ctx->create(glMajor, glMinor, error)) return nullptr;
+    return testerOn(std::move(ctx), resolution, error);
+}
+
+std::unique_ptr<OverlapTester> createEglTester(int resolution, int glMajor, int glMinor, std::string& error) {
+    auto ctx = createEglContext(glMajor, glMinor, error);
+    if (!ctx) return nullptr;
+    return testerOn(std::move(ctx), resolution, error);
+}
+
+std::unique_ptr<OverlapTester> createTester(GlContextKind kind, int resolution, int glMajor, int glMinor,
+                                            std::string& error) {
+    std::string why;
+    switch (kind) {
+        case GlContextKind::Osmesa: return createOsmesaTester(resolution, glMajor, glMinor, error);
+        case GlContextKind::Egl: return createEglTester(resolution, glMajor, glMinor, error);
+        case GlContextKind::Auto: break;
+    }
+    std::string note;
+    if (auto egl = createEglTester(resolution, glMajor, glMinor, why)) {
+        const GlContextInfo eglInfo = egl->contextInfo();
+        if (!isSoftwareRenderer(eglInfo.renderer)) {
+            auto* t = static_cast<GlOverlapTester*>(egl.get());
+            t->setNote("auto: EGL has a hardware renderer");
+            return egl;
+        }
+        note = "auto: EGL gave only the software renderer \"" + eglInfo.renderer + "\", using OSMesa";
+    } else {
+        note = "auto: EGL is not available (" + why + "), using OSMesa";
+    }
+    std::string osWhy;
+    if (auto t = createOsmesaTester(resolution, glMajor, glMinor, osWhy)) {
+        static_cast<GlOverlapTester*>(t.get())->setNote(note);
+        return t;
+    }
+    error = note + ", but " + osWhy;
+    return nullptr;
 }
 
 }  // namespace protoplan::plugins::collision_overlap25d

@@ -1,7 +1,9 @@
 #pragma once
 
 // The GPU half of the "overlap25d" backend: 2.5D overlap tests between two sets of closed
-// volumes with occlusion queries, on an OSMesa off-screen OpenGL context (llvmpipe).
+// volumes with occlusion queries, on an OSMesa off-screen OpenGL context (llvmpipe) or an EGL
+// context without a window (a GPU's driver where there is one; Mesa's llvmpipe otherwise).
+// Both run the same shaders and passes (gpu_overlap.cpp); only the context differs.
 //
 // A 2.5D overlap test along a view axis k (orthographic) renders set B into the depth buffer
 // and then set A with the depth test reversed inside an occlusion query:
@@ -17,6 +19,7 @@
 #include "protoplan/geometry.h"
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +55,32 @@ struct OverlapView {
     int axes[3] = {0, 1, 2};
 };
 
+/// Which OpenGL context a tester renders on.
+enum class GlContextKind {
+    Osmesa,  ///< OSMesa off-screen context (Mesa's llvmpipe), the default
+    Egl,     ///< EGL display without a window (libEGL.so.1 loaded at run time)
+    Auto     ///< EGL when its renderer is not a software rasteriser, else OSMesa
+};
+
+/// "osmesa", "egl", "auto".
+const char* contextKindName(GlContextKind kind);
+/// The kind named by "osmesa", "egl" or "auto"; nothing for any other string.
+std::optional<GlContextKind> contextKindFromName(const std::string& name);
+
+/// What a tester renders on, for statistics, benchmarks and messages.
+struct GlContextInfo {
+    std::string api;       ///< "osmesa" or "egl"
+    std::string platform;  ///< how the context was obtained (EGL: the display's platform and device)
+    std::string renderer;  ///< GL_RENDERER
+    std::string version;   ///< GL_VERSION
+    std::string note;      ///< "auto" only: why this context was chosen
+    /// "egl (EGL_EXT_platform_device, device 0), GL_RENDERER \"...\", GL_VERSION \"...\"".
+    std::string describe() const;
+};
+
+/// True for Mesa's software rasterisers (llvmpipe, softpipe, swrast) by their GL_RENDERER.
+bool isSoftwareRenderer(const std::string& renderer);
+
 struct OverlapStats {
     long long tests = 0;    ///< separated() calls and entries of separatedEach()
     long long queries = 0;  ///< occlusion queries issued
@@ -62,8 +91,9 @@ public:
     virtual ~OverlapTester();
     /// Side of the square depth buffer in pixels.
     virtual int resolution() const = 0;
-    /// Makes the context current on this thread (another OSMesa user, such as the renderer,
-    /// may have made its own current in between). False with a reason when it cannot.
+    /// Makes the context current on this thread (another OpenGL user, such as the renderer's
+    /// OSMesa context or another tester, may have made its own current in between). False with
+    /// a reason when it cannot.
     virtual bool makeCurrent(std::string& error) = 0;
     /// Replaces the vertex buffer: xyz triplets, three vertices per triangle.
     virtual void upload(const std::vector<float>& xyz) = 0;
@@ -78,6 +108,8 @@ public:
     virtual std::vector<char> separatedEach(const OverlapView& view, const Volumes& all,
                                             const std::vector<Volumes>& each) = 0;
     virtual const OverlapStats& stats() const = 0;
+    /// The context rendered on (GL_RENDERER, GL_VERSION as the context reports them).
+    virtual const GlContextInfo& contextInfo() const = 0;
 };
 
 /// Creates the OSMesa context (core profile, at least glMajor.glMinor; 3.3 has everything
@@ -85,5 +117,21 @@ public:
 /// the GL functions through OSMesaGetProcAddress, compiles the shaders and creates the
 /// resolution x resolution depth framebuffer. Null with a reason in `error` on failure.
 std::unique_ptr<OverlapTester> createOsmesaTester(int resolution, int glMajor, int glMinor, std::string& error);
+
+/// The same tester on an EGL context without a window: libEGL.so.1 is loaded at run time
+/// (dlopen; nothing links libEGL, libGL or libOpenGL), the display is the first EGL device
+/// that is not Mesa's software device (EGL_EXT_platform_device, else that one), then
+/// EGL_MESA_platform_surfaceless, then eglGetDisplay(EGL_DEFAULT_DISPLAY); the context is a
+/// core-profile one of at least glMajor.glMinor, current with EGL_NO_SURFACE
+/// (EGL_KHR_surfaceless_context), rendering into the tester's own framebuffer; GL functions
+/// come from eglGetProcAddress. Null with a precise reason (library missing, the EGL error of
+/// each display tried, context creation) on failure.
+std::unique_ptr<OverlapTester> createEglTester(int resolution, int glMajor, int glMinor, std::string& error);
+
+/// createOsmesaTester or createEglTester by `kind`; Auto creates the EGL tester and keeps it
+/// when its GL_RENDERER is not a software rasteriser, else (also when EGL fails) creates the
+/// OSMesa one; contextInfo().note then says why (on failure, `error` gives both reasons).
+std::unique_ptr<OverlapTester> createTester(GlContextKind kind, int resolution, int glMajor, int glMinor,
+                                            std::string& error);
 
 }  // namespace protoplan::plugins::collision_overlap25d

@@ -15,7 +15,7 @@ sdk::ProviderInfo Overlap25dCollisionProvider::info() const {
     i.name = "overlap25d";
     i.version = PROTOPLAN_PLUGIN_VERSION;
     i.summary = "conservative collision for deforming meshes: 2.5D overlap tests with OpenGL occlusion queries "
-                "(OSMesa), set-based culling, exact triangle tests";
+                "(OSMesa, or EGL on a GPU's driver), set-based culling, exact triangle tests";
     i.parameters = {
         sdk::param("resolution", sdk::ParamType::Int,
                    "pixels across the square view of each 2.5D overlap test (pixel size p = extent of the "
@@ -35,8 +35,15 @@ sdk::ProviderInfo Overlap25dCollisionProvider::info() const {
             .atLeast(1),
         sdk::param("containment", sdk::ParamType::Bool,
                    "also report a body wholly inside a closed mesh (surfaces alone do not meet then)")
-            .withDefault(true)};
-    i.capabilities = {"conservative", "deformable", "containment", "gpu_osmesa"};
+            .withDefault(true),
+        sdk::param("context", sdk::ParamType::Enum,
+                   "OpenGL context of the occlusion queries: \"osmesa\" (Mesa's llvmpipe off screen), \"egl\" "
+                   "(EGL without a window: a GPU's driver, libEGL.so.1 loaded at run time), \"auto\" (EGL when its "
+                   "GL_RENDERER is not a software rasteriser, else OSMesa); the world's statistics report the "
+                   "context, GL_RENDERER and GL_VERSION")
+            .withDefault("osmesa")
+            .oneOf({"osmesa", "egl", "auto"})};
+    i.capabilities = {"conservative", "deformable", "containment", "gpu_osmesa", "gpu_egl"};
     return i;
 }
 
@@ -71,11 +78,24 @@ std::optional<Overlap25dOptions> readOverlap25dOptions(const sdk::ParamValues& p
             o.containment = j.at("containment").get<bool>();
         }
     }
+    if (j.is_object() && j.contains("context")) {
+        const auto& v = j.at("context");
+        const auto kind = v.is_string() ? contextKindFromName(v.get<std::string>()) : std::nullopt;
+        if (!kind) {
+            diag.error("/context", "overlap25d: parameter \"context\" must be \"osmesa\", \"egl\" or \"auto\", got " +
+                                       v.dump());
+            ok = false;
+        } else {
+            o.context = *kind;
+        }
+    }
     if (j.is_object())
         for (const auto& [key, value] : j.items())
-            if (key != "resolution" && key != "cull_min_pairs" && key != "leaf_pairs" && key != "containment") {
-                diag.error(sdk::childPointer("", key), "overlap25d: unknown parameter \"" + key +
-                                                           "\" (valid: resolution, cull_min_pairs, leaf_pairs, containment)");
+            if (key != "resolution" && key != "cull_min_pairs" && key != "leaf_pairs" && key != "containment" &&
+                key != "context") {
+                diag.error(sdk::childPointer("", key),
+                           "overlap25d: unknown parameter \"" + key +
+                               "\" (valid: resolution, cull_min_pairs, leaf_pairs, containment, context)");
                 ok = false;
             }
     if (!ok) return std::nullopt;

@@ -1,7 +1,7 @@
 #pragma once
 
 // The "overlap25d" collision backend: conservative collision between deforming triangle
-// meshes by 2.5D overlap tests (OpenGL occlusion queries on an OSMesa off-screen context),
+// meshes by 2.5D overlap tests (OpenGL occlusion queries on an OSMesa or EGL off-screen context),
 // set-based culling into potentially colliding sets and exact triangle-triangle tests
 // (Gayle, Segars, Lin, Manocha 2005). See overlap25d_world.h for the method and the proof
 // that it never reports "separate" for intersecting geometry.

@@ -2,8 +2,11 @@
 
 #include "tri_tri.h"
 
+#include "protoplan/phase_timing.h"
+
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -297,10 +300,11 @@ std::pair<Set, Set> halves(const Set& s) {
 
 // ---------------------------------------------------------------------------------------
 
-class Overlap25dWorld final : public sdk::CollisionWorld {
+class Overlap25dWorld final : public sdk::CollisionWorld, public sdk::PhaseTiming {
 public:
     Overlap25dWorld(const sdk::SceneModel& model, const Overlap25dOptions& options, std::unique_ptr<OverlapTester> gpu)
         : sdk::CollisionWorld(model), options_(options), gpu_(std::move(gpu)) {
+        if (gpu_) stats_.gl = gpu_->contextInfo();
         bodies_.resize(model.bodies.size());
         for (std::size_t i = 0; i < model.bodies.size(); ++i) {
             if (model.bodies[i].mesh) bodies_[i].mesh = *model.bodies[i].mesh;
@@ -311,6 +315,13 @@ public:
 
     sdk::CollisionCapabilities capabilities() const override {
         return {sdk::CollisionAccuracy::Conservative, false, options_.containment, true};
+    }
+
+    // The seed's split of a collision test: refitting deformed meshes, the 2.5D overlap
+    // culling (occlusion queries) and the exact stage (sweep-and-prune, triangle pairs,
+    // containment).
+    std::vector<std::pair<std::string, double>> phaseSeconds() const override {
+        return {{"refit", refitSeconds_}, {"overlap_2_5d", cullSeconds_}, {"exact", exactSeconds_}};
     }
 
     const Overlap25dStats& statistics() const {
@@ -350,9 +361,15 @@ private:
     }
 
     BodyData& ready(int i) {
-        if (bodies_[i].stale) refit(bodies_[i]);
+        if (bodies_[i].stale) {
+            const auto t0 = Clock::now();
+            refit(bodies_[i]);
+            refitSeconds_ += seconds(t0);
+        }
         return bodies_[i];
     }
+    using Clock = std::chrono::steady_clock;
+    static double seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
     Aabb worldBox(const BodyData& b) const { return b.nodes.empty() ? Aabb{} : toWorld(b, b.nodes[0].box); }
 
@@ -393,7 +410,10 @@ private:
         }
         if (!options_.containment) return false;
         sdk::Contact c;
-        if (containedContact(ia, ib, wa, wb, c)) {
+        const auto t0 = Clock::now();
+        const bool contained = containedContact(ia, ib, wa, wb, c);
+        exactSeconds_ += seconds(t0);
+        if (contained) {
             result.collidingPairs.emplace_back(ia, ib);
             if (request.computeContacts && request.maxContactsPerPair > 0) result.contacts.push_back(c);
             return true;
@@ -409,12 +429,20 @@ private:
         if (gpu_ && candidates > options_.cullMinPairs && gpuReady()) {
             ++stats_.culledPairs;
             stats_.candidatePairs += candidates;
+            const auto t0 = Clock::now();
             cull(eps);
+            cullSeconds_ += seconds(t0);
             for (const auto& [sa, sb] : pcs_) stats_.pcsPairs += sizeOf(sa) * sizeOf(sb);
         } else {
             pcs_.push_back({Set{{0, na}}, Set{{0, nb}}});
         }
         hits_.clear();
+        const auto exact0 = Clock::now();
+        struct AddTime {
+            double& to;
+            Clock::time_point t0;
+            ~AddTime() { to += seconds(t0); }
+        } addExact{exactSeconds_, exact0};
         const bool wantAll = request.computeContacts && request.maxContactsPerPair > 0;
         for (const auto& [sa, sb] : pcs_) {
             subA_.clear();
@@ -685,6 +713,7 @@ private:
     std::unique_ptr<OverlapTester> gpu_;
     std::vector<BodyData> bodies_;
     mutable Overlap25dStats stats_;
+    double refitSeconds_ = 0, cullSeconds_ = 0, exactSeconds_ = 0;
 
     // Scratch of the pair being tested.
     std::vector<Tri> ta_, tb_;
@@ -707,9 +736,11 @@ std::unique_ptr<sdk::CollisionWorld> makeOverlap25dWorld(const sdk::SceneModel& 
                                                          const TesterFactory& factory, sdk::Diagnostics& diag) {
     std::string error;
     auto gpu = factory ? factory(options.resolution, error)
-                       : createOsmesaTester(options.resolution, 3, 3, error);
+                       : createTester(options.context, options.resolution, 3, 3, error);
     if (!gpu) {
-        diag.error("", "overlap25d: cannot create the off-screen OpenGL context for the 2.5D overlap tests: " +
+        diag.error("", std::string("overlap25d: cannot create the off-screen OpenGL context for the 2.5D overlap tests "
+                                   "(context \"") +
+                           contextKindName(options.context) + "\"): " +
                            (error.empty() ? std::string("unknown reason") : error));
         return nullptr;
     }

@@ -87,10 +87,13 @@ struct Overlap25dOptions {
     long long cullMinPairs = 1000000;
     long long leafPairs = 256;   ///< recursion stops at sets of at most this many pairs
     bool containment = true;     ///< report a body wholly inside a closed other body
+    /// The OpenGL context of the GPU half: OSMesa (default), EGL, or EGL when it has a
+    /// hardware renderer (gpu_overlap.h, createTester).
+    GlContextKind context = GlContextKind::Osmesa;
 };
 
-/// Creates the GPU half; the default is createOsmesaTester(resolution, 3, 3, error). Tests
-/// pass their own to exercise the failure path.
+/// Creates the GPU half; the default is createTester(options.context, resolution, 3, 3, error).
+/// Tests pass their own to exercise the failure path.
 using TesterFactory = std::function<std::unique_ptr<OverlapTester>(int resolution, std::string& error)>;
 
 /// Counters for tests and benchmarks (cumulative over the world's life).
@@ -102,9 +105,13 @@ struct Overlap25dStats {
     long long triTests = 0;        ///< triangle-triangle tests in the exact stage
     long long gpuTests = 0;        ///< 2.5D overlap tests (set pairs)
     long long gpuQueries = 0;      ///< occlusion queries
+    /// The context the GPU half renders on: api "osmesa" or "egl", how it was obtained,
+    /// GL_RENDERER and GL_VERSION (gl.describe() for one line).
+    GlContextInfo gl;
 };
 
-/// Builds the world; null with an error in `diag` when the GPU context cannot be created.
+/// Builds the world; null with an error in `diag` (naming the context asked for and the
+/// reason) when the GPU context cannot be created.
 std::unique_ptr<sdk::CollisionWorld> makeOverlap25dWorld(const sdk::SceneModel& model,
                                                          const Overlap25dOptions& options,
                                                          const TesterFactory& factory, sdk::Diagnostics& diag);

@@ -4,8 +4,10 @@
 #include "protoplan/constraint.h"
 #include "protoplan/dynamics.h"
 #include "protoplan/importer.h"
+#include "protoplan/phase_timing.h"
 #include "protoplan/plugin.h"
 #include "protoplan/sampler.h"
+#include "protoplan/step_values.h"
 #include "protoplan/solver.h"
 
 #include <algorithm>
@@ -19,6 +21,8 @@ Dynamics::~Dynamics() = default;
 Solver::~Solver() = default;
 Sampler::~Sampler() = default;
 Constraint::~Constraint() = default;
+PhaseTiming::~PhaseTiming() = default;
+StepValues::~StepValues() = default;
 
 const char* kindName(ProviderKind kind) {
     switch (kind) {

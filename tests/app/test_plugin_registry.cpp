@@ -30,9 +30,9 @@ TEST_F(BrokenPlugins, EveryBrokenLibraryIsRejectedWithItsReason) {
     EXPECT_EQ(reason("broken_wrong_iid.so"),
               "plugin IID is \"org.example.NotProtoplan/1\", expected \"org.protoplan.PluginFactory/2\"");
     EXPECT_EQ(reason("broken_sdk_major.so"),
-              "built for SDK 1.0; this host has SDK 2.0 (the major version must match)");
+              "built for SDK 1.1; this host has SDK 2.1 (the major version must match)");
     EXPECT_EQ(reason("broken_newer_minor.so"),
-              "built for SDK 2.99, newer than this host's SDK 2.0 (a plugin's minor version must not exceed the host's)");
+              "built for SDK 2.99, newer than this host's SDK 2.1 (a plugin's minor version must not exceed the host's)");
     EXPECT_EQ(reason("broken_abi_tag.so").rfind("ABI tag \"msvc19-msvcrt-debug-eigen32\" differs from the host's \"", 0), 0u)
         << reason("broken_abi_tag.so");
     EXPECT_EQ(reason("broken_duplicate.so").rfind("provider sampler \"waypoints\" is already provided by ", 0), 0u)

@@ -12,7 +12,13 @@
 // pairs left per candidate pair. Backends: 0 fcl, 1 overlap25d defaults, 2 overlap25d with
 // the GPU culling on every call (cull_min_pairs 0), 3 overlap25d exact stage only.
 //
+// The OpenGL context of overlap25d (its parameter "context") comes from the environment
+// variable PROTOPLAN_OVERLAP_CONTEXT or the switch --context=..., egl | osmesa | auto (default
+// osmesa); the context, GL_RENDERER and GL_VERSION are printed at start (and in the
+// benchmark's context block), and each overlap25d row's label names the context.
+//
 //   build/release/bin/bench_overlap25d --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+//   PROTOPLAN_OVERLAP_CONTEXT=egl build/release/bin/bench_overlap25d   # on a GPU machine's driver
 #include "fcl_provider.h"
 #include "overlap25d_provider.h"
 #include "protoplan/testing/scene_builders.h"
@@ -20,7 +26,12 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <map>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -28,6 +39,9 @@ using namespace protoplan;
 namespace o25 = plugins::collision_overlap25d;
 
 constexpr double kAmp = 0.03, kFreq = 6.0, kRadius = 0.05;
+
+// The overlap25d "context" parameter for every row (main() sets it).
+std::string gContext = "osmesa";
 
 double height(double x, double y) { return kAmp * std::sin(kFreq * x) * std::sin(kFreq * y); }
 
@@ -92,6 +106,7 @@ void BM_Collide(benchmark::State& state) {
         nlohmann::json params = nlohmann::json::object();
         if (backend == 2) params["cull_min_pairs"] = 0;
         if (backend == 3) params["cull_min_pairs"] = 1LL << 40;
+        params["context"] = gContext;
         world = o25::Overlap25dCollisionProvider().createWorld(s.model, sdk::ParamValues(params), d);
     }
     if (!world) {
@@ -116,7 +131,9 @@ void BM_Collide(benchmark::State& state) {
         state.counters["queries_per_call"] = double(st->gpuQueries) / double(calls);
         state.counters["pcs_per_candidate"] = st->candidatePairs ? double(st->pcsPairs) / double(st->candidatePairs) : 0.0;
     }
-    state.SetLabel(backend == 0 ? "fcl" : backend == 1 ? "overlap25d" : backend == 2 ? "overlap25d cull-always" : "overlap25d exact-only");
+    std::string label = backend == 0 ? "fcl" : backend == 1 ? "overlap25d" : backend == 2 ? "overlap25d cull-always" : "overlap25d exact-only";
+    if (const auto* st = o25::overlap25dStats(*world)) label += " [" + st->gl.api + "]";
+    state.SetLabel(label);
 }
 
 void args(benchmark::internal::Benchmark* b) {
@@ -130,4 +147,40 @@ BENCHMARK(BM_Collide)->Apply(args)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+    if (const char* env = std::getenv("PROTOPLAN_OVERLAP_CONTEXT"); env && *env) gContext = env;
+    std::vector<char*> args;  // argv without --context=...
+    for (int i = 0; i < argc; ++i) {
+        if (i > 0 && std::strncmp(argv[i], "--context=", 10) == 0) {
+            gContext = argv[i] + 10;
+            continue;
+        }
+        args.push_back(argv[i]);
+    }
+    const auto kind = o25::contextKindFromName(gContext);
+    if (!kind) {
+        std::fprintf(stderr, "bench_overlap25d: context \"%s\" is not egl, osmesa or auto (PROTOPLAN_OVERLAP_CONTEXT or --context=)\n",
+                     gContext.c_str());
+        return 2;
+    }
+    // The context every overlap25d world of this run gets (resolution as the worlds' default).
+    std::string error;
+    const auto probe = o25::createTester(*kind, 64, 3, 3, error);
+    if (!probe) {
+        std::fprintf(stderr, "bench_overlap25d: cannot create the overlap25d context \"%s\": %s\n", gContext.c_str(),
+                     error.c_str());
+        return 1;
+    }
+    const auto& gl = probe->contextInfo();
+    std::printf("overlap25d context \"%s\": %s\n", gContext.c_str(), gl.describe().c_str());
+    std::fflush(stdout);
+    benchmark::AddCustomContext("overlap25d_context", gContext + " -> " + gl.api);
+    benchmark::AddCustomContext("overlap25d_gl_renderer", gl.renderer);
+    benchmark::AddCustomContext("overlap25d_gl_version", gl.version);
+    int n = int(args.size());
+    benchmark::Initialize(&n, args.data());
+    if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

@@ -143,7 +143,7 @@ TEST(Cli, InterruptStopsAtTheEndOfAStepWithTruthfulOutputs) {
 TEST(Cli, VersionAndPluginsJson) {
     const CliResult v = runCli({"--version"});
     EXPECT_EQ(v.exitCode, 0);
-    EXPECT_EQ(v.out.rfind("protoplan 0.1.0 (SDK 2.0, ", 0), 0u) << v.out;
+    EXPECT_EQ(v.out.rfind("protoplan 0.1.0 (SDK 2.1, ", 0), 0u) << v.out;
     const CliResult p = runCli({"plugins", "--json", "--plugin-dir", PROTOPLAN_BROKEN_PLUGIN_DIR});
     ASSERT_EQ(p.exitCode, 0) << p.err;
     const auto j = nlohmann::json::parse(p.out);

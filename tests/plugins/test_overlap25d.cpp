@@ -1,7 +1,7 @@
 // The "overlap25d" collision backend: the SDK's conformance suite, a property test against the
 // exact "fcl" backend (never "separate" where FCL finds a contact), exact agreement on clear
-// cases, deforming meshes, the GPU culling against no culling, bad parameters and a machine
-// without an OpenGL context.
+// cases, deforming meshes, the GPU culling against no culling, bad parameters, a machine
+// without an OpenGL context, and the EGL context (context "egl") against FCL and against OSMesa.
 //
 // Tolerances. The backend's final answer is the exact stage's: a pair collides iff the
 // separating-axis test finds overlap on all 17 axes of some triangle pair, each gap allowed
@@ -19,7 +19,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 
 namespace o25 = protoplan::plugins::collision_overlap25d;
 namespace shapes = protoplan::plugins::importer_procedural;
@@ -443,7 +445,8 @@ TEST(Overlap25dParameters, TheHostRejectsOutOfRangeAndMistypedValues) {
     for (const auto& bad : {nlohmann::json{{"resolution", 2}}, nlohmann::json{{"resolution", 5000}},
                             nlohmann::json{{"resolution", "high"}}, nlohmann::json{{"cull_min_pairs", -1}},
                             nlohmann::json{{"leaf_pairs", 0}}, nlohmann::json{{"containment", 1}},
-                            nlohmann::json{{"resolutoin", 64}}}) {
+                            nlohmann::json{{"resolutoin", 64}}, nlohmann::json{{"context", "vulkan"}},
+                            nlohmann::json{{"context", 1}}}) {
         sdk::Diagnostics d;
         sdk::resolveParams(specs, bad, "/components/collision", {"name"}, nullptr, "collision \"overlap25d\"", d);
         EXPECT_TRUE(d.hasErrors()) << bad.dump();
@@ -468,6 +471,12 @@ TEST(Overlap25dParameters, CreateWorldReportsBadValuesItIsHandedDirectly) {
         EXPECT_FALSE(p.createWorld(model, sdk::ParamValues(nlohmann::json{{"containment", "yes"}, {"pixels", 3}}), d));
         EXPECT_NE(d.format().find("\"containment\" must be true or false"), std::string::npos) << d.format();
         EXPECT_NE(d.format().find("unknown parameter \"pixels\""), std::string::npos) << d.format();
+    }
+    {
+        sdk::Diagnostics d;
+        EXPECT_FALSE(p.createWorld(model, sdk::ParamValues(nlohmann::json{{"context", "glx"}}), d));
+        EXPECT_NE(d.format().find("\"context\" must be \"osmesa\", \"egl\" or \"auto\", got \"glx\""), std::string::npos)
+            << d.format();
     }
     {
         sdk::Diagnostics d;  // empty: every default
@@ -495,6 +504,7 @@ TEST(Overlap25dGpu, ContextFailureIsAClearDiagnosticNotACrash) {
     EXPECT_FALSE(w);
     ASSERT_TRUE(d.hasErrors());
     EXPECT_NE(d.format().find("overlap25d: cannot create the off-screen OpenGL context"), std::string::npos) << d.format();
+    EXPECT_NE(d.format().find("(context \"osmesa\")"), std::string::npos) << d.format();
     EXPECT_NE(d.format().find("OpenGL 9.9"), std::string::npos) << d.format();
     // A factory that fails without a reason still gives a message.
     sdk::Diagnostics d2;
@@ -527,6 +537,313 @@ TEST(Overlap25dGpu, DistanceIsNotSupported) {
     EXPECT_EQ(pr.ours->capabilities().accuracy, sdk::CollisionAccuracy::Conservative);
     sdk::DistanceResult d;
     EXPECT_THROW(pr.ours->distance({{{0, 1}}, true}, d), std::logic_error);
+}
+
+// ---- (e) the EGL context --------------------------------------------------------------------
+//
+// On this kind of machine (no GPU) Mesa's EGL (libegl-mesa0) gives a surfaceless llvmpipe
+// context, so "egl" must work here. Only where no EGL display exists at all (libEGL.so.1
+// missing, or no display initialises) do these tests skip, with EGL's own error in the skip
+// message; any later failure (a display without desktop OpenGL 3.3 core, without surfaceless
+// contexts, a missing GL function) fails them with the reason.
+
+// True when `error` (from createEglTester) says that no EGL display could be had at all.
+bool eglImpossible(const std::string& error) {
+    if (error.rfind("libEGL.so.1", 0) == 0) return true;  // not loadable / not an EGL library
+    if (error.find("no EGL display gave") == std::string::npos) return false;
+    for (const char* later : {"eglCreateContext", "eglMakeCurrent", "eglBindAPI", "no desktop OpenGL", "lacks EGL_",
+                              "has no config", "can create neither"})
+        if (error.find(later) != std::string::npos) return false;  // a display was there
+    return true;
+}
+
+#define PROTOPLAN_REQUIRE_EGL()                                                                   \
+    do {                                                                                          \
+        std::string eglError_;                                                                    \
+        if (!o25::createEglTester(16, 3, 3, eglError_)) {                                         \
+            if (eglImpossible(eglError_)) GTEST_SKIP() << "no EGL display on this machine: " << eglError_; \
+            FAIL() << "EGL has a display here but no usable context: " << eglError_;               \
+        }                                                                                         \
+    } while (0)
+
+TEST(Overlap25dEgl, ContextWithoutASurfaceReportsItsRenderer) {
+    PROTOPLAN_REQUIRE_EGL();
+    std::string error;
+    auto t = o25::createEglTester(64, 3, 3, error);
+    ASSERT_TRUE(t) << error;
+    const auto& info = t->contextInfo();
+    std::printf("EGL: %s\n", info.describe().c_str());
+    EXPECT_EQ(info.api, "egl");
+    EXPECT_FALSE(info.platform.empty());
+    EXPECT_FALSE(info.renderer.empty());
+    int major = 0, minor = 0;
+    ASSERT_EQ(std::sscanf(info.version.c_str(), "%d.%d", &major, &minor), 2) << info.version;
+    EXPECT_GE(major * 10 + minor, 33) << info.version;
+    EXPECT_TRUE(t->makeCurrent(error)) << error;
+    // A real EGL failure: no OpenGL 9.9 context exists; the reason names the version and EGL's error.
+    EXPECT_FALSE(o25::createEglTester(64, 9, 9, error));
+    EXPECT_NE(error.find("OpenGL 9.9"), std::string::npos) << error;
+    EXPECT_NE(error.find("EGL_"), std::string::npos) << error;
+
+    // Through the provider: the world's statistics carry the context.
+    Pair pr(sdk::makeIcosphere(0.1, 1), shapes::box({1, 1, 0.1}), {{"context", "egl"}});
+    ASSERT_TRUE(pr.ours);
+    const auto* st = o25::overlap25dStats(*pr.ours);
+    ASSERT_TRUE(st);
+    EXPECT_EQ(st->gl.api, "egl");
+    EXPECT_EQ(st->gl.renderer, info.renderer);
+    EXPECT_EQ(st->gl.version, info.version);
+}
+
+TEST(Overlap25dEgl, AutoTakesEglOnlyWithAHardwareRenderer) {
+    Pair pr(sdk::makeIcosphere(0.1, 1), shapes::box({1, 1, 0.1}), {{"context", "auto"}});
+    ASSERT_TRUE(pr.ours);
+    const auto& gl = o25::overlap25dStats(*pr.ours)->gl;
+    std::printf("auto: %s\n", gl.describe().c_str());
+    EXPECT_FALSE(gl.note.empty());
+    if (gl.api == "egl") {
+        EXPECT_FALSE(o25::isSoftwareRenderer(gl.renderer)) << gl.describe();
+    } else {
+        EXPECT_EQ(gl.api, "osmesa");
+        EXPECT_NE(gl.note.find("using OSMesa"), std::string::npos) << gl.note;
+    }
+    EXPECT_TRUE(o25::isSoftwareRenderer("llvmpipe (LLVM 15.0.6, 256 bits)"));
+    EXPECT_TRUE(o25::isSoftwareRenderer("Software Rasterizer"));
+    EXPECT_FALSE(o25::isSoftwareRenderer("NVIDIA H100 80GB HBM3/PCIe/SSE2"));
+}
+
+TEST(Overlap25dEgl, NeverSeparateWhereFclFindsAContact) {
+    // The property test above on the EGL context, with fewer poses: GPU culling on every pair.
+    PROTOPLAN_REQUIRE_EGL();
+    {
+        Pair pr(sdk::makeIcosphere(0.12, 2), shapes::plateWithHole({1.0, 0.8}, 0.1, 0.2, {0.0, 0.0}, 48),
+                {{"cull_min_pairs", 0}, {"leaf_pairs", 16}, {"resolution", 16}, {"context", "egl"}});
+        ASSERT_TRUE(pr.ours);
+        ASSERT_EQ(o25::overlap25dStats(*pr.ours)->gl.api, "egl");
+        const Tally t = propertyRun(pr, 80, 160, 31);
+        std::printf("EGL sphere/plate: %d poses, fcl colliding %d, overlap25d colliding %d, clearly separated %d\n", t.total,
+                    t.refColliding, t.oursColliding, t.clearSeparated);
+        EXPECT_EQ(t.missed, 0);
+        EXPECT_EQ(t.clearMismatch, 0);
+        EXPECT_GT(t.refColliding, t.total / 5);
+        EXPECT_GT(t.clearSeparated, t.total / 10);
+        const auto* st = o25::overlap25dStats(*pr.ours);
+        EXPECT_GT(st->gpuQueries, 0);
+        EXPECT_LT(st->pcsPairs, st->candidatePairs);
+    }
+    {
+        Pair pr(shapes::box({0.15, 0.1, 0.05}), shapes::tube(0.2, 0.3, 0.4, 40), {{"cull_min_pairs", 0}, {"context", "egl"}});
+        ASSERT_TRUE(pr.ours);
+        const Tally t = propertyRun(pr, 60, 100, 37);
+        std::printf("EGL box/tube: %d poses, fcl colliding %d, overlap25d colliding %d, clearly separated %d\n", t.total,
+                    t.refColliding, t.oursColliding, t.clearSeparated);
+        EXPECT_EQ(t.missed, 0);
+        EXPECT_EQ(t.clearMismatch, 0);
+        EXPECT_GT(t.refColliding, t.total / 5);
+    }
+}
+
+// A closed axis-aligned box as 12 float triangles appended to `xyz`; its range in vertices.
+o25::VolumeRange appendBox(std::vector<float>& xyz, const sdk::Aabb& b) {
+    const int first = int(xyz.size() / 3);
+    static const int tris[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
+                                    {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
+    for (const auto& t : tris)
+        for (int c : t) {
+            xyz.push_back(float((c & 1) ? b.max.x() : b.min.x()));
+            xyz.push_back(float((c & 2) ? b.max.y() : b.min.y()));
+            xyz.push_back(float((c & 4) ? b.max.z() : b.min.z()));
+        }
+    return {first, 36};
+}
+
+// Volumes with every face in every part (a superset of what each pass needs: allowed).
+o25::Volumes allFaces(const o25::VolumeSet& s) {
+    o25::Volumes v;
+    for (auto& axis : v.part)
+        for (auto& side : axis) side = s;
+    return v;
+}
+
+TEST(Overlap25dEgl, SameSeparationDecisionsAsOsmesa) {
+    // Both contexts are Mesa's llvmpipe on this machine, so every 2.5D test must come out the
+    // same, bit for bit. (On a GPU the hardware rasteriser may decide pixels on the edge of a
+    // volume differently from llvmpipe: the answers are then both conservative, but they need
+    // not be equal, and this test is not meant for such a machine.)
+    PROTOPLAN_REQUIRE_EGL();
+    std::string error;
+    auto egl = o25::createEglTester(32, 3, 3, error);
+    ASSERT_TRUE(egl) << error;
+    auto osm = o25::createOsmesaTester(32, 3, 3, error);
+    ASSERT_TRUE(osm) << error;
+    if (o25::isSoftwareRenderer(egl->contextInfo().renderer) != o25::isSoftwareRenderer(osm->contextInfo().renderer))
+        GTEST_SKIP() << "EGL renders on " << egl->contextInfo().renderer << ", not on the software rasteriser of OSMesa ("
+                     << osm->contextInfo().renderer << "): their decisions may differ at pixel edges";
+
+    // (1) The testers themselves on random boxes: separated, separatedBatch, separatedEach.
+    sdk::Rng rng(41);
+    const sdk::Aabb space{sdk::Vec3(-1, -1, -1), sdk::Vec3(1, 1, 1)};
+    int separatedCount = 0, tests = 0;
+    for (int round = 0; round < 30; ++round) {
+        std::vector<float> xyz;
+        auto randomSet = [&](int n) {
+            o25::VolumeSet s;
+            for (int i = 0; i < n; ++i) {
+                const sdk::Vec3 c = rng.uniformIn(space);
+                const sdk::Vec3 h(rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5));
+                s.push_back(appendBox(xyz, {c - h, c + h}));
+            }
+            return s;
+        };
+        std::vector<o25::VolumeSet> as, bs;
+        for (int i = 0; i < 8; ++i) as.push_back(randomSet(3)), bs.push_back(randomSet(3));
+        o25::OverlapView view;
+        view.box = space;
+        view.pixel = 2.0 / 32 * (1 + 1e-6);
+        view.depthMargin = 0.1;
+        std::vector<o25::OverlapView> views(8, view);
+        for (int i = 0; i < 8; ++i)
+            for (int k = 0; k < 3; ++k) views[i].axes[k] = (i + k) % 3;
+        std::vector<std::pair<o25::Volumes, o25::Volumes>> pairs;
+        std::vector<o25::Volumes> each;
+        o25::VolumeSet allB;
+        for (int i = 0; i < 8; ++i) {
+            pairs.emplace_back(allFaces(as[i]), allFaces(bs[i]));
+            each.push_back(allFaces(as[i]));
+            allB.insert(allB.end(), bs[i].begin(), bs[i].end());
+        }
+        auto run = [&](o25::OverlapTester& t) {
+            std::string e;
+            EXPECT_TRUE(t.makeCurrent(e)) << e;
+            t.upload(xyz);
+            std::vector<char> out;
+            for (int i = 0; i < 8; ++i) out.push_back(t.separated(views[i], pairs[i].first, pairs[i].second));
+            const auto batch = t.separatedBatch(views, pairs);
+            const auto eachOut = t.separatedEach(view, allFaces(allB), each);
+            out.insert(out.end(), batch.begin(), batch.end());
+            out.insert(out.end(), eachOut.begin(), eachOut.end());
+            return out;
+        };
+        const auto a = run(*egl), b = run(*osm);
+        ASSERT_EQ(a, b) << "round " << round;
+        for (char x : a) separatedCount += x;
+        tests += int(a.size());
+        // separated() and separatedBatch() answer the same question.
+        EXPECT_TRUE(std::equal(a.begin(), a.begin() + 8, a.begin() + 8)) << "round " << round;
+    }
+    std::printf("EGL vs OSMesa testers: %d tests, %d separated\n", tests, separatedCount);
+    EXPECT_GT(separatedCount, tests / 10);  // not vacuous: both outcomes occur
+    EXPECT_LT(separatedCount, tests * 9 / 10);
+
+    // (2) Whole worlds on the same poses: the same contacts and the same culling (every GPU
+    // test's outcome steers the recursion, so equal counters mean equal decisions), with the
+    // two contexts alternating on this thread.
+    sdk::SceneModel model;
+    model.bodies.push_back(makeTestBody("robot", sdk::makeIcosphere(0.12, 2), {}, true));
+    model.bodies.push_back(makeTestBody("obstacle", shapes::plateWithHole({1.0, 0.8}, 0.1, 0.2, {0.0, 0.0}, 48), {}, false));
+    protoplan::testing::addAllPairs(model);
+    const nlohmann::json params = {{"cull_min_pairs", 0}, {"leaf_pairs", 4}, {"resolution", 24}};
+    nlohmann::json eglParams = params;
+    eglParams["context"] = "egl";
+    sdk::Diagnostics d;
+    auto wo = o25::Overlap25dCollisionProvider().createWorld(model, resolved(params), d);
+    auto we = o25::Overlap25dCollisionProvider().createWorld(model, resolved(eglParams), d);
+    ASSERT_TRUE(wo && we) << d.format();
+    ASSERT_EQ(o25::overlap25dStats(*we)->gl.api, "egl");
+    ASSERT_EQ(o25::overlap25dStats(*wo)->gl.api, "osmesa");
+    auto key = [](const std::vector<sdk::Contact>& c) {
+        std::vector<std::array<double, 4>> k;
+        for (const auto& x : c) k.push_back({x.point.x(), x.point.y(), x.point.z(), x.depth});
+        std::sort(k.begin(), k.end());
+        return k;
+    };
+    auto counters = [](const sdk::CollisionWorld& w) {
+        const auto* s = o25::overlap25dStats(w);
+        return std::array<long long, 5>{s->culledPairs, s->candidatePairs, s->pcsPairs, s->gpuTests, s->gpuQueries};
+    };
+    sdk::Rng prng(43);
+    int contacts = 0;
+    for (int i = 0; i < 60; ++i) {
+        const auto [sp, n] = surfacePoint(*model.bodies[1].mesh, prng);
+        sdk::Pose p;
+        p.orientation = prng.uniformRotation();
+        p.position = sp + prng.uniform(-0.1, 0.1) * n;
+        wo->updateBody(0, p);
+        we->updateBody(0, p);
+        sdk::CollisionRequest req{{{0, 1}}, true, 1 << 20, false};
+        sdk::CollisionResult ro, re;
+        (i % 2 ? wo : we)->collide(req, i % 2 ? ro : re);  // alternate which context goes first
+        (i % 2 ? we : wo)->collide(req, i % 2 ? re : ro);
+        ASSERT_EQ(key(re.contacts), key(ro.contacts)) << "at " << p.position.transpose();
+        ASSERT_EQ(counters(*we), counters(*wo)) << "at " << p.position.transpose();
+        contacts += int(ro.contacts.size());
+    }
+    EXPECT_GT(contacts, 100);
+    EXPECT_GT(o25::overlap25dStats(*we)->gpuQueries, 0);
+}
+
+TEST(Overlap25dEgl, EglAndOsmesaContextsInBetweenDoNotInterfere) {
+    // Mesa's EGL and OSMesa share one current context per thread (libglapi): OSMesaMakeCurrent
+    // replaces the EGL context that EGL still believes current, and eglMakeCurrent of that
+    // same context then changes nothing, so the EGL tester's queries would go to the OSMesa
+    // context (the EGL tester must release and bind again).
+    PROTOPLAN_REQUIRE_EGL();
+    {
+        // Testers: each context keeps its own vertex buffer, with geometry whose answers differ.
+        std::string e;
+        auto egl = o25::createEglTester(32, 3, 3, e);
+        ASSERT_TRUE(egl) << e;
+        auto osm = o25::createOsmesaTester(32, 3, 3, e);
+        ASSERT_TRUE(osm) << e;
+        std::vector<float> overlapping, apart;
+        const o25::Volumes a = allFaces({appendBox(overlapping, {sdk::Vec3(-0.5, -0.5, -0.5), sdk::Vec3(0.5, 0.5, 0.5)})});
+        const o25::Volumes b = allFaces({appendBox(overlapping, {sdk::Vec3(-0.2, -0.2, -0.2), sdk::Vec3(0.8, 0.8, 0.8)})});
+        appendBox(apart, {sdk::Vec3(-0.5, -0.5, -0.5), sdk::Vec3(-0.4, -0.4, -0.4)});  // same ranges, far apart
+        appendBox(apart, {sdk::Vec3(0.7, 0.7, 0.7), sdk::Vec3(0.8, 0.8, 0.8)});
+        o25::OverlapView view;
+        view.box = {sdk::Vec3(-0.5, -0.5, -0.5), sdk::Vec3(0.8, 0.8, 0.8)};
+        view.pixel = 1.3 / 32 * (1 + 1e-6);
+        view.depthMargin = 0.05;
+        ASSERT_TRUE(egl->makeCurrent(e)) << e;
+        egl->upload(overlapping);
+        EXPECT_FALSE(egl->separated(view, a, b));
+        ASSERT_TRUE(osm->makeCurrent(e)) << e;
+        osm->upload(apart);
+        EXPECT_TRUE(osm->separated(view, a, b));
+        for (int i = 0; i < 3; ++i) {
+            ASSERT_TRUE(egl->makeCurrent(e)) << e;
+            EXPECT_FALSE(egl->separated(view, a, b)) << "the EGL tester rendered on the OSMesa context";
+            ASSERT_TRUE(osm->makeCurrent(e)) << e;
+            EXPECT_TRUE(osm->separated(view, a, b)) << "the OSMesa tester rendered on the EGL context";
+        }
+    }
+    // Worlds, with other contexts of both kinds made current in between.
+    Pair a(sdk::makeIcosphere(0.12, 2), shapes::box({1, 1, 0.1}), {{"cull_min_pairs", 0}, {"context", "egl"}});
+    Pair b(sdk::makeIcosphere(0.12, 2), shapes::box({1, 1, 0.1}), {{"cull_min_pairs", 0}, {"resolution", 8}});
+    ASSERT_TRUE(a.ours && b.ours);
+    std::string error;
+    auto otherOsmesa = o25::createOsmesaTester(4, 3, 3, error);
+    ASSERT_TRUE(otherOsmesa) << error;
+    auto otherEgl = o25::createEglTester(4, 3, 3, error);
+    ASSERT_TRUE(otherEgl) << error;
+    sdk::Pose touching, above;
+    touching.position = {0.3, -0.2, 0.05 + 0.11};
+    above.position = {0.3, -0.2, 0.05 + 0.13};
+    for (int i = 0; i < 6; ++i) {
+        const bool ta = i % 2 == 1, tb = !ta;
+        a.place(ta ? touching : above);
+        b.place(tb ? touching : above);
+        EXPECT_EQ(Pair::collides(*a.ours), ta) << i;  // the EGL world's context is current now
+        EXPECT_TRUE(otherOsmesa->makeCurrent(error)) << error;
+        EXPECT_EQ(Pair::collides(*a.ours), ta) << i << ": after another OSMesa context";
+        EXPECT_EQ(Pair::collides(*b.ours), tb) << i;
+        EXPECT_EQ(Pair::collides(*a.ours), ta) << i << ": after the OSMesa world";
+        EXPECT_TRUE(otherEgl->makeCurrent(error)) << error;
+        EXPECT_EQ(Pair::collides(*b.ours), tb) << i << ": after another EGL context";
+        EXPECT_EQ(Pair::collides(*a.ours), ta) << i << ": after another EGL context";
+    }
+    EXPECT_GT(o25::overlap25dStats(*a.ours)->gpuQueries, 0);
+    EXPECT_GT(o25::overlap25dStats(*b.ours)->gpuQueries, 0);
 }
 
 }  // namespace
