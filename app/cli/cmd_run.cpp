@@ -122,6 +122,7 @@ int cmdRun(const QStringList& args) {
     const auto t2 = std::chrono::steady_clock::now();
     gStop.store(false);
     ro.stop = &gStop;
+    ro.maxBacktracks = study.engine.maxBacktracks;
     installSignalHandlers();
     Engine engine(model, *components, ro);
     std::vector<std::string> prepLog;
@@ -160,6 +161,9 @@ int cmdRun(const QStringList& args) {
         log.write(logPath);
         return kExitInternal;
     }
+    for (const auto& b : result.backtracks)
+        log.line("engine: backtrack at step " + std::to_string(b.step) + " for robot \"" + b.robot + "\": " + b.reason +
+                 "; new guiding path of " + std::to_string(b.path.size()) + " milestones from the last valid one");
     log.line("engine: " + result.status + ": " + result.reason);
     log.line("engine: " + std::to_string(result.steps) + " steps, " + std::to_string(result.simTime) +
              " s simulated, " + std::to_string(result.wallSeconds) + " s wall");

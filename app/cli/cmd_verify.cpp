@@ -53,6 +53,9 @@ int cmdVerify(const QStringList& args) {
                     rep.jointsChecked, vo.jointTolerance, rep.worstJointExcess);
     else
         std::printf("joint limits: none in this study\n");
+    if (rep.edgesChecked)
+        std::printf("material limits: %zu edges of deformable robots checked at every state, worst strain %.4g of its limit\n",
+                    rep.edgesChecked, rep.worstStrainRatio);
     if (rep.violations.empty()) {
         std::printf("valid: no collisions\n");
         return kExitOk;

@@ -19,10 +19,11 @@ const P* provider(const PluginRegistry& registry, sdk::ProviderKind kind, const 
 
 // Diagnostics from a provider carry no pointer; place them at the component.
 // A provider's pointers are within its own parameters ("/target"): placed under the
-// component's place in the study ("/components/sampler/target").
+// component's place in the study ("/components/sampler/target"); one written as a URI
+// fragment ("#/scene/robots/0/options") is already a place in the study and kept as it is.
 void placeAt(sdk::Diagnostics& from, const std::string& pointer, sdk::Diagnostics& to) {
     for (auto d : from.items()) {
-        d.pointer = pointer + d.pointer;
+        d.pointer = d.pointer.rfind('#', 0) == 0 ? d.pointer.substr(1) : pointer + d.pointer;
         to.add(std::move(d));
     }
 }

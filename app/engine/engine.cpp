@@ -1,6 +1,8 @@
 #include "engine/engine.h"
 
 #include "engine/force_field.h"
+#include "protoplan/phase_timing.h"
+#include "protoplan/step_values.h"
 
 #include <algorithm>
 #include <chrono>
@@ -86,6 +88,25 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
     for (std::size_t i = 0; i < model_.bodies.size(); ++i) state_.bodies[i].pose = model_.bodies[i].initialPose;
     state_.robots.resize(model_.robots.size());
     c_.dynamics->initialize(state_);
+    deformed_.clear();
+    for (std::size_t r = 0; r < model_.robots.size(); ++r) {
+        if (model_.robots[r].type != "deformable" || model_.robots[r].bodies.size() != 1) continue;
+        const int body = model_.robots[r].bodies.front();
+        const std::size_t n = model_.bodies[body].mesh ? model_.bodies[body].mesh->vertices.size() : 0;
+        if (state_.robots[r].points.size() < n) {
+            diag.error("/dynamics", "dynamics \"" + model_.dynamics.name + "\" gave deformable robot \"" + model_.robots[r].name +
+                                        "\" " + std::to_string(state_.robots[r].points.size()) + " points; its mesh has " +
+                                        std::to_string(n) + " vertices, and each must be a simulated point");
+            continue;
+        }
+        deformed_.push_back({int(r), body, n});
+    }
+    if (!deformed_.empty() && !c_.collision->capabilities().deformable)
+        diag.error("/collision", "collision backend \"" + model_.collision.name + "\" cannot follow deforming meshes, and robot \"" +
+                                     model_.robots[deformed_.front().robot].name + "\" is deformable; use one whose capabilities "
+                                     "include \"deformable\" (fcl, overlap25d)");
+    if (diag.hasErrors()) return false;
+    syncDeformed();
     sampleObstacles(0.0);
     for (std::size_t i = 0; i < model_.bodies.size(); ++i)
         if (model_.bodies[i].role == sdk::BodyRole::Obstacle) {
@@ -154,6 +175,16 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
     return true;
 }
 
+void Engine::syncDeformed() {
+    for (const auto& d : deformed_) {
+        const auto& points = state_.robots[d.robot].points;
+        const sdk::Pose& pose = state_.bodies[d.body].pose;
+        vertexScratch_.resize(d.vertices);
+        for (std::size_t i = 0; i < d.vertices; ++i) vertexScratch_[i] = pose.inverseTransformPoint(points[i]);
+        c_.collision->updateVertices(d.body, vertexScratch_);
+    }
+}
+
 void Engine::releaseInitialContacts(RunResult& result) {
     if (state_.suspendedPairs.empty()) return;
     sdk::CollisionRequest req;
@@ -181,6 +212,10 @@ void Engine::record(RunResult& result, double residual) {
     for (const auto& c : state_.contacts) s.contacts.push_back(c.point);
     s.poses = state_.poses();
     for (int k : movableJoints_) s.joints.push_back(model_.jointPosition(model_.joints[k], s.poses));
+    for (const auto& d : deformed_) {
+        const auto& points = state_.robots[d.robot].points;
+        s.vertices.emplace_back(points.begin(), points.begin() + std::ptrdiff_t(d.vertices));
+    }
     result.trajectory.states.push_back(std::move(s));
 }
 
@@ -235,6 +270,19 @@ void Engine::updateRobots(std::string& failure) {
             rs.guide.milestones.back() = rs.goal.position;
         }
         const int last = int(rs.guide.milestones.size()) - 1;
+        // A milestone is passed within the tolerance; a robot that reaches a later one (a
+        // deformable body or a chain's tip cutting a bend of the path) has passed those before it.
+        int reachedLater = -1;
+        for (int k = last; k > rs.milestone; --k)
+            if ((pose.position - rs.guide.milestones[k]).norm() < sim.milestoneTolerance) {
+                reachedLater = k;
+                break;
+            }
+        if (reachedLater > rs.milestone) {
+            rs.milestone = reachedLater;
+            trackers_[r].best = std::numeric_limits<double>::infinity();
+            trackers_[r].bestStep = state_.step;
+        }
         while (rs.milestone < last && (pose.position - rs.guide.milestones[rs.milestone]).norm() < sim.milestoneTolerance) {
             ++rs.milestone;
             trackers_[r].best = std::numeric_limits<double>::infinity();
@@ -285,8 +333,50 @@ void Engine::updateRobots(std::string& failure) {
             else
                 os << "no contact (held by the balance of soft forces)";
             failure = os.str();
+            failingRobot_ = int(r);
         }
     }
+}
+
+bool Engine::backtrack(std::string& why, RunResult& result) {
+    if (backtracks_ >= options_.maxBacktracks) return false;
+    const sdk::FlagOrDeadline termination(options_.stop);
+    std::vector<std::pair<int, sdk::GuidingPath>> paths;
+    for (std::size_t r = 0; r < model_.robots.size(); ++r) {
+        const auto& robot = model_.robots[r];
+        const auto& rs = state_.robots[r];
+        if (rs.reached || (failingRobot_ >= 0 && failingRobot_ != int(r))) continue;
+        // The last valid milestone: the one passed last, or where the robot started.
+        const sdk::Pose now = robot.reference(state_.bodies[robot.referenceBody].pose);
+        const sdk::Vec3 back = rs.milestone > 0 ? rs.guide.milestones[rs.milestone - 1] : robot.reference(robot.start).position;
+        sdk::SamplerQuery q{model_, int(r), sdk::Pose{back, now.orientation}, *c_.collision, state_.rng, termination};
+        const sdk::SamplerResult sr = c_.sampler->plan(q);
+        if (sr.status != sdk::SamplerStatus::Found || sr.path.milestones.empty()) {
+            why += "; backtracking found no new path from (" + std::to_string(back.x()) + ", " + std::to_string(back.y()) +
+                   ", " + std::to_string(back.z()) + "): " + (sr.message.empty() ? "no reason given" : sr.message);
+            return false;
+        }
+        sdk::GuidingPath path;
+        path.milestones.push_back(back);
+        for (const auto& m : sr.path.milestones)
+            if ((m - path.milestones.back()).norm() > model_.simulation.milestoneTolerance) path.milestones.push_back(m);
+        if (path.milestones.size() < 2) path.milestones.push_back(rs.goal.position);
+        paths.emplace_back(int(r), std::move(path));
+    }
+    if (paths.empty()) return false;
+    ++backtracks_;
+    for (auto& [r, path] : paths) {
+        auto& rs = state_.robots[r];
+        if (model_.robots[r].goal.endOfPath) rs.goal.position = path.milestones.back();
+        result.backtracks.push_back({state_.step, model_.robots[r].name, why, path.milestones});
+        rs.guide = std::move(path);
+        rs.milestone = 0;
+        rs.target = rs.guide.milestones.front();
+        rs.withinSince = -1;
+        trackers_[r].best = std::numeric_limits<double>::infinity();
+        trackers_[r].bestStep = state_.step;
+    }
+    return true;
 }
 
 RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
@@ -296,6 +386,7 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
     result.trajectory.seed = result.seed;
     result.trajectory.timeStep = model_.simulation.timeStep;
     for (const auto& b : model_.bodies) result.trajectory.bodies.push_back(b.name);
+    for (const auto& d : deformed_) result.trajectory.deformable.push_back(model_.bodies[d.body].name);
     movableJoints_.clear();
     fromQ_.assign(model_.joints.size(), 0);
     for (std::size_t k = 0; k < model_.joints.size(); ++k)
@@ -323,6 +414,29 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         result.series.extra.push_back({"path_error", "Distance from the guiding path (largest over robots)", "m", {}});
     }
     SoftForceField forces(model_, *c_.collision, c_.soft);
+    std::vector<const sdk::StepValues*> valueSources;
+    if (auto* v = dynamic_cast<const sdk::StepValues*>(c_.dynamics.get())) valueSources.push_back(v);
+    for (const auto& c : c_.constraints)
+        if (auto* v = dynamic_cast<const sdk::StepValues*>(c.get())) valueSources.push_back(v);
+    int valueSeries = -1;
+    std::size_t valueCount = 0;
+    auto recordValues = [&] {
+        std::size_t k = 0;
+        for (const auto* src : valueSources)
+            for (const auto& v : src->stepValues(state_)) {
+                if (valueSeries < 0 && k == 0) valueSeries = int(result.series.extra.size());
+                if (valueCount == k && result.series.extra.size() == std::size_t(valueSeries) + k) {
+                    result.series.extra.push_back({v.name, v.label, v.unit, {}});
+                    ++valueCount;
+                }
+                if (k < valueCount) {
+                    result.series.extra[std::size_t(valueSeries) + k].values.push_back(v.value);
+                    auto [it, inserted] = result.stepValueMax.emplace(v.name, v.value);
+                    if (!inserted) it->second = std::max(it->second, v.value);
+                }
+                ++k;
+            }
+    };
     sdk::ConstraintContext cctx{model_, previous_, state_, *c_.collision, h, points_.get()};
     sdk::SolverContext sctx{cctx, c_.hard};
     std::string failure = prepareFailure_;
@@ -363,6 +477,12 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
                 failure = "dynamics \"" + model_.dynamics.name + "\" diverged at step " + std::to_string(previous_.step + 1) +
                           ": body \"" + model_.bodies[b].name + "\" has a non-finite pose or velocity (try a smaller time step)";
         }
+        for (const auto& d : deformed_)
+            for (const auto& p : state_.robots[d.robot].points)
+                if (failure.empty() && !p.allFinite())
+                    failure = "dynamics \"" + model_.dynamics.name + "\" diverged at step " + std::to_string(previous_.step + 1) +
+                              ": a point of deformable robot \"" + model_.robots[d.robot].name +
+                              "\" is not finite (try a smaller time step or softer springs)";
         if (!failure.empty()) {
             state_ = previous_;  // keep the last finite state as the run's end
             break;
@@ -377,6 +497,7 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         t = Clock::now();
         const sdk::SolverResult sr = c_.solver->relax(sctx);
         const double solveTotal = since(t);
+        syncDeformed();
         const double collInSolve = c_.collision->stats().seconds - coll1;
         state_.step = previous_.step + 1;
         result.maxHardResidual = std::max(result.maxHardResidual, sr.residual);
@@ -436,6 +557,22 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
                << " consecutive steps (residual " << sr.residual << " at step " << state_.step << ")";
             failure = os.str();
         }
+        if (!failure.empty() && backtracks_ < options_.maxBacktracks &&
+            failure.rfind("dynamics", 0) != 0) {  // a diverged integration is not a planning failure
+            // One step back (the state before the failing step), then a new path from the last valid milestone.
+            const sdk::RunState failed = state_;
+            state_ = previous_;
+            syncDeformed();
+            if (backtrack(failure, result)) {
+                failure.clear();
+                capRun = 0;
+            } else {
+                state_ = failed;
+                syncDeformed();
+            }
+        }
+        failingRobot_ = -1;
+        if (failure.empty()) recordValues();
         const double metricsTime = since(t);
         // 6. record
         t = Clock::now();
@@ -490,6 +627,13 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         result.reason = os.str();
     }
     if (result.trajectory.states.back().step != state_.step) record(result);
+    auto phases = [&](const void* object, const sdk::PhaseTiming* timing, const std::string& label) {
+        if (!object || !timing) return;
+        for (const auto& [phase, seconds] : timing->phaseSeconds()) result.subphaseSeconds[label + "." + phase] += seconds;
+    };
+    phases(c_.collision.get(), dynamic_cast<const sdk::PhaseTiming*>(c_.collision.get()), "collision " + model_.collision.name);
+    phases(c_.dynamics.get(), dynamic_cast<const sdk::PhaseTiming*>(c_.dynamics.get()), "dynamics " + model_.dynamics.name);
+    for (const auto& c : c_.constraints) phases(c.get(), dynamic_cast<const sdk::PhaseTiming*>(c.get()), c->describe());
     result.steps = state_.step;
     result.simTime = state_.time;
     result.wallSeconds = since(runStart);

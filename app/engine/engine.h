@@ -23,6 +23,9 @@ struct RunOptions {
     std::optional<std::uint64_t> seed;     ///< overrides the study's seed
     std::optional<std::int64_t> maxSteps;  ///< overrides simulation.max_steps
     const std::atomic<bool>* stop = nullptr;
+    /// Failures (stuck, infeasible or non-convergent constraints) answered by backtracking
+    /// (SPEC §4) before the run fails; the study's simulation.max_backtracks.
+    int maxBacktracks = 0;
 };
 
 struct Progress {
@@ -55,6 +58,10 @@ struct RunResult {
     double wallSeconds = 0;
     std::vector<float> stepMs;
     std::map<std::string, double> phaseSeconds;  ///< totals over the run
+    /// Phases components time themselves (sdk::PhaseTiming), "<component>.<phase>" -> s.
+    std::map<std::string, double> subphaseSeconds;
+    /// Per-step figures components report (sdk::StepValues): name -> largest value.
+    std::map<std::string, double> stepValueMax;
     double minClearance = -1;  ///< -1: never measured
     /// Per body (index into SceneModel::bodies): the least clearance of a robot to it; -1 for
     /// bodies never measured (robots themselves, bodies in no pair).
@@ -71,6 +78,13 @@ struct RunResult {
         std::int64_t step;
     };
     std::vector<Release> initialContactReleases;
+    /// Backtracks: at which step, for which robot, why, and the new guiding path.
+    struct Backtrack {
+        std::int64_t step;
+        std::string robot, reason;
+        std::vector<sdk::Vec3> path;
+    };
+    std::vector<Backtrack> backtracks;
     Trajectory trajectory;
     std::uint64_t seed = 0;
     /// Per-step series for plots (one entry per step, from step 1).
@@ -102,6 +116,13 @@ private:
     void measureClearance(RunResult& result);
     void record(RunResult& result, double residual = 0);
     void releaseInitialContacts(RunResult& result);
+    /// Deformable robots: their bodies' mesh-frame vertices from the simulated points, into
+    /// the collision world (and `deformedVertices_`).
+    void syncDeformed();
+    /// SPEC §4's answer to a failure: the last valid milestone becomes the destination and a
+    /// new guiding path is planned from it to the goal. False when no backtrack is left or
+    /// the sampler finds no path (`why` then says so).
+    bool backtrack(std::string& why, RunResult& result);
     sdk::Pose goalPose(int robot) const;
     /// Whether the robot's reference frame (or joints) meets its goal now; `poses_` must hold
     /// the current poses.
@@ -126,11 +147,19 @@ private:
         std::int64_t pathSamples = 0;
     };
     std::vector<Tracker> trackers_;
+    int failingRobot_ = -1;  ///< the robot a stuck failure is about; -1: all
+    int backtracks_ = 0;
     std::vector<sdk::BodyPair> clearancePairs_;
     std::vector<sdk::Pose> poses_;  ///< scratch
     std::unique_ptr<sdk::PointSystem> points_;
     std::vector<int> movableJoints_;  ///< revolute, continuous and prismatic: recorded per state
     std::vector<char> fromQ_;         ///< per joint: judged on its robot's joint coordinates this step
+    struct Deformed {
+        int robot = -1, body = -1;
+        std::size_t vertices = 0;  ///< of the body's mesh: the first points
+    };
+    std::vector<Deformed> deformed_;
+    std::vector<sdk::Vec3> vertexScratch_;
 };
 
 }  // namespace protoplan::app

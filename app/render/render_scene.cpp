@@ -1,5 +1,6 @@
 #include "render/render_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -96,7 +97,17 @@ RenderScene snapshot(const sdk::SceneModel& model, const Trajectory& t, std::siz
     const TrajectoryState& s = t.states.at(index);
     for (std::size_t i = 0; i < model.bodies.size(); ++i) {
         const auto& b = model.bodies[i];
-        const auto& drawn = b.visualMesh ? b.visualMesh : b.mesh;
+        std::shared_ptr<const sdk::Mesh> drawn = b.visualMesh ? b.visualMesh : b.mesh;
+        // A deforming body is drawn with the vertices recorded for this state.
+        const auto d = std::find(t.deformable.begin(), t.deformable.end(), b.name);
+        if (d != t.deformable.end() && b.mesh && std::size_t(d - t.deformable.begin()) < s.vertices.size()) {
+            const auto& world = s.vertices[std::size_t(d - t.deformable.begin())];
+            if (world.size() == b.mesh->vertices.size()) {
+                auto deformed = std::make_shared<sdk::Mesh>(*b.mesh);
+                for (std::size_t k = 0; k < world.size(); ++k) deformed->vertices[k] = s.poses[i].inverseTransformPoint(world[k]);
+                drawn = std::move(deformed);
+            }
+        }
         if (!drawn || drawn->empty()) continue;
         auto [it, inserted] = meshIds.emplace(drawn.get(), int(scene.meshes.size()));
         if (inserted) scene.meshes.push_back(drawn);

@@ -134,6 +134,23 @@ std::string writeReport(const std::string& runDir) {
         phases.values.push_back(it.value().get<double>());
     }
     h += "<h2>Where a step goes</h2>" + svgBarChart(phases) + "\n";
+    // The components' own split (SDK PhaseTiming): the seed's per-step breakdown.
+    const nlohmann::json sub = m.value("subphase_ms_per_step", nlohmann::json::object());
+    if (!sub.empty()) {
+        h += "<table id=\"subphases\"><tr><th>component phase</th><th>ms per step</th></tr>";
+        for (auto it = sub.begin(); it != sub.end(); ++it)
+            h += "<tr><td>" + escapeHtml(it.key()) + "</td><td>" + fmt(it.value(), "ms") + "</td></tr>";
+        h += "</table>\n";
+    }
+    const nlohmann::json backtracks = m.value("backtracks", nlohmann::json::array());
+    if (!backtracks.empty()) {
+        h += "<h2>Backtracks</h2><table id=\"backtracks\"><tr><th>step</th><th>robot</th><th>why</th><th>new path</th></tr>";
+        for (const auto& b : backtracks)
+            h += "<tr><td>" + fmt(b.value("step", nlohmann::json()), "") + "</td><td>" + escapeHtml(b.value("robot", "")) + "</td><td>" +
+                 escapeHtml(b.value("reason", "")) + "</td><td>" + std::to_string(b.value("new_path", nlohmann::json::array()).size()) +
+                 " milestones</td></tr>";
+        h += "</table>\n";
+    }
 
     // Pictures.
     h += "<h2>Key frames</h2>";

@@ -64,6 +64,21 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
             {"initial_contacts", initial},
             {"provenance", provenance}};
     if (r.maxJointLimitExcess >= 0) out["max_joint_limit_violation_rad"] = r.maxJointLimitExcess;
+    if (!r.subphaseSeconds.empty()) {
+        nlohmann::json sub = nlohmann::json::object();
+        for (const auto& [k, v] : r.subphaseSeconds) sub[k] = v * 1e3 / n;
+        out["subphase_ms_per_step"] = std::move(sub);
+    }
+    if (!r.stepValueMax.empty()) out["step_value_max"] = r.stepValueMax;
+    if (!r.backtracks.empty()) {
+        nlohmann::json bt = nlohmann::json::array();
+        for (const auto& b : r.backtracks) {
+            nlohmann::json path = nlohmann::json::array();
+            for (const auto& m : b.path) path.push_back({m.x(), m.y(), m.z()});
+            bt.push_back({{"step", b.step}, {"robot", b.robot}, {"reason", b.reason}, {"new_path", std::move(path)}});
+        }
+        out["backtracks"] = std::move(bt);
+    }
     return out;
 }
 

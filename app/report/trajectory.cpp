@@ -19,6 +19,7 @@ std::string trajectoryJson(const Trajectory& t) {
     j["time_step"] = t.timeStep;
     j["bodies"] = t.bodies;
     if (!t.joints.empty()) j["joints"] = t.joints;
+    if (!t.deformable.empty()) j["deformable"] = t.deformable;
     j["pose_layout"] = {"px", "py", "pz", "qw", "qx", "qy", "qz"};
     auto& guides = j["guides"] = nlohmann::json::array();
     for (const auto& g : t.guides) {
@@ -34,6 +35,15 @@ std::string trajectoryJson(const Trajectory& t) {
                              p.orientation.x(), p.orientation.y(), p.orientation.z()});
         nlohmann::json st = {{"step", s.step}, {"time", s.time}, {"residual", s.residual}, {"poses", std::move(poses)}};
         if (!t.joints.empty()) st["joints"] = s.joints;
+        if (!s.vertices.empty()) {
+            auto& vs = st["vertices"] = nlohmann::json::array();
+            for (const auto& body : s.vertices) {
+                std::vector<double> flat;
+                flat.reserve(body.size() * 3);
+                for (const auto& v : body) flat.insert(flat.end(), {v.x(), v.y(), v.z()});
+                vs.push_back(std::move(flat));
+            }
+        }
         if (!s.contacts.empty()) {
             auto& cs = st["contacts"] = nlohmann::json::array();
             for (const auto& c : s.contacts) cs.push_back({c.x(), c.y(), c.z()});
@@ -100,6 +110,7 @@ std::optional<Trajectory> readTrajectory(const std::string& path, sdk::Diagnosti
         t.timeStep = j.at("time_step").get<double>();
         t.bodies = j.at("bodies").get<std::vector<std::string>>();
         if (j.contains("joints")) t.joints = j["joints"].get<std::vector<std::string>>();
+        if (j.contains("deformable")) t.deformable = j["deformable"].get<std::vector<std::string>>();
         if (j.contains("guides"))
             for (const auto& g : j["guides"]) {
                 std::vector<sdk::Vec3> ms;
@@ -114,6 +125,18 @@ std::optional<Trajectory> readTrajectory(const std::string& path, sdk::Diagnosti
             ts.time = s.at("time").get<double>();
             ts.residual = s.value("residual", 0.0);
             if (s.contains("joints")) ts.joints = s["joints"].get<std::vector<double>>();
+            if (!t.deformable.empty()) {
+                const std::string vptr = "/states/" + std::to_string(i) + "/vertices";
+                if (!s.contains("vertices") || s["vertices"].size() != t.deformable.size())
+                    return fail(vptr, "needs one vertex list per deformable body (" + std::to_string(t.deformable.size()) + ")");
+                for (const auto& body : s["vertices"]) {
+                    const auto flat = body.get<std::vector<double>>();
+                    if (flat.size() % 3 != 0) return fail(vptr, "a vertex list holds x y z triples");
+                    std::vector<sdk::Vec3> vs;
+                    for (std::size_t k = 0; k < flat.size(); k += 3) vs.emplace_back(flat[k], flat[k + 1], flat[k + 2]);
+                    ts.vertices.push_back(std::move(vs));
+                }
+            }
             if (s.contains("contacts"))
                 for (const auto& c : s["contacts"]) ts.contacts.emplace_back(c[0].get<double>(), c[1].get<double>(), c[2].get<double>());
             const auto& poses = s.at("poses");

@@ -44,6 +44,7 @@ public:
         : doc_(doc), registry_(registry), diag_(diag) {}
 
     std::unique_ptr<sdk::SceneModel> compile();
+    const EngineSettings& engineSettings() const { return engine_; }
 
 private:
     void root();
@@ -83,6 +84,7 @@ private:
     const PluginRegistry& registry_;
     sdk::Diagnostics& diag_;
     std::unique_ptr<sdk::SceneModel> model_ = std::make_unique<sdk::SceneModel>();
+    EngineSettings engine_;
     sdk::NameContext names_;
     std::set<std::pair<std::string, std::string>> allowed_, initialContact_;
     std::string initialContactPtr_;
@@ -361,7 +363,9 @@ void StudyCompiler::robot(const nlohmann::json& j, const std::string& ptr, std::
         param("inertia", ParamType::Array, "[ixx, iyy, izz(, ixy, ixz, iyz)] about the centre of mass").optional(),
         param("center_of_mass", ParamType::Vec3, "in the mesh frame, m").optional(),
         param("color", ParamType::Vec3, "linear RGB in [0, 1]").optional(),
-        param("material", ParamType::Object, "{specular, shininess, opacity} for pictures").optional()};
+        param("material", ParamType::Object, "{specular, shininess, opacity} for pictures").optional(),
+        param("options", ParamType::Object, "settings of its robot type, checked by its dynamics (a deformable robot's "
+                                            "model and material)").withDefault(nlohmann::json::object())};
     std::string name = "robot " + std::to_string(index);
     if (j.is_object() && j.contains("name") && j["name"].is_string()) name = j["name"].get<std::string>();
     if (j.is_object() && j.contains("urdf")) return articulatedRobot(j, ptr, name);
@@ -387,6 +391,14 @@ void StudyCompiler::robot(const nlohmann::json& j, const std::string& ptr, std::
     body.role = sdk::BodyRole::Robot;
     body.robot = int(model_->robots.size());
     body.mesh = mesh(j["mesh"], childPointer(ptr, "mesh"), owner, body.meshFile);
+    robot.options = v.get("options");
+    if (robot.type == "rigid" && !robot.options.empty())
+        diag_.error(childPointer(ptr, "options"), owner + ": a rigid robot has no options (they are for other robot types, "
+                                                          "such as deformable)");
+    // A deformable robot's vertices are its simulated points: seams split by the file format
+    // are welded so that neighbouring triangles share them.
+    if (robot.type == "deformable" && body.mesh)
+        body.mesh = std::make_shared<const sdk::Mesh>(sdk::weldVertices(*body.mesh));
     robot.start = sdk::parsePose(v.get("start"), childPointer(ptr, "start"), owner + " start", {}, diag_);
     sdk::ParamValues gv;
     const std::vector<sdk::ParamSpec> goalExtra = {
@@ -1105,7 +1117,9 @@ void StudyCompiler::simulation(const nlohmann::json& j) {
         param("stuck_steps", ParamType::Int, "steps without progress that count as stuck").withDefault(2000).range(1, 1e10),
         param("stuck_progress", ParamType::Double, "improvement that counts as progress").withDefault(1e-4).atLeast(0).inUnit("m"),
         param("milestone_tolerance", ParamType::Double, "distance at which a waypoint counts as passed").withDefault(2e-3).above(0).inUnit("m"),
-        param("record_every", ParamType::Int, "steps between recorded states").withDefault(1).range(1, 1e9)};
+        param("record_every", ParamType::Int, "steps between recorded states").withDefault(1).range(1, 1e9),
+        param("max_backtracks", ParamType::Int, "failures answered by backing up to the last valid milestone and planning "
+                                                "a new path from there (SPEC 4)").withDefault(0).range(0, 1000)};
     const int before = diag_.errorCount();
     sdk::ParamValues v = sdk::resolveParams(specs, j, "/simulation", {}, nullptr, "simulation", diag_);
     if (diag_.errorCount() != before) return;
@@ -1116,6 +1130,7 @@ void StudyCompiler::simulation(const nlohmann::json& j) {
     s.stuckProgress = v.getDouble("stuck_progress");
     s.milestoneTolerance = v.getDouble("milestone_tolerance");
     s.recordEvery = v.getInt("record_every");
+    engine_.maxBacktracks = int(v.getInt("max_backtracks"));
 }
 
 void StudyCompiler::outputs(const nlohmann::json& j) {
@@ -1276,6 +1291,7 @@ LoadedStudy loadStudy(const std::string& path, const PluginRegistry& registry) {
     if (!doc) return out;
     StudyCompiler compiler(*doc, registry, out.diagnostics);
     out.model = compiler.compile();
+    out.engine = compiler.engineSettings();
     doc->locate(out.diagnostics);
     if (out.diagnostics.hasErrors()) out.model.reset();
     return out;

@@ -15,8 +15,14 @@
 
 namespace protoplan::app {
 
+/// Settings of the host's planning loop that plugins never see (so not in the SceneModel).
+struct EngineSettings {
+    int maxBacktracks = 0;  ///< simulation.max_backtracks
+};
+
 struct LoadedStudy {
     std::unique_ptr<sdk::SceneModel> model;  ///< null when there were errors
+    EngineSettings engine;
     sdk::Diagnostics diagnostics;            ///< errors and warnings, located
     bool ok() const { return model && !diagnostics.hasErrors(); }
 };

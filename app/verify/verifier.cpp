@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 namespace protoplan::app {
@@ -70,6 +71,78 @@ struct ChainInterpolation {
     }
 };
 
+// The deforming bodies of a trajectory: their recorded vertices into the collision world, and
+// their mesh edges against the strain limit of a material_limits constraint on their robot.
+struct Deformables {
+    struct Body {
+        int body, column;  // body index, index into Trajectory::deformable / TrajectoryState::vertices
+        double strainLimit = 0;  // 0: none
+        std::vector<std::pair<int, int>> edges;
+        std::vector<double> rest;
+    };
+    std::vector<Body> bodies;
+    std::vector<sdk::Vec3> local;
+
+    Deformables(const sdk::SceneModel& model, const Trajectory& t, std::vector<std::string>& errors) {
+        for (std::size_t c = 0; c < t.deformable.size(); ++c) {
+            const int b = model.findBody(t.deformable[c]);
+            if (b < 0 || !model.bodies[b].mesh || model.bodies[b].robot < 0) {
+                errors.push_back("deformable body \"" + t.deformable[c] + "\" of the trajectory is no robot body of the study");
+                continue;
+            }
+            Body d{b, int(c)};
+            const auto& robot = model.robots[model.bodies[b].robot];
+            for (const auto& spec : model.constraints)
+                if (spec.type == "material_limits" && spec.params.has("robot") && spec.params.getString("robot") == robot.name &&
+                    spec.params.has("stress_limit"))
+                    d.strainLimit = spec.params.getDouble("stress_limit");
+            const auto& mesh = *model.bodies[b].mesh;
+            std::set<std::pair<int, int>> seen;
+            for (const auto& tri : mesh.triangles)
+                for (int k = 0; k < 3; ++k) {
+                    const int u = int(tri[k]), w = int(tri[(k + 1) % 3]);
+                    const std::pair<int, int> e{std::min(u, w), std::max(u, w)};
+                    if (seen.insert(e).second) {
+                        d.edges.push_back(e);
+                        d.rest.push_back((mesh.vertices[e.first] - mesh.vertices[e.second]).norm());
+                    }
+                }
+            bodies.push_back(std::move(d));
+        }
+        for (const auto& d : bodies)
+            for (std::size_t i = 0; i < t.states.size(); ++i)
+                if (std::size_t(d.column) >= t.states[i].vertices.size() ||
+                    t.states[i].vertices[d.column].size() != model.bodies[d.body].mesh->vertices.size()) {
+                    errors.push_back("state " + std::to_string(i) + " has no vertices for the " +
+                                     std::to_string(model.bodies[d.body].mesh->vertices.size()) + " vertices of \"" +
+                                     model.bodies[d.body].name + "\"");
+                    break;
+                }
+    }
+    // Vertices at fraction u from state a to b (u = 1: b's own), into the world, with `poses`.
+    void apply(sdk::CollisionWorld& world, const TrajectoryState& a, const TrajectoryState& b, double u,
+               const std::vector<sdk::Pose>& poses) {
+        for (const auto& d : bodies) {
+            const auto& va = a.vertices[d.column];
+            const auto& vb = b.vertices[d.column];
+            local.resize(vb.size());
+            for (std::size_t k = 0; k < vb.size(); ++k)
+                local[k] = poses[d.body].inverseTransformPoint(u >= 1 ? vb[k] : sdk::Vec3(va[k] + u * (vb[k] - va[k])));
+            world.updateVertices(d.body, local);
+        }
+    }
+    double motion(const TrajectoryState& a, const TrajectoryState& b) const {
+        double m = 0;
+        for (const auto& d : bodies)
+            for (std::size_t k = 0; k < a.vertices[d.column].size(); ++k)
+                m = std::max(m, (b.vertices[d.column][k] - a.vertices[d.column][k]).norm());
+        return m;
+    }
+    bool deforms(int body) const {
+        return std::any_of(bodies.begin(), bodies.end(), [&](const Body& d) { return d.body == body; });
+    }
+};
+
 }  // namespace
 
 VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
@@ -101,6 +174,11 @@ VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
     auto isSuspended = [&](const sdk::BodyPair& p) { return std::find(suspended.begin(), suspended.end(), p) != suspended.end(); };
     std::vector<sdk::BodyPair> bad;
     const ChainInterpolation chains(model, t);
+    Deformables deformables(model, t, rep.errors);
+    if (!deformables.bodies.empty() && !world.capabilities().deformable)
+        rep.errors.push_back("the collision backend cannot follow deforming meshes; verify with one that can (fcl)");
+    if (!rep.errors.empty()) return rep;
+    for (const auto& d : deformables.bodies) rep.edgesChecked += d.strainLimit > 0 ? d.edges.size() : 0;
     auto check = [&](const std::vector<sdk::Pose>& p, const std::string& where) {
         ++rep.samples;
         world.update(p);
@@ -124,12 +202,14 @@ VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
             ++rep.motions;
             double motion = 0;
             for (std::size_t i = 0; i < model.bodies.size(); ++i)
-                motion = std::max(motion, vertexMotion(model.bodies[i], prev.poses[i], s.poses[i]));
+                if (!deformables.deforms(int(i))) motion = std::max(motion, vertexMotion(model.bodies[i], prev.poses[i], s.poses[i]));
+            motion = std::max(motion, deformables.motion(prev, s));
             const int n = std::max(1, int(std::ceil(motion / rep.resolution)));
             for (int j = 1; j < n; ++j) {
                 const double u = double(j) / n;
                 for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = sdk::interpolate(prev.poses[i], s.poses[i], u);
                 chains.apply(model, prev, s, u, poses);
+                deformables.apply(world, prev, s, u, poses);
                 std::ostringstream w;
                 w << "between steps " << prev.step << " and " << s.step << " (fraction " << u << ")";
                 if (check(poses, w.str())) break;  // one report per motion
@@ -138,7 +218,28 @@ VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
         std::ostringstream where;
         where << "step " << s.step << " (t = " << s.time << " s)";
         ++rep.states;
+        deformables.apply(world, s, s, 1.0, s.poses);
         check(s.poses, where.str());
+        for (const auto& d : deformables.bodies) {
+            if (d.strainLimit <= 0) continue;
+            const auto& v = s.vertices[d.column];
+            double worst = 0;
+            std::size_t worstEdge = 0;
+            for (std::size_t e = 0; e < d.edges.size(); ++e) {
+                const double strain = std::abs((v[d.edges[e].first] - v[d.edges[e].second]).norm() - d.rest[e]) / d.rest[e];
+                if (strain > worst) {
+                    worst = strain;
+                    worstEdge = e;
+                }
+            }
+            rep.worstStrainRatio = std::max(rep.worstStrainRatio, worst / d.strainLimit);
+            if (worst > d.strainLimit + options.strainTolerance) {
+                std::ostringstream v2;
+                v2 << where.str() << ": edge " << d.edges[worstEdge].first << "-" << d.edges[worstEdge].second << " of \""
+                   << model.bodies[d.body].name << "\" strained " << worst << ", beyond its material limit " << d.strainLimit;
+                rep.violations.push_back(v2.str());
+            }
+        }
         release();
         for (const auto& j : model.joints) {
             if (j.type != sdk::JointType::Revolute || !j.limited) continue;

@@ -28,9 +28,13 @@ void PathFollowing::computeForces(const sdk::ForceContext& ctx, std::span<sdk::W
     const bool articulated = robot.type != "rigid";  // articulated arms and chains: the reference frame
     const sdk::Vec3 c = articulated ? robot.reference(s.pose).position : com;
     const sdk::Vec3 offset = articulated ? sdk::Vec3::Zero() : sdk::Vec3(c - s.pose.position);
-    auto point = [&](int i) {
-        return sdk::Vec3((i == 0 ? model_.robots[o_.robot].start.position : path[i - 1]) + offset);
-    };
+    if (!started_ || path != guide_) {
+        origin_ = started_ ? sdk::Vec3(c - offset) : model_.robots[o_.robot].start.position;
+        guide_ = path;
+        segment_ = 0;
+        started_ = true;
+    }
+    auto point = [&](int i) { return sdk::Vec3((i == 0 ? origin_ : path[i - 1]) + offset); };
     const int n = int(path.size()) + 1;
     if (n < 2) return;
     // A milestone within r counts as reached: head for the next one. Then the nearest point of

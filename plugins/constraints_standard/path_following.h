@@ -36,6 +36,11 @@ private:
     int body_;
     double mass_;  ///< SceneModel::pullMass
     int segment_ = 0;
+    // The guiding path being followed and where following it began: the robot's start, or
+    // where it was when the host replaced the path (backtracking, SPEC 4).
+    std::vector<sdk::Vec3> guide_;
+    sdk::Vec3 origin_ = sdk::Vec3::Zero();
+    bool started_ = false;
 };
 
 class PathFollowingProvider final : public sdk::ConstraintProvider {

@@ -20,7 +20,8 @@ const std::map<std::string, std::vector<sdk::ParamSpec>>& kinds() {
         {"box", {param("size", ParamType::Vec3, "edge lengths, m")}},
         {"cylinder",
          {param("radius", ParamType::Double, "m").above(0), param("height", ParamType::Double, "m").above(0),
-          param("segments", ParamType::Int, "sides").withDefault(32).range(3, 4096)}},
+          param("segments", ParamType::Int, "sides").withDefault(32).range(3, 4096),
+          param("rings", ParamType::Int, "bands the side is split into along the axis").withDefault(1).range(1, 100000)}},
         {"tube",
          {param("inner_radius", ParamType::Double, "m").above(0), param("outer_radius", ParamType::Double, "m").above(0),
           param("height", ParamType::Double, "m").above(0), param("segments", ParamType::Int, "sides").withDefault(32).range(3, 4096)}},
@@ -52,7 +53,8 @@ std::optional<Eigen::Vector2d> vec2(const nlohmann::json& j) {
 std::optional<sdk::Mesh> part(const std::string& kind, const sdk::ParamValues& v, const std::string& ptr,
                               sdk::Diagnostics& diag) {
     if (kind == "box") return box(v.getVec3("size"));
-    if (kind == "cylinder") return cylinder(v.getDouble("radius"), v.getDouble("height"), int(v.getInt("segments")));
+    if (kind == "cylinder")
+        return cylinder(v.getDouble("radius"), v.getDouble("height"), int(v.getInt("segments")), int(v.getInt("rings")));
     if (kind == "hex_prism") return hexPrism(v.getDouble("across_flats"), v.getDouble("height"));
     if (kind == "sphere") return sphere(v.getDouble("radius"), int(v.getInt("subdivisions")));
     if (kind == "tube") {

@@ -90,7 +90,17 @@ sdk::Mesh prism(const std::vector<Eigen::Vector2d>& ring, double height) {
 
 sdk::Mesh box(const sdk::Vec3& size) { return sdk::makeBox(size); }
 
-sdk::Mesh cylinder(double radius, double height, int segments) { return prism(circle(radius, segments), height); }
+sdk::Mesh cylinder(double radius, double height, int segments, int rings) {
+    if (rings <= 1) return prism(circle(radius, segments), height);
+    // The side split into `rings` bands of equal height (a deformable robot's points along it).
+    const auto ring = circle(radius, segments);
+    sdk::Mesh m;
+    for (int k = 0; k < rings; ++k)
+        wall(m, ring, -height / 2 + height * k / rings, -height / 2 + height * (k + 1) / rings, false);
+    disc(m, ring, height / 2, true);
+    disc(m, ring, -height / 2, false);
+    return sdk::weldVertices(m);
+}
 
 sdk::Mesh hexPrism(double acrossFlats, double height) {
     return prism(circle(acrossFlats / std::sqrt(3.0), 6), height);

@@ -9,7 +9,8 @@
 namespace protoplan::plugins::importer_procedural {
 
 sdk::Mesh box(const sdk::Vec3& size);
-sdk::Mesh cylinder(double radius, double height, int segments);
+/// `rings` > 1 splits the side into that many bands of equal height.
+sdk::Mesh cylinder(double radius, double height, int segments, int rings = 1);
 sdk::Mesh tube(double innerRadius, double outerRadius, double height, int segments);
 /// A hexagonal prism (a bolt head or nut) with the given width across flats.
 sdk::Mesh hexPrism(double acrossFlats, double height);

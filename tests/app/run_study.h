@@ -13,12 +13,13 @@
 
 namespace protoplan::testing_support {
 
-inline app::RunResult runStudy(const sdk::SceneModel& model, const app::PluginRegistry& registry) {
+inline app::RunResult runStudy(const sdk::SceneModel& model, const app::PluginRegistry& registry,
+                               const app::RunOptions& options = {}) {
     sdk::Diagnostics diag;
     auto components = app::createComponents(model, registry, diag);
     EXPECT_TRUE(components) << diag.format();
     if (!components) return {};
-    app::Engine engine(model, *components, {});
+    app::Engine engine(model, *components, options);
     std::vector<std::string> log;
     EXPECT_TRUE(engine.prepare(diag, log)) << diag.format();
     return engine.run([](const app::Progress&) {});

@@ -23,7 +23,13 @@ protected:
         world_ = p->createWorld(model_, sdk::ParamValues(nlohmann::json{{"containment", true}}), d);
         traj_.bodies = {"box", "wall"};
     }
-    void state(std::int64_t step, double x) { traj_.states.push_back({step, 0.01 * step, {at(x), at(0)}}); }
+    void state(std::int64_t step, double x) {
+        app::TrajectoryState s;
+        s.step = step;
+        s.time = 0.01 * step;
+        s.poses = {at(x), at(0)};
+        traj_.states.push_back(std::move(s));
+    }
     app::PluginRegistry registry_;
     sdk::SceneModel model_;
     std::unique_ptr<sdk::CollisionWorld> world_;

@@ -20,7 +20,8 @@ TEST(RenderWithoutOsmesa, EveryRequestFailsWithOneMessage) {
     m.bodies.push_back(protoplan::testing::makeTestBody("b", sdk::makeBox({1, 1, 1}), {}, true));
     Trajectory t;
     t.bodies = {"b"};
-    t.states.push_back({0, 0.0, {sdk::Pose{}}, 0.0, {}});
+    t.states.emplace_back();
+    t.states.back().poses = {sdk::Pose{}};
     PictureOutputs o;
     o.frames = true;
     o.video = true;
