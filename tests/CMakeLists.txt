@@ -42,6 +42,8 @@ add_executable(test_plugins
   plugins/test_sampler_medial_axis.cpp
   plugins/test_articulated_dynamics.cpp
   plugins/test_mass_spring.cpp
+  plugins/test_deformable_constraints.cpp
+  plugins/test_procedural_shapes.cpp
   plugins/test_sampler_prm_contact.cpp)
 target_compile_definitions(test_plugins PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_plugins PRIVATE collision_fcl_core importer_assimp_core dynamics_rigid_core
@@ -62,6 +64,7 @@ add_executable(test_app
   app/test_verifier.cpp
   app/test_articulated.cpp
   app/test_chain.cpp
+  app/test_deformable.cpp
   app/test_coverage.cpp)
 target_compile_definitions(test_app PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_app PRIVATE protoplan_host dynamics_articulated_core protoplan_sdk_testing GTest::gtest)

@@ -66,24 +66,53 @@ double projectVolume(const MassSpringModel& m, std::span<Vec3> x, double eps, in
     return err;
 }
 
-double projectBending(const MassSpringModel& m, std::span<Vec3> x, double stiffness) {
-    double worst = 0;
-    if (stiffness <= 0) return 0;
+namespace {
+
+// One bending sweep: each hinge more than `band` from its rest angle moves the fraction
+// `stiffness` of the way back to `aim` (<= band) from it. Returns the largest |angle - rest| and
+// the summed excess over `band`, both before the corrections.
+std::pair<double, double> bendingSweep(const MassSpringModel& m, std::span<Vec3> x, double stiffness, double band,
+                                       double aim) {
+    double worst = 0, excess = 0;
     std::array<Vec3, 4> g;
     for (const auto& h : m.hinges) {
         const int id[4] = {h.a, h.b, h.c, h.d};
         double c = dihedralAngle(x[h.a], x[h.b], x[h.c], x[h.d]) - h.restAngle;
         c = std::remainder(c, 2 * M_PI);
         worst = std::max(worst, std::abs(c));
-        if (c == 0) continue;
+        if (std::abs(c) <= band || c == 0) continue;
+        excess += std::abs(c) - band;
+        const double error = c - std::copysign(aim, c);  // to the aim on this side
         dihedralGradient(x[h.a], x[h.b], x[h.c], x[h.d], g);
         double denom = 0;
         for (int k = 0; k < 4; ++k) denom += g[k].squaredNorm() / m.mass[id[k]];
         if (!(denom > 1e-30)) continue;
-        const double s = stiffness * c / denom;
+        const double s = stiffness * error / denom;
         for (int k = 0; k < 4; ++k) x[id[k]] -= (s / m.mass[id[k]]) * g[k];
     }
-    return worst;
+    return {worst, excess};
+}
+
+}  // namespace
+
+double projectBending(const MassSpringModel& m, std::span<Vec3> x, double stiffness) {
+    if (stiffness <= 0) return 0;
+    return bendingSweep(m, x, stiffness, 0.0, 0.0).first;
+}
+
+double projectBendingBand(const MassSpringModel& m, std::span<Vec3> x, double stiffness, double tolerance) {
+    if (stiffness <= 0) return bendingExcess(m, x, tolerance);
+    const double band = std::max(0.0, tolerance);
+    return bendingSweep(m, x, std::min(stiffness, 1.0), band, 0.99 * band).second;
+}
+
+double bendingExcess(const MassSpringModel& m, std::span<const Vec3> x, double tolerance) {
+    double excess = 0;
+    for (const auto& h : m.hinges) {
+        const double c = std::remainder(dihedralAngle(x[h.a], x[h.b], x[h.c], x[h.d]) - h.restAngle, 2 * M_PI);
+        excess += std::max(0.0, std::abs(c) - tolerance);
+    }
+    return excess;
 }
 
 double projectMaterialLimits(const MassSpringModel& m, std::span<Vec3> x, int maxSweeps) {
@@ -110,6 +139,18 @@ double projectMaterialLimits(const MassSpringModel& m, std::span<Vec3> x, int ma
     return maxStressRatio(m, x);
 }
 
+double strainExcess(const MassSpringModel& m, std::span<const Vec3> x, double limit) {
+    double excess = 0;
+    for (const auto& s : m.springs) excess += std::max(0.0, springStress(s, x) - limit);
+    return excess;
+}
+
+double volumeExcess(const MassSpringModel& m, std::span<const Vec3> x, double eps) {
+    const double v0 = m.restVolume;
+    if (!(v0 > 0) || m.triangles.empty()) return 0;
+    return std::max(0.0, std::abs(enclosedVolume(m, x) - v0) - eps * v0) / v0;
+}
+
 // ---- obstacles ------------------------------------------------------------------------------
 
 namespace {
@@ -125,6 +166,65 @@ bool isManifold(const sdk::Mesh& mesh) {
 }
 
 }  // namespace
+
+namespace {
+
+sdk::Aabb pointBox(const Vec3& p) { return {p, p}; }
+
+sdk::Aabb segmentBox(const Vec3& a, const Vec3& b) { return {a.cwiseMin(b), a.cwiseMax(b)}; }
+
+}  // namespace
+
+// The features the two-sided test looks at. A solid can poke into the robot's surface only with
+// a convex part, whose extreme points are convex vertices or lie on convex edges; so only edges
+// whose dihedral angle is convex (beyond rounding) and vertices with at least one of them are
+// kept, with a tree over each. Parity meshes (T-junctions) keep every edge and vertex.
+void ObstacleSet::findConvexFeatures(Obstacle& o) {
+    o.convexVertices.clear();
+    o.convexEdges.clear();
+    o.convexVertexNormal.clear();
+    o.convexEdgeNormal.clear();
+    if (o.mode == Mode::Sheet) return;
+    const auto& mesh = o.mesh;
+    std::map<std::pair<int, int>, int> faceOf;  // directed edge -> triangle
+    for (int f = 0; f < int(mesh.triangles.size()); ++f)
+        for (int k = 0; k < 3; ++k) faceOf[{mesh.triangles[f][k], mesh.triangles[f][(k + 1) % 3]}] = f;
+    std::vector<char> convexVertex(mesh.vertices.size(), 0);
+    for (const auto& [e, f] : faceOf) {
+        if (e.first > e.second) continue;  // each undirected edge once, in (min, max) order
+        bool convex = true;
+        if (o.mode == Mode::Pseudonormal) {
+            const auto g = faceOf.find({e.second, e.first});
+            if (g == faceOf.end()) continue;
+            // Convex when the other triangle's third vertex lies behind this triangle's plane.
+            const auto& t = mesh.triangles[g->second];
+            int c = t[0];
+            for (int k = 0; k < 3; ++k)
+                if (t[k] != e.first && t[k] != e.second) c = t[k];
+            const Vec3 d = mesh.vertices[c] - mesh.vertices[e.first];
+            convex = o.faceNormal[f].dot(d) < -1e-9 * d.norm();
+        }
+        if (!convex) continue;
+        o.convexEdges.push_back({e.first, e.second});
+        const auto g = faceOf.find({e.second, e.first});
+        const Vec3 m = o.faceNormal[f] + (g != faceOf.end() ? o.faceNormal[g->second] : Vec3::Zero());
+        o.convexEdgeNormal.push_back(m.norm() > 0 ? Vec3(m.normalized()) : Vec3::Zero());
+        convexVertex[std::size_t(e.first)] = convexVertex[std::size_t(e.second)] = 1;
+    }
+    for (int v = 0; v < int(mesh.vertices.size()); ++v)
+        if (convexVertex[std::size_t(v)]) {
+            o.convexVertices.push_back(v);
+            const Vec3& m = o.vertexNormal[std::size_t(v)];
+            o.convexVertexNormal.push_back(m.norm() > 0 ? Vec3(m.normalized()) : Vec3::Zero());
+        }
+    std::vector<sdk::Aabb> boxes;
+    for (int v : o.convexVertices) boxes.push_back(pointBox(mesh.vertices[std::size_t(v)]));
+    if (!boxes.empty()) o.vertexTree.build(boxes);
+    boxes.clear();
+    for (const auto& e : o.convexEdges)
+        boxes.push_back(segmentBox(mesh.vertices[std::size_t(e[0])], mesh.vertices[std::size_t(e[1])]));
+    if (!boxes.empty()) o.edgeTree.build(boxes);
+}
 
 int ObstacleSet::add(const sdk::Mesh& input, const sdk::Pose& pose, bool closed) {
     auto o = std::make_unique<Obstacle>();
@@ -156,7 +256,8 @@ int ObstacleSet::add(const sdk::Mesh& input, const sdk::Pose& pose, bool closed)
                                      ? std::acos(std::clamp(e1.normalized().dot(e2.normalized()), -1.0, 1.0))
                                      : 0.0;
             o->vertexNormal[t[k]] += angle * o->faceNormal[f];
-            edgeSum[std::minmax<int>(t[k], t[(k + 1) % 3])] += o->faceNormal[f];
+            // (Eigen's default Vec3 is uninitialised: insert zero explicitly.)
+            edgeSum.try_emplace(std::minmax<int>(t[k], t[(k + 1) % 3]), Vec3::Zero()).first->second += o->faceNormal[f];
         }
     }
     for (int f = 0; f < nt; ++f) {
@@ -176,6 +277,7 @@ int ObstacleSet::add(const sdk::Mesh& input, const sdk::Pose& pose, bool closed)
     }
     for (int& v : o->triangleOf)
         if (v < 0) v = -1;
+    findConvexFeatures(*o);
     obstacles_.push_back(std::move(o));
     setPose(int(obstacles_.size()) - 1, pose);
     return int(obstacles_.size()) - 1;
@@ -285,33 +387,205 @@ double ObstacleSet::signedDistance(int i, const Vec3& p, Vec3* normal, Vec3* clo
     return sd;
 }
 
+sdk::Aabb ObstacleSet::reachBox(int i) const {
+    const Obstacle& o = *obstacles_[i];
+    return o.worldBox.grown(reach(o));
+}
+
+void ObstacleSet::detectIn(int i, std::span<const Vec3> x, const sdk::Aabb& box, std::vector<Hit>& hits) const {
+    const Obstacle& o = *obstacles_[i];
+    const double r = reach(o);
+    if (!o.worldBox.grown(r).overlaps(box)) return;
+    const sdk::Aabb localBox = o.distance->bounds().grown(r);
+    const double surfaceOffset = o.mode == Mode::Sheet ? sheet_ : 0.0;
+    for (int k = 0; k < int(x.size()); ++k) {
+        const Vec3 local = o.pose.inverseTransformPoint(x[k]);
+        if ((local.array() < localBox.min.array()).any() || (local.array() > localBox.max.array()).any()) continue;
+        Vec3 n, c;
+        const bool inBox = (local.array() >= o.distance->bounds().min.array()).all() &&
+                           (local.array() <= o.distance->bounds().max.array()).all();
+        const double look = inBox && o.mode != Mode::Sheet ? std::numeric_limits<double>::infinity() : r;
+        const double sd = localSigned(o, local, n, c, look);
+        if (!std::isfinite(sd) || sd >= margin_) continue;
+        hits.push_back({k, sd, o.pose.transformVector(n), o.pose.transformPoint(c + (surfaceOffset + margin_ + skin_) * n)});
+    }
+}
+
+void ObstacleSet::detect(int i, std::span<const Vec3> x, std::vector<Hit>& hits) const {
+    sdk::Aabb box;
+    for (const auto& p : x) box.extend(p);
+    if (!box.empty()) detectIn(i, x, box, hits);
+}
+
+namespace {
+
+double apply(int obstacle, std::span<const ObstacleSet::Hit> hits, double margin, std::span<Vec3> x,
+             std::vector<ObstacleSet::Contact>* contacts) {
+    double worst = 0;
+    for (const auto& h : hits) {
+        worst = std::max(worst, -h.signedDistance);
+        x[h.point] = h.target;
+        if (contacts) contacts->push_back({h.point, obstacle, h.normal, margin - h.signedDistance});
+    }
+    return worst;
+}
+
+}  // namespace
+
+double ObstacleSet::projectObstacle(int i, std::span<Vec3> x, std::vector<Contact>* contacts) const {
+    std::vector<Hit> hits;
+    detect(i, x, hits);
+    return apply(i, hits, margin_, x, contacts);
+}
+
 double ObstacleSet::project(std::span<Vec3> x, std::vector<Contact>* contacts) const {
     if (obstacles_.empty() || x.empty()) return 0;
+    // One box for all obstacles (taken before any point moves), as the points barely move.
     sdk::Aabb points;
     for (const auto& p : x) points.extend(p);
     double worst = 0;
+    std::vector<Hit> hits;
     for (int i = 0; i < int(obstacles_.size()); ++i) {
-        const Obstacle& o = *obstacles_[i];
-        const double reach = margin_ + (o.mode == Mode::Sheet ? sheet_ : 0.0);
-        if (!o.worldBox.grown(reach).overlaps(points)) continue;
-        const sdk::Aabb localBox = o.distance->bounds().grown(reach);
-        for (int k = 0; k < int(x.size()); ++k) {
-            const Vec3 local = o.pose.inverseTransformPoint(x[k]);
-            if ((local.array() < localBox.min.array()).any() || (local.array() > localBox.max.array()).any()) continue;
-            Vec3 n, c;
-            const bool inBox = (local.array() >= o.distance->bounds().min.array()).all() &&
-                               (local.array() <= o.distance->bounds().max.array()).all();
-            const double look = inBox && o.mode != Mode::Sheet ? std::numeric_limits<double>::infinity() : reach;
-            const double sd = localSigned(o, local, n, c, look);
-            const double surfaceOffset = o.mode == Mode::Sheet ? sheet_ : 0.0;
-            if (!std::isfinite(sd) || sd >= margin_) continue;
-            worst = std::max(worst, -sd);
-            const Vec3 target = c + (surfaceOffset + margin_) * n;
-            x[k] = o.pose.transformPoint(target);
-            if (contacts) contacts->push_back({k, i, o.pose.transformVector(n), margin_ - sd});
-        }
+        hits.clear();
+        detectIn(i, x, points, hits);
+        worst = std::max(worst, apply(i, hits, margin_, x, contacts));
     }
     return worst;
+}
+
+void ObstacleSet::detectSurface(int i, const RobotSurface& s, std::vector<SurfaceHit>& hits,
+                                SurfaceScratch& scratch) const {
+    const Obstacle& o = *obstacles_[i];
+    if (o.mode == Mode::Sheet || (o.convexVertices.empty() && o.convexEdges.empty())) return;
+    const sdk::Aabb& world = s.bounds();
+    if (!o.worldBox.grown(margin_).overlaps(world)) return;
+    // The robot's box in the obstacle's frame: the box of the transformed corners' box
+    // (Arvo), which contains every surface point.
+    const sdk::Aabb local = world.transformed(o.pose.inverse());
+    const sdk::Aabb query = local.grown(margin_);
+    if (!query.overlaps(o.distance->bounds())) return;
+    const std::size_t nv = o.mesh.vertices.size();
+    if (scratch.bound.size() < nv) {
+        scratch.bound.assign(nv, 0.0);
+        scratch.stamp.assign(nv, 0);
+    }
+    if (++scratch.generation == 0) {  // wrapped: forget every stamp
+        std::fill(scratch.stamp.begin(), scratch.stamp.end(), 0);
+        scratch.generation = 1;
+    }
+    const std::uint32_t gen = scratch.generation;
+    const double inf = std::numeric_limits<double>::infinity();
+
+    // A feature point p inside the surface (or within the margin): the robot moves away from
+    // the obstacle along the obstacle's outward normal m there (the direction the point
+    // contacts push too, so the two never fight): the robot face met by the line through p
+    // along m is pushed along m until p is `target` outside it.
+    //  - p inside: the ray from p along -m must leave the robot first, and its exits minus
+    //    entries over the whole robot must be positive (p inside by the ray as well). Where the
+    //    pseudo-normal and the ray disagree, the robot's surface intersects itself there (a
+    //    fold; this plugin has no self-collision) and "inside" means nothing: no hit.
+    //  - p outside within the margin: the face the ray along +m enters within the margin (none
+    //    there: no hit; the margin is kept along m only).
+    const double reachRay = world.extents().norm() + margin_;
+    auto addHit = [&](int feature, const Vec3& p, const RobotSurface::Closest& c, const Vec3& m) {
+        SurfaceHit h{feature, p, c.signedDistance, c.triangle, c.bary, c.normal};
+        if (c.signedDistance < 0) {
+            if (m.squaredNorm() == 0) return;
+            const auto ray = s.raycast(p, -m, reachRay);
+            if (ray.triangle < 0 || !ray.exiting || ray.winding < 1) return;
+            h.triangle = ray.triangle;
+            h.bary = ray.bary;
+            h.normal = -m;
+        } else {
+            if (m.squaredNorm() == 0) return;
+            const auto ray = s.raycast(p, m, margin_);
+            if (ray.triangle < 0 || ray.exiting) return;
+            h.triangle = ray.triangle;
+            h.bary = ray.bary;
+            h.normal = -m;
+        }
+        hits.push_back(h);
+    };
+
+    // Convex vertices in the box. The signed distance is 1-Lipschitz: a vertex within
+    // d - margin of one whose distance d was measured is outside beyond the margin, and needs no
+    // query (the tree's order keeps neighbours together).
+    Vec3 refPoint = Vec3::Zero();
+    double refDistance = -inf;
+    int hint = -1;
+    o.vertexTree.query(query, [&](int item) {
+        const int v = o.convexVertices[std::size_t(item)];
+        const Vec3 p = o.pose.transformPoint(o.mesh.vertices[std::size_t(v)]);
+        const double gap = refDistance - (p - refPoint).norm();
+        if (gap > margin_) {
+            scratch.bound[std::size_t(v)] = gap;
+            scratch.stamp[std::size_t(v)] = gen;
+            return;
+        }
+        const auto c = s.closest(p, hint);
+        hint = c.triangle;
+        refPoint = p;
+        refDistance = c.signedDistance;
+        scratch.bound[std::size_t(v)] = c.signedDistance;
+        scratch.stamp[std::size_t(v)] = gen;
+        if (c.signedDistance < margin_)
+            addHit(v, p, c, o.pose.transformVector(o.convexVertexNormal[std::size_t(item)]));
+    });
+
+    // Convex edges in the box whose ends are both outside: one crossing the surface is inside it
+    // between an entering and the next exiting crossing, and is pushed off at the deepest point
+    // found there. An edge of length L whose ends are at least d_a and d_b from the surface
+    // with d_a + d_b > L cannot reach it.
+    const sdk::Aabb inner = local;
+    auto lowerBound = [&](int v, const Vec3& localPoint) {
+        if (scratch.stamp[std::size_t(v)] == gen) return scratch.bound[std::size_t(v)];
+        // Not tested above: outside the robot's box (else it would have been), at least the
+        // distance to that box away from the surface.
+        return inner.distance(pointBox(localPoint));
+    };
+    auto& crossings = scratch.crossings;
+    o.edgeTree.query(query, [&](int item) {
+        const auto& e = o.convexEdges[std::size_t(item)];
+        const Vec3& la = o.mesh.vertices[std::size_t(e[0])];
+        const Vec3& lb = o.mesh.vertices[std::size_t(e[1])];
+        const double da = lowerBound(e[0], la), db = lowerBound(e[1], lb);
+        if (da < 0 || db < 0) return;  // an end inside: the vertex test moves that part
+        const double length = (lb - la).norm();
+        if (da + db > length) return;
+        const Vec3 a = o.pose.transformPoint(la), b = o.pose.transformPoint(lb);
+        s.crossings(a, b, crossings);
+        if (crossings.empty()) return;
+        const Vec3 d = b - a;
+        // Pairs (entering, next exiting) bound a part of the edge inside the surface; its
+        // deepest point is estimated where the planes of the two triangles crossed are equally
+        // far (the ridge of the part inside), checked against the pair's midpoint.
+        int open = -1;
+        RobotSurface::Closest best;
+        Vec3 bestPoint = Vec3::Zero();
+        for (int k = 0; k < int(crossings.size()); ++k) {
+            const auto& c = crossings[std::size_t(k)];
+            if (c.entering) {
+                open = k;
+                continue;
+            }
+            if (open < 0) continue;
+            const auto& in = crossings[std::size_t(open)];
+            open = -1;
+            const double sIn = -s.faceNormal(in.triangle).dot(d), sOut = -s.faceNormal(c.triangle).dot(d);
+            std::array<double, 2> ts{0.5 * (in.t + c.t), 0.5 * (in.t + c.t)};
+            if (sIn > 0 && sOut < 0) ts[0] = std::clamp((sIn * in.t - sOut * c.t) / (sIn - sOut), in.t, c.t);
+            for (int probe = 0; probe < (ts[0] == ts[1] ? 1 : 2); ++probe) {
+                const Vec3 p = a + ts[std::size_t(probe)] * d;
+                const auto q = s.closest(p, in.triangle);
+                if (q.signedDistance < best.signedDistance) {
+                    best = q;
+                    bestPoint = p;
+                }
+            }
+        }
+        if (best.triangle >= 0 && best.signedDistance < margin_)
+            addHit(int(nv) + item, bestPoint, best, o.pose.transformVector(o.convexEdgeNormal[std::size_t(item)]));
+    });
 }
 
 double ObstacleSet::penetration(std::span<const Vec3> x) const {
@@ -322,6 +596,342 @@ double ObstacleSet::penetration(std::span<const Vec3> x) const {
             if (std::isfinite(sd)) worst = std::max(worst, -sd);
         }
     return worst;
+}
+
+// ---- trees and the robot's surface ------------------------------------------------------------
+
+void BoxTree::build(std::span<const sdk::Aabb> boxes) {
+    boxes_.assign(boxes.begin(), boxes.end());
+    items_.resize(boxes.size());
+    std::vector<Vec3> centres(boxes.size());
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+        items_[k] = int(k);
+        centres[k] = boxes[k].center();
+    }
+    nodes_.clear();
+    nodes_.reserve(boxes.size() / 2 + 2);
+    if (!boxes.empty()) split(0, int(boxes.size()), centres);
+}
+
+int BoxTree::split(int first, int count, std::vector<Vec3>& centres) {
+    const int id = int(nodes_.size());
+    nodes_.emplace_back();
+    sdk::Aabb box, spread;
+    for (int k = first; k < first + count; ++k) {
+        box.extend(boxes_[std::size_t(items_[std::size_t(k)])]);
+        spread.extend(centres[std::size_t(items_[std::size_t(k)])]);
+    }
+    nodes_[std::size_t(id)].box = box;
+    if (count <= 4) {
+        nodes_[std::size_t(id)].first = first;
+        nodes_[std::size_t(id)].count = count;
+        return id;
+    }
+    int axis = 0;
+    const Vec3 ext = spread.extents();
+    if (ext.y() > ext[axis]) axis = 1;
+    if (ext.z() > ext[axis]) axis = 2;
+    const int half = count / 2;
+    auto begin = items_.begin() + first;
+    std::nth_element(begin, begin + half, begin + count, [&](int p, int q) {
+        const double a = centres[std::size_t(p)][axis], b = centres[std::size_t(q)][axis];
+        return a < b || (a == b && p < q);
+    });
+    const int left = split(first, half, centres);
+    const int right = split(first + half, count - half, centres);
+    nodes_[std::size_t(id)].left = left;
+    nodes_[std::size_t(id)].right = right;
+    return id;
+}
+
+void BoxTree::refit(std::span<const sdk::Aabb> boxes) {
+    std::copy(boxes.begin(), boxes.end(), boxes_.begin());
+    for (std::size_t n = nodes_.size(); n-- > 0;) {
+        Node& node = nodes_[n];
+        sdk::Aabb b;
+        if (node.left < 0) {
+            for (int k = node.first; k < node.first + node.count; ++k) b.extend(boxes_[std::size_t(items_[std::size_t(k)])]);
+        } else {
+            b = nodes_[std::size_t(node.left)].box;
+            b.extend(nodes_[std::size_t(node.right)].box);
+        }
+        node.box = b;
+    }
+}
+
+namespace {
+
+sdk::Aabb triangleBox(const Vec3& a, const Vec3& b, const Vec3& c) {
+    return {a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)};
+}
+
+// Closest point of triangle (a, b, c) to p with its barycentric coordinates (Ericson, Real-Time
+// Collision Detection 5.1.5): vertex and edge regions give exact zeros, so the coordinates name
+// the closest feature.
+Vec3 closestWithBary(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, std::array<double, 3>& bc) {
+    const Vec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0) {
+        bc = {1, 0, 0};
+        return a;
+    }
+    const Vec3 bp = p - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3) {
+        bc = {0, 1, 0};
+        return b;
+    }
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+        const double v = d1 / (d1 - d3);
+        bc = {1 - v, v, 0};
+        return a + v * ab;
+    }
+    const Vec3 cp = p - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6) {
+        bc = {0, 0, 1};
+        return c;
+    }
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+        const double w = d2 / (d2 - d6);
+        bc = {1 - w, 0, w};
+        return a + w * ac;
+    }
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+        const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        bc = {0, 1 - w, w};
+        return b + w * (c - b);
+    }
+    const double denom = 1 / (va + vb + vc);
+    const double v = vb * denom, w = vc * denom;
+    bc = {1 - v - w, v, w};
+    return a + v * ab + w * ac;
+}
+
+double boxDistance2(const sdk::Aabb& b, const Vec3& p) {
+    const Vec3 gap = (b.min - p).cwiseMax(p - b.max).cwiseMax(Vec3::Zero());
+    return gap.squaredNorm();
+}
+
+}  // namespace
+
+RobotSurface::RobotSurface(const MassSpringModel& m) : tri_(m.triangles), x_(m.rest.begin(), m.rest.begin() + m.surfaceCount) {
+    const int nt = int(tri_.size());
+    std::map<std::pair<int, int>, int> faceOf;
+    for (int f = 0; f < nt; ++f)
+        for (int k = 0; k < 3; ++k) faceOf[{tri_[f][k], tri_[f][(k + 1) % 3]}] = f;
+    neighbour_.assign(std::size_t(nt), {-1, -1, -1});
+    for (int f = 0; f < nt; ++f)
+        for (int k = 0; k < 3; ++k) {
+            const auto g = faceOf.find({tri_[f][(k + 1) % 3], tri_[f][k]});
+            if (g != faceOf.end()) neighbour_[std::size_t(f)][std::size_t(k)] = g->second;
+        }
+    aroundStart_.assign(x_.size() + 1, 0);
+    for (const auto& t : tri_)
+        for (int v : t) ++aroundStart_[std::size_t(v) + 1];
+    for (std::size_t v = 0; v < x_.size(); ++v) aroundStart_[v + 1] += aroundStart_[v];
+    around_.resize(std::size_t(aroundStart_.back()));
+    std::vector<int> fill(aroundStart_.begin(), aroundStart_.end() - 1);
+    for (int f = 0; f < nt; ++f)
+        for (int v : tri_[std::size_t(f)]) around_[std::size_t(fill[std::size_t(v)]++)] = f;
+    boxes_.resize(std::size_t(nt));
+    for (int f = 0; f < nt; ++f) boxes_[std::size_t(f)] = triangleBox(x_[tri_[f][0]], x_[tri_[f][1]], x_[tri_[f][2]]);
+    if (nt > 0) tree_.build(boxes_);
+}
+
+void RobotSurface::update(std::span<const Vec3> x) {
+    std::copy(x.begin(), x.begin() + std::ptrdiff_t(x_.size()), x_.begin());
+    for (std::size_t f = 0; f < tri_.size(); ++f) boxes_[f] = triangleBox(x_[tri_[f][0]], x_[tri_[f][1]], x_[tri_[f][2]]);
+    if (!tri_.empty()) tree_.refit(boxes_);
+}
+
+Vec3 RobotSurface::faceNormal(int t) const {
+    const auto& f = tri_[std::size_t(t)];
+    const Vec3 n = (x_[f[1]] - x_[f[0]]).cross(x_[f[2]] - x_[f[0]]);
+    const double l = n.norm();
+    return l > 0 ? Vec3(n / l) : Vec3::Zero();
+}
+
+Vec3 RobotSurface::pseudoNormal(int t, const std::array<double, 3>& bary) const {
+    const int nonzero = (bary[0] != 0) + (bary[1] != 0) + (bary[2] != 0);
+    const auto& f = tri_[std::size_t(t)];
+    if (nonzero == 3) return faceNormal(t);
+    if (nonzero == 2) {
+        // The edge (f[k], f[k+1]) is the one opposite the zero coordinate.
+        const int zero = bary[0] == 0 ? 0 : bary[1] == 0 ? 1 : 2;
+        const int k = (zero + 1) % 3;
+        const int other = neighbour_[std::size_t(t)][std::size_t(k)];
+        return faceNormal(t) + (other >= 0 ? faceNormal(other) : Vec3::Zero());
+    }
+    const int corner = bary[0] != 0 ? 0 : bary[1] != 0 ? 1 : 2;
+    const int v = f[std::size_t(corner)];
+    Vec3 n = Vec3::Zero();
+    for (int k = aroundStart_[std::size_t(v)]; k < aroundStart_[std::size_t(v) + 1]; ++k) {
+        const int g = around_[std::size_t(k)];
+        const auto& tg = tri_[std::size_t(g)];
+        const int c = tg[0] == v ? 0 : tg[1] == v ? 1 : 2;
+        const Vec3 e1 = x_[tg[(c + 1) % 3]] - x_[v], e2 = x_[tg[(c + 2) % 3]] - x_[v];
+        const double l1 = e1.norm(), l2 = e2.norm();
+        if (l1 <= 0 || l2 <= 0) continue;
+        n += std::acos(std::clamp(e1.dot(e2) / (l1 * l2), -1.0, 1.0)) * faceNormal(g);
+    }
+    return n;
+}
+
+RobotSurface::Closest RobotSurface::closest(const Vec3& p, int hint) const {
+    Closest best;
+    if (tri_.empty()) return best;
+    double best2 = std::numeric_limits<double>::infinity();
+    std::array<double, 3> bc{};
+    auto test = [&](int t) {
+        const auto& f = tri_[std::size_t(t)];
+        const Vec3 q = closestWithBary(p, x_[f[0]], x_[f[1]], x_[f[2]], bc);
+        const double d2 = (p - q).squaredNorm();
+        if (d2 < best2) {
+            best2 = d2;
+            best.point = q;
+            best.triangle = t;
+            best.bary = bc;
+        }
+    };
+    if (hint >= 0 && hint < int(tri_.size())) test(hint);
+    const auto& nodes = tree_.nodes();
+    const auto& items = tree_.items();
+    int stack[96];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const auto& n = nodes[std::size_t(stack[--top])];
+        if (boxDistance2(n.box, p) >= best2) continue;
+        if (n.left < 0) {
+            for (int k = n.first; k < n.first + n.count; ++k)
+                if (items[std::size_t(k)] != hint) test(items[std::size_t(k)]);
+            continue;
+        }
+        // The nearer child on top, so that it is searched first.
+        const double dl = boxDistance2(nodes[std::size_t(n.left)].box, p);
+        const double dr = boxDistance2(nodes[std::size_t(n.right)].box, p);
+        if (dl <= dr) {
+            stack[top++] = n.right;
+            stack[top++] = n.left;
+        } else {
+            stack[top++] = n.left;
+            stack[top++] = n.right;
+        }
+    }
+    const Vec3 diff = p - best.point;
+    const double d = std::sqrt(best2);
+    const Vec3 feature = pseudoNormal(best.triangle, best.bary);
+    const bool inside = diff.dot(feature) < 0;
+    if (d > 0)
+        best.normal = inside ? Vec3(-diff / d) : Vec3(diff / d);
+    else
+        best.normal = feature.norm() > 0 ? Vec3(feature.normalized()) : faceNormal(best.triangle);
+    best.signedDistance = inside ? -d : d;
+    return best;
+}
+
+void RobotSurface::crossings(const Vec3& a, const Vec3& b, std::vector<Crossing>& out) const {
+    out.clear();
+    const Vec3 dir = b - a;
+    tree_.query(segmentBox(a, b), [&](int t) {
+        const auto& f = tri_[std::size_t(t)];
+        const Vec3 e1 = x_[f[1]] - x_[f[0]], e2 = x_[f[2]] - x_[f[0]];
+        const Vec3 pv = dir.cross(e2);
+        const double det = e1.dot(pv);  // = -dir · (e1 x e2): positive when entering
+        if (det == 0) return;
+        const double inv = 1 / det;
+        const Vec3 tv = a - x_[f[0]];
+        const double u = tv.dot(pv) * inv;
+        if (u < 0 || u > 1) return;
+        const Vec3 qv = tv.cross(e1);
+        const double v = dir.dot(qv) * inv;
+        if (v < 0 || u + v > 1) return;
+        const double s = e2.dot(qv) * inv;
+        if (s < 0 || s > 1) return;
+        out.push_back({s, t, det > 0});
+    });
+    std::sort(out.begin(), out.end(), [](const Crossing& p, const Crossing& q) {
+        return p.t < q.t || (p.t == q.t && p.triangle < q.triangle);
+    });
+}
+
+RobotSurface::RayHit RobotSurface::raycast(const Vec3& o, const Vec3& dir, double maxT) const {
+    RayHit best;
+    if (tri_.empty() || !(maxT >= 0)) return best;
+    const Vec3 inv(1 / dir.x(), 1 / dir.y(), 1 / dir.z());
+    // Slab test: whether the ray meets the box within [0, maxT].
+    auto reaches = [&](const sdk::Aabb& b) {
+        double lo = 0, hi = maxT;
+        for (int k = 0; k < 3; ++k) {
+            if (dir[k] == 0) {
+                if (o[k] < b.min[k] || o[k] > b.max[k]) return false;
+                continue;
+            }
+            double t0 = (b.min[k] - o[k]) * inv[k], t1 = (b.max[k] - o[k]) * inv[k];
+            if (t0 > t1) std::swap(t0, t1);
+            lo = std::max(lo, t0);
+            hi = std::min(hi, t1);
+            if (lo > hi) return false;
+        }
+        return true;
+    };
+    const auto& nodes = tree_.nodes();
+    const auto& items = tree_.items();
+    int stack[96];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const auto& n = nodes[std::size_t(stack[--top])];
+        if (!reaches(n.box)) continue;
+        if (n.left >= 0) {
+            stack[top++] = n.right;
+            stack[top++] = n.left;
+            continue;
+        }
+        for (int k = n.first; k < n.first + n.count; ++k) {
+            const int t = items[std::size_t(k)];
+            const auto& f = tri_[std::size_t(t)];
+            const Vec3 e1 = x_[f[1]] - x_[f[0]], e2 = x_[f[2]] - x_[f[0]];
+            const Vec3 pv = dir.cross(e2);
+            const double det = e1.dot(pv);  // = -dir · (e1 x e2): negative where the ray leaves
+            if (det == 0) continue;
+            const double id = 1 / det;
+            const Vec3 tv = o - x_[f[0]];
+            const double u = tv.dot(pv) * id;
+            if (u < 0 || u > 1) continue;
+            const Vec3 qv = tv.cross(e1);
+            const double v = dir.dot(qv) * id;
+            if (v < 0 || u + v > 1) continue;
+            const double s = e2.dot(qv) * id;
+            if (s < 0 || s > maxT) continue;
+            best.winding += det < 0 ? 1 : -1;
+            if (s < best.t || (s == best.t && t < best.triangle)) {
+                best.t = s;
+                best.triangle = t;
+                best.bary = {1 - u - v, u, v};
+                best.exiting = det < 0;
+            }
+        }
+    }
+    return best;
+}
+
+double pushTriangleOff(const MassSpringModel& m, std::span<Vec3> x, int tri, const std::array<double, 3>& bary,
+                       const Vec3& normal, const Vec3& o, double target) {
+    const auto& t = m.triangles[std::size_t(tri)];
+    const Vec3 q = bary[0] * x[t[0]] + bary[1] * x[t[1]] + bary[2] * x[t[2]];
+    const double c = normal.dot(o - q) - target;
+    if (!(c < 0)) return 0;
+    double denom = 0;
+    for (int k = 0; k < 3; ++k) denom += bary[k] * bary[k] / m.mass[std::size_t(t[k])];
+    if (!(denom > 0)) return 0;
+    for (int k = 0; k < 3; ++k)
+        if (bary[k] != 0) x[t[k]] += (bary[k] / m.mass[std::size_t(t[k])] * c / denom) * normal;
+    return -c;
 }
 
 void respondToContacts(const ObstacleSet& obstacles, std::span<const ObstacleSet::Contact> contacts,

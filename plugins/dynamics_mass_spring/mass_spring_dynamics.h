@@ -2,8 +2,11 @@
 
 // The dynamics provider "mass_spring" for robots of type "deformable" (SPEC §4). Each deformable
 // robot is one body whose mesh is the rest shape; create() builds a mass-spring model from it
-// (mass_spring_model.h) with the robot's options, and the per-run dynamics steps every robot's
-// MassSpringSimulator once per host step.
+// (buildDeformableRobot(), mass_spring_robot.h) with the robot's options, and every host step
+// integrates each robot's points once: springs, dashpots, gravity, linear damping, the host's
+// wrench spread over the points, the max_speed cap. It projects no constraint: volume, surface
+// tension, material limits and non-penetration are the hard constraints of
+// deformable_constraints.h, relaxed by the host's solver after the step.
 //
 // RunState contract, per deformable robot r with body b (see README.md):
 //  - state.robots[r].points: the simulated points, world coordinates; the first N_s are the
@@ -19,58 +22,43 @@
 // mass, i.e. the centroid here, torque about it); it is spread over the points as a rigid body
 // would feel it (addWrench(): f_i = m_i (F / M + alpha x r_i), alpha = I^-1 torque).
 
+#include "mass_spring_robot.h"
 #include "mass_spring_simulator.h"
 
 #include "protoplan/diagnostics.h"
 #include "protoplan/dynamics.h"
+#include "protoplan/phase_timing.h"
+#include "protoplan/step_values.h"
 
 #include <optional>
 
 namespace protoplan::plugins::dynamics_mass_spring {
 
-/// Per-robot settings from robot.options.
-struct RobotSettings {
-    ModelOptions model;
-    double volumeTolerance = 0.02;  ///< < 0: volume constraint off
-    double surfaceTension = 0;      ///< 0: bending constraint off
-    bool materialLimits = true;
-};
-
-/// The keys robot.options of a deformable robot may have (see README.md).
-std::vector<sdk::ParamSpec> robotOptionSpecs();
-
-/// Checks `options` against robotOptionSpecs() and their relations (a lattice needs a spacing,
-/// the neighbourhood is 6, 18 or 26); errors at JSON pointers below `pointer`, naming `owner`.
-/// `bodyMass` is the total mass when options have no "total_mass". Nothing on an error.
-std::optional<RobotSettings> parseRobotOptions(const nlohmann::json& options, double bodyMass,
-                                               const std::string& pointer, const std::string& owner,
-                                               sdk::Diagnostics& diag);
-
 /// Settings of the provider (the study's dynamics parameters).
 struct MassSpringSettings {
     Vec3 gravity = Vec3::Zero();
     double linearDamping = 0;
-    int iterations = 4;
-    double friction = 0;
-    double contactMargin = 0;
-    double sheetHalfThickness = 1e-3;
     double maxSpeed = 0;
-    bool contacts = true;
 };
 
-class MassSpringDynamics final : public sdk::Dynamics {
+/// The dynamics of every deformable robot of a model. PhaseTiming: "integration", the wall time
+/// of step() less the host's ForceField evaluation. StepValues, per robot <name>:
+/// "elastic_energy.<name>" (J, sum of k (l - L)^2 / 2 over all springs), "kinetic_energy.<name>"
+/// (J), "volume_change.<name>" ((V - V0) / V0 of the surface) and "max_strain.<name>" (largest
+/// |l - L| / L of any spring), of the state after the host's relaxation.
+class MassSpringDynamics final : public sdk::Dynamics, public sdk::PhaseTiming, public sdk::StepValues {
 public:
     struct Robot {
         int robot = -1;  ///< index into SceneModel::robots
         int body = -1;   ///< its body
-        MassSpringSimulator sim;
-        std::vector<int> obstacleBodies;  ///< body index of each of sim.obstacles()
-        StepReport last;                  ///< of the last step
+        MassSpringSimulator sim;  ///< its model and scratch state; only integrate() is used
     };
 
     MassSpringDynamics(const sdk::SceneModel& model, std::vector<Robot> robots, const MassSpringSettings& settings);
     void initialize(sdk::RunState& state) override;
     void step(sdk::RunState& state, const sdk::ForceField& forces, double h) override;
+    std::vector<std::pair<std::string, double>> phaseSeconds() const override { return {{"integration", integration_}}; }
+    std::vector<sdk::StepValue> stepValues(const sdk::RunState& state) const override;
 
     const std::vector<Robot>& robots() const { return robots_; }
     /// The entry of robots() for SceneModel robot r, or null.
@@ -89,6 +77,7 @@ private:
     MassSpringSettings settings_;
     std::vector<sdk::Wrench> wrenches_;
     std::vector<Vec3> external_;
+    double integration_ = 0;  ///< s
 };
 
 class MassSpringDynamicsProvider final : public sdk::DynamicsProvider {

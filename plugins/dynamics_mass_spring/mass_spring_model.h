@@ -84,7 +84,7 @@ struct ModelOptions {
     double stiffness = 100;        ///< k of edge, lattice and attachment springs, N/m
     double bendingStiffness = 10;  ///< k of bending springs, N/m (0: none)
     double damping = 0.05;         ///< c of every spring, N s/m
-    double stressLimit = 0.5;      ///< strain limit of every spring (0: none)
+    double stressLimit = 0.5;      ///< strain limit of every spring (0: none; the plugin builds with 0, see material_limits)
     MassDistribution masses = MassDistribution::Voronoi;
 };
 

@@ -154,14 +154,12 @@ void MassSpringSimulator::place(const sdk::Pose& pose, double scale) {
     for (std::size_t i = 0; i < n; ++i) state_.x[i] = pose.transformPoint(scale * model_.rest[i]);
 }
 
-StepReport MassSpringSimulator::step(std::span<const Vec3> external, double h) {
+void MassSpringSimulator::integrate(std::span<const Vec3> external, double h) {
     if (!(h > 0)) throw std::invalid_argument("time step must be positive");
     const std::size_t n = model_.size();
     if (!external.empty() && external.size() != n) throw std::invalid_argument("one external force per point");
     auto& x = state_.x;
     auto& v = state_.v;
-    StepReport rep;
-
     force_.assign(n, Vec3::Zero());
     addSpringForces(model_, x, v, force_);
     for (std::size_t i = 0; i < n; ++i) {
@@ -170,12 +168,19 @@ StepReport MassSpringSimulator::step(std::span<const Vec3> external, double h) {
         if (!external.empty()) f += external[i];
     }
     // Kick, then drift.
-    x0_ = x;
     for (std::size_t i = 0; i < n; ++i) {
         v[i] += (h / model_.mass[i]) * force_[i];
         if (options_.maxSpeed > 0 && v[i].norm() > options_.maxSpeed) v[i] *= options_.maxSpeed / v[i].norm();
         x[i] += h * v[i];
     }
+}
+
+StepReport MassSpringSimulator::step(std::span<const Vec3> external, double h) {
+    integrate(external, h);
+    const std::size_t n = model_.size();
+    auto& x = state_.x;
+    auto& v = state_.v;
+    StepReport rep;
     predicted_ = x;
     vPredicted_ = v;
 

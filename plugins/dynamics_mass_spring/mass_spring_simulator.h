@@ -11,12 +11,14 @@
 // accurate, the method is symplectic (bounded energy error for conservative forces) and it needs
 // one force evaluation per step. Stable for h < 2 / omega_max of the stiffest spring mode.
 //
-// After the unconstrained step the position-level constraints (mass_spring_constraints.h) are
-// projected `iterations` times in the order bending, material limits, volume, non-penetration,
-// so non-penetration, the hard one, is always applied last; points the constraints moved get the
-// velocity of their corrected motion (v += (x_projected - x_predicted) / h, as in position-based
-// dynamics), then contact points lose their approach velocity (and, with friction, tangential
-// velocity).
+// MassSpringSimulator is the core's reference simulator of one robot: after the unconstrained
+// step (integrate(), all the "mass_spring" dynamics does) its step() projects the position-level
+// constraints (mass_spring_constraints.h) `iterations` times in the order bending, material
+// limits, volume, non-penetration, so non-penetration, the hard one, is always applied last;
+// points the constraints moved get the velocity of their corrected motion (v += (x_projected -
+// x_predicted) / h, as in position-based dynamics), then contact points lose their approach
+// velocity (and, with friction, tangential velocity). In a run the same constraints are the
+// hard-constraint plugins of deformable_constraints.h, relaxed by the host's solver.
 //
 // Also: the soft forces of SPEC §4 as force functions (goal seeking, path following on the
 // centroid; obstacle avoidance per point) and the distribution of a body wrench over the points.
@@ -115,7 +117,14 @@ public:
     /// Points at `pose` applied to the rest positions (scaled by `scale`), at rest.
     void place(const sdk::Pose& pose, double scale = 1.0);
 
-    /// One step of h seconds with per-point external forces (`external` empty, or one per point).
+    /// The unconstrained part of a step of h seconds (what the "mass_spring" dynamics does):
+    /// spring and dashpot forces, gravity, linear damping and `external` (empty, or one force
+    /// per point), one kick-drift of semi-implicit Euler, speeds capped at maxSpeed. No
+    /// constraint is projected.
+    void integrate(std::span<const Vec3> external, double h);
+    /// One step of h seconds with per-point external forces (`external` empty, or one per point):
+    /// integrate(), then the constraint projections and contact response of the options (the
+    /// core's reference simulator; the plugin does these as hard constraints instead).
     StepReport step(std::span<const Vec3> external, double h);
 
     /// Contacts of the last step, one per (point, obstacle).
@@ -131,7 +140,7 @@ private:
     SimulationOptions options_;
     PointState state_;
     ObstacleSet obstacles_;
-    std::vector<Vec3> force_, x0_, predicted_, vPredicted_;
+    std::vector<Vec3> force_, predicted_, vPredicted_;
     std::vector<ObstacleSet::Contact> contacts_, raw_;
 };
 

@@ -57,7 +57,7 @@ protected:
                  {"options", options},
                  {"goal", {{"position", {0.3, 0, 0}}, {"tolerance", 0.01}}}}}}}},
             {"constraints",
-             {{{"type", "goal_attraction"}, {"robot", "ball"}, {"stiffness", 100}, {"damping", 20}, {"max_acceleration", 40}},
+             {{{"type", "goal_attraction"}, {"robot", "ball"}, {"stiffness", 400}, {"damping", 40}, {"max_acceleration", 40}},
               {{"type", "material_limits"}, {"robot", "ball"}, {"stress_limit", 0.8}},
               {{"type", "volume_preservation"}, {"robot", "ball"}, {"tolerance", 0.05}},
               {{"type", "deformable_non_penetration"}, {"robot", "ball"}, {"contact_margin", 5e-4}}}},
@@ -96,17 +96,22 @@ TEST_F(Deformable, SoftBallSqueezesThroughAHoleAndTheTrajectoryVerifies) {
     ASSERT_EQ(r.trajectory.deformable, std::vector<std::string>{"ball"});
     const std::size_t n = m.bodies[ball].mesh->vertices.size();
     ASSERT_EQ(n, 162u);
-    double widest = 0, narrowest = 1;  // the ball's extent across the hole (y), over the run
+    // At rest every vertex is R = 5 cm from the centre; to pass the 4 cm radius hole some are
+    // pushed in by more than a centimetre; the vertices inside the plate's slab stay within the hole.
+    double innermost = 1, slabWorst = 0;
     for (const auto& st : r.trajectory.states) {
         ASSERT_EQ(st.vertices.size(), 1u);
         ASSERT_EQ(st.vertices[0].size(), n);
-        double lo = 1, hi = -1;
-        for (const auto& v : st.vertices[0]) lo = std::min(lo, v.y()), hi = std::max(hi, v.y());
-        widest = std::max(widest, hi - lo);
-        narrowest = std::min(narrowest, hi - lo);
+        const sdk::Vec3 c = st.poses[ball].position;
+        for (const auto& v : st.vertices[0]) {
+            if (st.step == 0) EXPECT_NEAR((v - c).norm(), 0.05, 1e-9);
+            innermost = std::min(innermost, (v - c).norm());
+            if (std::abs(v.x() - 0.15) < 0.01) slabWorst = std::max(slabWorst, std::hypot(v.y(), v.z()));
+        }
     }
-    EXPECT_NEAR(widest, 0.1, 0.01);
-    EXPECT_LT(narrowest, 0.08);  // it fitted through the 8 cm hole: it deformed
+    EXPECT_LT(innermost, 0.04);
+    EXPECT_GT(slabWorst, 0.03);   // vertices were in the hole...
+    EXPECT_LE(slabWorst, 0.04);   // ...and never in the plate around it
     EXPECT_GT(r.trajectory.states.back().poses[ball].position.x(), 0.29);
 
     // The same vertices come back from trajectory.json.

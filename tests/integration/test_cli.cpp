@@ -148,7 +148,7 @@ TEST(Cli, VersionAndPluginsJson) {
     ASSERT_EQ(p.exitCode, 0) << p.err;
     const auto j = nlohmann::json::parse(p.out);
     EXPECT_EQ(j["sdk"]["major"], 2);
-    EXPECT_EQ(j["sdk"]["minor"], 0);
+    EXPECT_EQ(j["sdk"]["minor"], 1);
     bool fcl = false;
     for (const auto& e : j["providers"]) {
         for (const char* k : {"kind", "name", "version", "library", "parameters"}) EXPECT_TRUE(e.contains(k)) << k;

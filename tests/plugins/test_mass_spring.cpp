@@ -1,7 +1,8 @@
 // Mass-spring dynamics core (SPEC §4): model building, the symplectic integrator against the
 // analytic spring period and energy conservation, constraints (volume, material limits,
-// non-penetration), a soft sphere dropped on a plane and squeezed through a hole, and the
-// "mass_spring" provider's RunState contract.
+// non-penetration) in the core's reference simulator, a soft sphere dropped on a plane and
+// squeezed through a hole, and the "mass_spring" provider's RunState contract. The constraint
+// plugins, with the provider, the solver and a collision world: test_deformable_constraints.cpp.
 #include "mass_spring_constraints.h"
 #include "mass_spring_dynamics.h"
 #include "mass_spring_model.h"
@@ -597,23 +598,6 @@ TEST(MassSpringProvider, WritesPointsVelocitiesAndTheCentroidPose) {
     EXPECT_EQ(copy.robots[0].points, s.state.robots[0].points);
 }
 
-TEST(MassSpringProvider, RestsOnTheFloorThroughTheRunState) {
-    MassSpringDynamicsProvider provider;
-    DeformableScene s({{"stiffness", 200}, {"total_mass", 0.1}, {"model", "lattice"}, {"spacing", 0.025}});
-    sdk::Diagnostics diag;
-    auto dyn = provider.create(s.model, params(provider, {{"gravity", {0, 0, -9.81}}, {"friction", 0.5}, {"linear_damping", 5.0}}), diag);
-    ASSERT_TRUE(dyn) << diag.format();
-    dyn->initialize(s.state);
-    ConstantWrench none;
-    none.f = [](const sdk::RunState&, std::span<sdk::Wrench>) {};
-    for (int n = 0; n < 2000; ++n) dyn->step(s.state, none, 5e-4);
-    double lowest = 1;
-    for (const auto& p : s.state.robots[0].points) lowest = std::min(lowest, p.z());
-    EXPECT_GE(lowest, -1e-9);
-    EXPECT_LT(s.state.bodies[0].pose.position.z(), 0.05);
-    EXPECT_GT(static_cast<MassSpringDynamics&>(*dyn).robots()[0].last.contacts, 0);
-}
-
 TEST(MassSpringProvider, RefusesWhatItCannotSimulateWithClearErrors) {
     MassSpringDynamicsProvider provider;
     const auto defaults = params(provider, nlohmann::json::object());
@@ -634,6 +618,41 @@ TEST(MassSpringProvider, RefusesWhatItCannotSimulateWithClearErrors) {
     EXPECT_NE(errorsFor({{"stiffness", -3}}).find("stiffness"), std::string::npos);
     EXPECT_NE(errorsFor({{"model", "lattice"}, {"spacing", 2.0}}).find("no lattice point"), std::string::npos);
     EXPECT_EQ(errorsFor({{"model", "lattice"}, {"spacing", 0.02}}), "");
+    // The constraints' settings are the constraint providers' now: unknown robot options...
+    for (const char* key : {"volume_preservation", "volume_tolerance", "surface_tension", "material_limits", "stress_limit"})
+        EXPECT_NE(errorsFor({{key, 0.1}}).find("unknown key \"" + std::string(key) + "\""), std::string::npos) << key;
+    // ...and unknown dynamics parameters.
+    for (const char* key : {"iterations", "friction", "contact_margin", "sheet_half_thickness", "contacts"}) {
+        sdk::Diagnostics d;
+        sdk::resolveParams(provider.info().parameters, {{key, 1}}, "/dynamics", {"name"}, nullptr, "dynamics", d);
+        EXPECT_NE(d.format().find("unknown key \"" + std::string(key) + "\""), std::string::npos) << key << ": " << d.format();
+    }
+}
+
+TEST(MassSpringProvider, ConstraintsAndDynamicsBuildTheSameModel) {
+    // One function (buildDeformableRobot) builds the model for the dynamics and the constraints.
+    DeformableScene s({{"model", "lattice"}, {"spacing", 0.025}, {"stiffness", 150}, {"masses", "voronoi"}, {"total_mass", 0.2}});
+    MassSpringDynamicsProvider provider;
+    sdk::Diagnostics diag;
+    auto dyn = provider.create(s.model, params(provider, nlohmann::json::object()), diag);
+    ASSERT_TRUE(dyn) << diag.format();
+    const MassSpringModel& a = static_cast<MassSpringDynamics&>(*dyn).robots()[0].sim.model();
+    auto built = buildDeformableRobot(s.model, 0, "robot", "", "", "", diag);
+    ASSERT_TRUE(built) << diag.format();
+    const MassSpringModel& b = built->model;
+    EXPECT_EQ(a.rest, b.rest);
+    EXPECT_EQ(a.mass, b.mass);
+    ASSERT_EQ(a.springs.size(), b.springs.size());
+    for (std::size_t k = 0; k < a.springs.size(); ++k) {
+        EXPECT_EQ(a.springs[k].a, b.springs[k].a);
+        EXPECT_EQ(a.springs[k].b, b.springs[k].b);
+        EXPECT_EQ(a.springs[k].rest, b.springs[k].rest);
+        EXPECT_EQ(a.springs[k].stiffness, b.springs[k].stiffness);
+        EXPECT_EQ(a.springs[k].stressLimit, 0.0);  // limits are the material_limits constraint's
+    }
+    EXPECT_EQ(a.hinges.size(), b.hinges.size());
+    EXPECT_EQ(a.restVolume, b.restVolume);
+    EXPECT_EQ(built->body, 0);
 }
 
 }  // namespace
