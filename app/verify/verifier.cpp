@@ -75,7 +75,7 @@ struct ChainInterpolation {
 // their mesh edges against the strain limit of a material_limits constraint on their robot.
 struct Deformables {
     struct Body {
-        int body, column;  // body index, index into Trajectory::deformable / TrajectoryState::vertices
+        int body = -1, column = -1;  // body index, index into Trajectory::deformable / TrajectoryState::vertices
         double strainLimit = 0;  // 0: none
         std::vector<std::pair<int, int>> edges;
         std::vector<double> rest;
@@ -90,7 +90,9 @@ struct Deformables {
                 errors.push_back("deformable body \"" + t.deformable[c] + "\" of the trajectory is no robot body of the study");
                 continue;
             }
-            Body d{b, int(c)};
+            Body d;
+            d.body = b;
+            d.column = int(c);
             const auto& robot = model.robots[model.bodies[b].robot];
             for (const auto& spec : model.constraints)
                 if (spec.type == "material_limits" && spec.params.has("robot") && spec.params.getString("robot") == robot.name &&

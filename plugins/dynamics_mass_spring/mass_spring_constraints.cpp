@@ -665,52 +665,6 @@ sdk::Aabb triangleBox(const Vec3& a, const Vec3& b, const Vec3& c) {
     return {a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)};
 }
 
-// Closest point of triangle (a, b, c) to p with its barycentric coordinates (Ericson, Real-Time
-// Collision Detection 5.1.5): vertex and edge regions give exact zeros, so the coordinates name
-// the closest feature.
-Vec3 closestWithBary(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, std::array<double, 3>& bc) {
-    const Vec3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    if (d1 <= 0 && d2 <= 0) {
-        bc = {1, 0, 0};
-        return a;
-    }
-    const Vec3 bp = p - b;
-    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-    if (d3 >= 0 && d4 <= d3) {
-        bc = {0, 1, 0};
-        return b;
-    }
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-        const double v = d1 / (d1 - d3);
-        bc = {1 - v, v, 0};
-        return a + v * ab;
-    }
-    const Vec3 cp = p - c;
-    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    if (d6 >= 0 && d5 <= d6) {
-        bc = {0, 0, 1};
-        return c;
-    }
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-        const double w = d2 / (d2 - d6);
-        bc = {1 - w, 0, w};
-        return a + w * ac;
-    }
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-        const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        bc = {0, 1 - w, w};
-        return b + w * (c - b);
-    }
-    const double denom = 1 / (va + vb + vc);
-    const double v = vb * denom, w = vc * denom;
-    bc = {1 - v - w, v, w};
-    return a + v * ab + w * ac;
-}
-
 double boxDistance2(const sdk::Aabb& b, const Vec3& p) {
     const Vec3 gap = (b.min - p).cwiseMax(p - b.max).cwiseMax(Vec3::Zero());
     return gap.squaredNorm();
@@ -788,7 +742,7 @@ RobotSurface::Closest RobotSurface::closest(const Vec3& p, int hint) const {
     std::array<double, 3> bc{};
     auto test = [&](int t) {
         const auto& f = tri_[std::size_t(t)];
-        const Vec3 q = closestWithBary(p, x_[f[0]], x_[f[1]], x_[f[2]], bc);
+        const Vec3 q = sdk::closestPointOnTriangle(p, x_[f[0]], x_[f[1]], x_[f[2]], bc);
         const double d2 = (p - q).squaredNorm();
         if (d2 < best2) {
             best2 = d2;

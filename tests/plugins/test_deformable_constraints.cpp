@@ -5,6 +5,7 @@
 // follows the deforming mesh). Every property is checked independently of the constraints'
 // own functions: penetration with sdk::containsPoint / closestSurfacePoint, the volume with
 // sdk::massProperties of the deformed mesh, strains and centroids from the points directly.
+#include "mass_spring_test_shapes.h"
 #include "deformable_constraints.h"
 #include "fcl_provider.h"
 #include "gauss_seidel.h"
@@ -27,41 +28,10 @@ using namespace protoplan;
 using namespace protoplan::plugins::dynamics_mass_spring;
 using sdk::Vec3;
 namespace pt = protoplan::testing;
+using pt::depthInside;
+using pt::makeWasher;
 
-// A closed washer (a plate with a round hole) centred on the origin, axis z: outer radius R,
-// hole radius r, thickness t, `n` segments. Outward-oriented, a closed 2-manifold.
-sdk::Mesh makeWasher(double R, double r, double t, int n) {
-    sdk::Mesh m;
-    for (int i = 0; i < n; ++i) {
-        const double a = 2 * M_PI * i / n, c = std::cos(a), s = std::sin(a);
-        m.vertices.emplace_back(R * c, R * s, -t / 2);
-        m.vertices.emplace_back(R * c, R * s, t / 2);
-        m.vertices.emplace_back(r * c, r * s, -t / 2);
-        m.vertices.emplace_back(r * c, r * s, t / 2);
-    }
-    auto quad = [&](int a, int b, int c, int d) {
-        m.triangles.push_back({a, b, c});
-        m.triangles.push_back({a, c, d});
-    };
-    for (int i = 0; i < n; ++i) {
-        const int j = (i + 1) % n;
-        const int ob = 4 * i, ot = 4 * i + 1, ib = 4 * i + 2, it = 4 * i + 3;
-        const int ob2 = 4 * j, ot2 = 4 * j + 1, ib2 = 4 * j + 2, it2 = 4 * j + 3;
-        quad(ob, ob2, ot2, ot);
-        quad(ib, it, it2, ib2);
-        quad(ot, ot2, it2, it);
-        quad(ob, ib, ib2, ob2);
-    }
-    return m;
-}
 
-// Independent penetration check: depth of world point x inside a closed mesh at `pose` (SDK
-// containment by ray parity and brute-force closest point), 0 outside.
-double depthInside(const sdk::Mesh& mesh, const sdk::Pose& pose, const Vec3& x) {
-    const Vec3 local = pose.inverseTransformPoint(x);
-    if (!sdk::containsPoint(mesh, local)) return 0;
-    return (sdk::closestSurfacePoint(mesh, local) - local).norm();
-}
 
 // Independent exact triangle-triangle test (separating axes: the two face normals, the nine
 // edge-edge cross products and the six in-plane edge normals, which decide coplanar pairs); the

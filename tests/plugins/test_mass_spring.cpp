@@ -3,6 +3,7 @@
 // non-penetration) in the core's reference simulator, a soft sphere dropped on a plane and
 // squeezed through a hole, and the "mass_spring" provider's RunState contract. The constraint
 // plugins, with the provider, the solver and a collision world: test_deformable_constraints.cpp.
+#include "mass_spring_test_shapes.h"
 #include "mass_spring_constraints.h"
 #include "mass_spring_dynamics.h"
 #include "mass_spring_model.h"
@@ -23,34 +24,9 @@ using namespace protoplan;
 using namespace protoplan::plugins::dynamics_mass_spring;
 using sdk::Vec3;
 namespace pt = protoplan::testing;
+using pt::depthInside;
+using pt::makeWasher;
 
-// A closed washer (a plate with a round hole) centred on the origin, axis z: outer radius R,
-// hole radius r, thickness t, `n` segments. Outward-oriented, a closed 2-manifold.
-sdk::Mesh makeWasher(double R, double r, double t, int n) {
-    sdk::Mesh m;
-    // vertex 4 i + {0: outer bottom, 1: outer top, 2: inner bottom, 3: inner top}
-    for (int i = 0; i < n; ++i) {
-        const double a = 2 * M_PI * i / n, c = std::cos(a), s = std::sin(a);
-        m.vertices.emplace_back(R * c, R * s, -t / 2);
-        m.vertices.emplace_back(R * c, R * s, t / 2);
-        m.vertices.emplace_back(r * c, r * s, -t / 2);
-        m.vertices.emplace_back(r * c, r * s, t / 2);
-    }
-    auto quad = [&](int a, int b, int c, int d) {  // counter-clockwise seen from outside
-        m.triangles.push_back({a, b, c});
-        m.triangles.push_back({a, c, d});
-    };
-    for (int i = 0; i < n; ++i) {
-        const int j = (i + 1) % n;
-        const int ob = 4 * i, ot = 4 * i + 1, ib = 4 * i + 2, it = 4 * i + 3;
-        const int ob2 = 4 * j, ot2 = 4 * j + 1, ib2 = 4 * j + 2, it2 = 4 * j + 3;
-        quad(ob, ob2, ot2, ot);  // outer wall, normal out
-        quad(ib, it, it2, ib2);  // inner wall, normal towards the axis
-        quad(ot, ot2, it2, it);  // top, normal +z
-        quad(ob, ib, ib2, ob2);  // bottom, normal -z
-    }
-    return m;
-}
 
 // Two unit-free point masses joined by one spring along x.
 MassSpringModel twoMasses(double m, double k, double L) {
@@ -80,13 +56,6 @@ double omegaMax(const MassSpringModel& m) {
     return std::sqrt(*std::max_element(row.begin(), row.end()));
 }
 
-// Independent penetration check: depth of x inside a closed mesh at `pose` (brute-force
-// containment and closest point from the SDK), 0 outside.
-double depthInside(const sdk::Mesh& mesh, const sdk::Pose& pose, const Vec3& x) {
-    const Vec3 local = pose.inverseTransformPoint(x);
-    if (!sdk::containsPoint(mesh, local)) return 0;
-    return (sdk::closestSurfacePoint(mesh, local) - local).norm();
-}
 
 // ---- model building -------------------------------------------------------------------------
 

@@ -542,28 +542,13 @@ TEST(Overlap25dGpu, DistanceIsNotSupported) {
 // ---- (e) the EGL context --------------------------------------------------------------------
 //
 // On this kind of machine (no GPU) Mesa's EGL (libegl-mesa0) gives a surfaceless llvmpipe
-// context, so "egl" must work here. Only where no EGL display exists at all (libEGL.so.1
-// missing, or no display initialises) do these tests skip, with EGL's own error in the skip
-// message; any later failure (a display without desktop OpenGL 3.3 core, without surfaceless
-// contexts, a missing GL function) fails them with the reason.
-
-// True when `error` (from createEglTester) says that no EGL display could be had at all.
-bool eglImpossible(const std::string& error) {
-    if (error.rfind("libEGL.so.1", 0) == 0) return true;  // not loadable / not an EGL library
-    if (error.find("no EGL display gave") == std::string::npos) return false;
-    for (const char* later : {"eglCreateContext", "eglMakeCurrent", "eglBindAPI", "no desktop OpenGL", "lacks EGL_",
-                              "has no config", "can create neither"})
-        if (error.find(later) != std::string::npos) return false;  // a display was there
-    return true;
-}
-
+// context, so "egl" must work here (.ci/packages.txt installs it); a machine without it fails
+// these tests with EGL's own error.
 #define PROTOPLAN_REQUIRE_EGL()                                                                   \
     do {                                                                                          \
         std::string eglError_;                                                                    \
-        if (!o25::createEglTester(16, 3, 3, eglError_)) {                                         \
-            if (eglImpossible(eglError_)) GTEST_SKIP() << "no EGL display on this machine: " << eglError_; \
-            FAIL() << "EGL has a display here but no usable context: " << eglError_;               \
-        }                                                                                         \
+        if (!o25::createEglTester(16, 3, 3, eglError_))                                           \
+            FAIL() << "no EGL context (.ci/packages.txt installs Mesa's EGL): " << eglError_;      \
     } while (0)
 
 TEST(Overlap25dEgl, ContextWithoutASurfaceReportsItsRenderer) {

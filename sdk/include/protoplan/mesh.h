@@ -59,6 +59,8 @@ Vec3 closestSurfacePoint(const Mesh& mesh, const Vec3& point);
 
 /// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection 5.1.5).
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+/// The same, also giving the closest point's barycentric coordinates (weights of a, b, c; SDK 2.1).
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, std::array<double, 3>& bary);
 
 /// The smallest extent of the mesh's bounding box, m: the scale of its thinnest feature
 /// as far as motion sub-sampling is concerned.
