@@ -105,8 +105,11 @@ public:
     /// Both voxels free and the straight segment between their centres (length `length`)
     /// provably clear of every obstacle surface: D(a) + D(b) > length, since the distance
     /// is 1-Lipschitz, keeps every point of the segment at least (D(a) + D(b) - length) / 2 away.
+    /// The sum must beat the length by more than rounding: centres half a voxel either side of a
+    /// face (a wall on voxel boundaries) give D(a) + D(b) = length exactly, and a sum rounded up
+    /// would link them through the face.
     bool linked(std::int64_t a, std::int64_t b, double length) {
-        return isFree(a) && isFree(b) && obstacleDistance(a) + obstacleDistance(b) > length;
+        return isFree(a) && isFree(b) && obstacleDistance(a) + obstacleDistance(b) > length * (1 + 1e-9);
     }
     /// On the θ-simplified medial axis of the free space bounded by the obstacles and the
     /// grid's box faces (see the file comment); false for blocked voxels.

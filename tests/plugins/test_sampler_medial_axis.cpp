@@ -280,6 +280,25 @@ TEST(MedialAxis, SealedRoomIsDisconnectedAndStopIsInterrupted) {
     EXPECT_NE(stopped.message.find("interrupted"), std::string::npos) << stopped.message;
 }
 
+// A solid wall whose faces lie on voxel boundaries puts the centres of the voxels on either side of
+// a face exactly half a voxel from it, so D(a) + D(b) equals the link length up to rounding: no
+// such pair may be linked (the segment between their centres touches the face), or the search
+// walks into the wall and out of its other face. Several placements, so that rounding goes
+// either way in some of them.
+TEST(MedialAxis, WallOnVoxelBoundariesIsNotCrossed) {
+    const double v = 0.01;
+    for (int k = 0; k < 12; ++k) {
+        const double x0 = 0.29 + 0.07 * k;  // faces at x0 and x0 + 2v: voxel boundaries of the box below
+        Scene s({0.0, 0.0, 0.0}, {x0 + 0.2, 0.0, 0.0});
+        s.box("wall", {x0, -0.1, -0.1}, {x0 + 2 * v, 0.1, 0.1});
+        auto sampler = s.create({{"voxel_size", v},
+                                 {"bounds_min", {-0.1, -0.06, -0.06}},
+                                 {"bounds_max", {x0 + 0.3, 0.06, 0.06}}});
+        const auto r = s.plan(*sampler);
+        EXPECT_EQ(r.status, sdk::SamplerStatus::NotFound) << "wall at x = " << x0 << ": " << r.message;
+    }
+}
+
 TEST(MedialAxis, StartOrGoalOutsideTheBoxOrInsideAnObstacleIsRefused) {
     {
         Scene s({-0.6, 0, 0}, {0.6, 0, 0});
