@@ -15,6 +15,25 @@ std::string describePairs(const sdk::SceneModel& model, const std::vector<sdk::B
     return out;
 }
 
+// Where the pairs found colliding touch deepest, re-asked with contacts (only on a violation).
+std::string deepestContact(sdk::CollisionWorld& world, const std::vector<sdk::BodyPair>& pairs) {
+    sdk::CollisionRequest req;
+    req.pairs = pairs;
+    req.computeContacts = true;
+    req.maxContactsPerPair = 1 << 20;
+    sdk::CollisionResult res;
+    world.collide(req, res);
+    const sdk::Contact* deepest = nullptr;
+    for (const auto& c : res.contacts)
+        if (!deepest || c.depth > deepest->depth) deepest = &c;
+    if (!deepest) return "";
+    std::ostringstream out;
+    out << " (" << res.contacts.size() << " contact" << (res.contacts.size() == 1 ? "" : "s") << ", deepest "
+        << deepest->depth * 1e3 << " mm at (" << deepest->point.x() << ", " << deepest->point.y() << ", "
+        << deepest->point.z() << "))";
+    return out.str();
+}
+
 // Bound on vertex motion under interpolate(): translation of the origin plus rotation angle
 // times the farthest vertex from the origin.
 double vertexMotion(const sdk::Body& body, const sdk::Pose& a, const sdk::Pose& b) {
@@ -188,8 +207,9 @@ VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
         bad.clear();
         for (const auto& pr : res.collidingPairs)
             if (!isSuspended(pr)) bad.push_back(pr);
-        if (!bad.empty()) rep.violations.push_back(where + ": " + describePairs(model, bad) + " collide");
-        return !bad.empty();
+        if (bad.empty()) return false;
+        rep.violations.push_back(where + ": " + describePairs(model, bad) + " collide" + deepestContact(world, bad));
+        return true;
     };
     auto release = [&] {
         std::erase_if(suspended, [&](const sdk::BodyPair& p) {
