@@ -266,7 +266,7 @@ void DeformableNonPenetration::findCandidates(sdk::ConstraintContext& ctx, const
         if (!active_[std::size_t(k)]) continue;
         // Without the backend, every obstacle within reach; with it, those it reports, plus those
         // within reach of the margin (and sheets, whose thickness the backend does not see).
-        const bool byBox = !backend || o_.contactMargin > 0 || !obstacles_.isSolid(k) || warm[std::size_t(k)];
+        const bool byBox = !backend || o_.contactMargin > 0 || !obstacles_.isClosedSolid(k) || warm[std::size_t(k)];
         if (colliding[std::size_t(k)] || (byBox && reach[std::size_t(k)])) out.push_back(k);
     }
 }
@@ -531,8 +531,15 @@ sdk::ProviderInfo DeformableNonPenetrationProvider::info() const {
                         .withDefault(0.0).range(0, 1).inUnit("m"),
                     sdk::param("friction", sdk::ParamType::Double, "Coulomb friction coefficient at contacts")
                         .withDefault(0.0).range(0, 10),
+                    sdk::param("sheets", sdk::ParamType::Enum,
+                               "open obstacle meshes: facing (a consistently oriented one is a wall, solid behind "
+                               "the side the robot starts on, two-sided like a solid; no side at its open "
+                               "boundary) or slab (a slab of sheet_half_thickness either side, robot points only); "
+                               "an open mesh that cannot face is a slab")
+                        .withDefault("facing")
+                        .oneOf({"facing", "slab"}),
                     sdk::param("sheet_half_thickness", sdk::ParamType::Double,
-                               "half-thickness of open (non-closed) obstacle meshes")
+                               "half-thickness of open obstacle meshes read as slabs")
                         .withDefault(1e-3).above(0).inUnit("m"),
                     sdk::param("two_sided", sdk::ParamType::Bool,
                                "also keep the solid obstacles' convex vertices and edges out of the robot's surface "
@@ -566,7 +573,17 @@ std::unique_ptr<sdk::Constraint> DeformableNonPenetrationProvider::create(const 
         const sdk::Body& ob = model.bodies[std::size_t(b)];
         if (ob.role != sdk::BodyRole::Obstacle || !ob.solid || !ob.mesh || ob.mesh->empty()) continue;
         try {
-            set.add(*ob.mesh, ob.initialPose, ob.closed);
+            const int k = set.add(*ob.mesh, ob.initialPose, ob.closed);
+            if (!set.isSolid(k) && params.getString("sheets") == "facing") {
+                const sdk::Pose& start = model.bodies[std::size_t(robot->body)].initialPose;
+                std::vector<Vec3> x(robot->model.size());
+                for (std::size_t i = 0; i < x.size(); ++i) x[i] = start.transformPoint(robot->model.rest[i]);
+                if (!set.faceTowards(k, x))
+                    diag.warning("", type + ": open obstacle \"" + ob.name + "\" of robot \"" +
+                                         model.robots[robot->robot].name +
+                                         "\" cannot face it (its triangles are not consistently oriented, or the "
+                                         "robot's start lies on neither side): read as a slab of sheet_half_thickness");
+            }
         } catch (const std::invalid_argument& e) {
             diag.error("", type + ": obstacle \"" + ob.name + "\" of robot \"" + model.robots[robot->robot].name +
                                "\": " + e.what());

@@ -165,6 +165,16 @@ bool isManifold(const sdk::Mesh& mesh) {
     return !mesh.triangles.empty();
 }
 
+// An open mesh whose triangles agree on a front side: no directed edge twice (each edge in at most
+// two triangles, met in opposite directions), so pseudo-normals give a side away from its boundary.
+bool consistentlyOriented(const sdk::Mesh& mesh) {
+    std::map<std::pair<int, int>, int> directed;
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k)
+            if (++directed[{t[k], t[(k + 1) % 3]}] > 1) return false;
+    return !mesh.triangles.empty();
+}
+
 }  // namespace
 
 namespace {
@@ -190,11 +200,30 @@ void ObstacleSet::findConvexFeatures(Obstacle& o) {
     for (int f = 0; f < int(mesh.triangles.size()); ++f)
         for (int k = 0; k < 3; ++k) faceOf[{mesh.triangles[f][k], mesh.triangles[f][(k + 1) % 3]}] = f;
     std::vector<char> convexVertex(mesh.vertices.size(), 0);
+    // A facing sheet's boundary edge is a knife edge: convex, pointing out of its triangle within
+    // its plane (its vertices point along the sum of their boundary edges' directions).
+    std::vector<Vec3> rimNormal(o.mode == Mode::Facing ? mesh.vertices.size() : 0, Vec3::Zero());
     for (const auto& [e, f] : faceOf) {
+        const auto g = faceOf.find({e.second, e.first});
+        if (o.mode == Mode::Facing && g == faceOf.end()) {
+            const auto& t = mesh.triangles[std::size_t(f)];
+            int c = t[0];
+            for (int k = 0; k < 3; ++k)
+                if (t[k] != e.first && t[k] != e.second) c = t[k];
+            const Vec3 a = mesh.vertices[std::size_t(e.first)], d = mesh.vertices[std::size_t(e.second)] - a;
+            Vec3 out = o.faceNormal[std::size_t(f)].cross(d);
+            if (out.dot(mesh.vertices[std::size_t(c)] - a) > 0) out = -out;
+            out = out.norm() > 0 ? Vec3(out.normalized()) : Vec3::Zero();
+            o.convexEdges.push_back({e.first, e.second});
+            o.convexEdgeNormal.push_back(out);
+            rimNormal[std::size_t(e.first)] += out;
+            rimNormal[std::size_t(e.second)] += out;
+            convexVertex[std::size_t(e.first)] = convexVertex[std::size_t(e.second)] = 1;
+            continue;
+        }
         if (e.first > e.second) continue;  // each undirected edge once, in (min, max) order
         bool convex = true;
-        if (o.mode == Mode::Pseudonormal) {
-            const auto g = faceOf.find({e.second, e.first});
+        if (o.mode == Mode::Pseudonormal || o.mode == Mode::Facing) {
             if (g == faceOf.end()) continue;
             // Convex when the other triangle's third vertex lies behind this triangle's plane.
             const auto& t = mesh.triangles[g->second];
@@ -206,7 +235,6 @@ void ObstacleSet::findConvexFeatures(Obstacle& o) {
         }
         if (!convex) continue;
         o.convexEdges.push_back({e.first, e.second});
-        const auto g = faceOf.find({e.second, e.first});
         const Vec3 m = o.faceNormal[f] + (g != faceOf.end() ? o.faceNormal[g->second] : Vec3::Zero());
         o.convexEdgeNormal.push_back(m.norm() > 0 ? Vec3(m.normalized()) : Vec3::Zero());
         convexVertex[std::size_t(e.first)] = convexVertex[std::size_t(e.second)] = 1;
@@ -214,7 +242,8 @@ void ObstacleSet::findConvexFeatures(Obstacle& o) {
     for (int v = 0; v < int(mesh.vertices.size()); ++v)
         if (convexVertex[std::size_t(v)]) {
             o.convexVertices.push_back(v);
-            const Vec3& m = o.vertexNormal[std::size_t(v)];
+            const bool rim = o.mode == Mode::Facing && o.boundaryVertex[std::size_t(v)];
+            const Vec3& m = rim ? rimNormal[std::size_t(v)] : o.vertexNormal[std::size_t(v)];
             o.convexVertexNormal.push_back(m.norm() > 0 ? Vec3(m.normalized()) : Vec3::Zero());
         }
     std::vector<sdk::Aabb> boxes;
@@ -224,6 +253,59 @@ void ObstacleSet::findConvexFeatures(Obstacle& o) {
     for (const auto& e : o.convexEdges)
         boxes.push_back(segmentBox(mesh.vertices[std::size_t(e[0])], mesh.vertices[std::size_t(e[1])]));
     if (!boxes.empty()) o.edgeTree.build(boxes);
+}
+
+double ObstacleSet::boundaryDistance(const Obstacle& o, const Vec3& local) {
+    double best2 = std::numeric_limits<double>::infinity();
+    for (const auto& [a, b] : o.boundarySegments) {
+        const Vec3 d = b - a;
+        const double len2 = d.squaredNorm();
+        const double t = len2 > 0 ? std::clamp((local - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+        best2 = std::min(best2, (a + t * d - local).squaredNorm());
+    }
+    return std::sqrt(best2);
+}
+
+void ObstacleSet::computeNormals(Obstacle& o) {
+    const auto& mesh = o.mesh;
+    const int nt = int(mesh.triangles.size());
+    o.faceNormal.resize(nt);
+    o.vertexNormal.assign(mesh.vertices.size(), Vec3::Zero());
+    o.edgeNormal.assign(nt, {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    std::map<std::pair<int, int>, Vec3> edgeSum;
+    for (int f = 0; f < nt; ++f) {
+        const auto& t = mesh.triangles[f];
+        const Vec3 n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+        o.faceNormal[f] = n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero();
+        for (int k = 0; k < 3; ++k) {
+            const Vec3& p = mesh.vertices[t[k]];
+            const Vec3 e1 = mesh.vertices[t[(k + 1) % 3]] - p, e2 = mesh.vertices[t[(k + 2) % 3]] - p;
+            const double angle = (e1.norm() > 0 && e2.norm() > 0)
+                                     ? std::acos(std::clamp(e1.normalized().dot(e2.normalized()), -1.0, 1.0))
+                                     : 0.0;
+            o.vertexNormal[t[k]] += angle * o.faceNormal[f];
+            // (Eigen's default Vec3 is uninitialised: insert zero explicitly.)
+            edgeSum.try_emplace(std::minmax<int>(t[k], t[(k + 1) % 3]), Vec3::Zero()).first->second += o.faceNormal[f];
+        }
+    }
+    std::map<std::pair<int, int>, int> edgeUses;
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) ++edgeUses[std::minmax<int>(t[k], t[(k + 1) % 3])];
+    o.boundaryVertex.assign(mesh.vertices.size(), 0);
+    o.boundaryEdge.assign(nt, {0, 0, 0});
+    o.boundarySegments.clear();
+    for (int f = 0; f < nt; ++f) {
+        const auto& t = mesh.triangles[f];
+        for (int k = 0; k < 3; ++k) {
+            const auto e = std::minmax<int>(t[k], t[(k + 1) % 3]);
+            o.edgeNormal[f][k] = edgeSum[e];
+            if (edgeUses[e] == 1) {
+                o.boundaryEdge[f][k] = 1;
+                o.boundarySegments.push_back({mesh.vertices[std::size_t(e.first)], mesh.vertices[std::size_t(e.second)]});
+                o.boundaryVertex[std::size_t(e.first)] = o.boundaryVertex[std::size_t(e.second)] = 1;
+            }
+        }
+    }
 }
 
 int ObstacleSet::add(const sdk::Mesh& input, const sdk::Pose& pose, bool closed) {
@@ -240,30 +322,8 @@ int ObstacleSet::add(const sdk::Mesh& input, const sdk::Pose& pose, bool closed)
         o->mode = Mode::Parity;
     else
         o->mode = Mode::Sheet;
+    computeNormals(*o);
     const int nt = int(mesh.triangles.size());
-    o->faceNormal.resize(nt);
-    o->vertexNormal.assign(mesh.vertices.size(), Vec3::Zero());
-    o->edgeNormal.assign(nt, {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
-    std::map<std::pair<int, int>, Vec3> edgeSum;
-    for (int f = 0; f < nt; ++f) {
-        const auto& t = mesh.triangles[f];
-        const Vec3 n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
-        o->faceNormal[f] = n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero();
-        for (int k = 0; k < 3; ++k) {
-            const Vec3& p = mesh.vertices[t[k]];
-            const Vec3 e1 = mesh.vertices[t[(k + 1) % 3]] - p, e2 = mesh.vertices[t[(k + 2) % 3]] - p;
-            const double angle = (e1.norm() > 0 && e2.norm() > 0)
-                                     ? std::acos(std::clamp(e1.normalized().dot(e2.normalized()), -1.0, 1.0))
-                                     : 0.0;
-            o->vertexNormal[t[k]] += angle * o->faceNormal[f];
-            // (Eigen's default Vec3 is uninitialised: insert zero explicitly.)
-            edgeSum.try_emplace(std::minmax<int>(t[k], t[(k + 1) % 3]), Vec3::Zero()).first->second += o->faceNormal[f];
-        }
-    }
-    for (int f = 0; f < nt; ++f) {
-        const auto& t = mesh.triangles[f];
-        for (int k = 0; k < 3; ++k) o->edgeNormal[f][k] = edgeSum[std::minmax<int>(t[k], t[(k + 1) % 3])];
-    }
     // Map the distance structure's triangle order back to the mesh's: each triangle's centroid
     // lies on it alone (barring degenerate or coincident triangles, left unmapped).
     o->triangleOf.assign(nt, -1);
@@ -281,6 +341,33 @@ int ObstacleSet::add(const sdk::Mesh& input, const sdk::Pose& pose, bool closed)
     obstacles_.push_back(std::move(o));
     setPose(int(obstacles_.size()) - 1, pose);
     return int(obstacles_.size()) - 1;
+}
+
+bool ObstacleSet::faceTowards(int i, std::span<const Vec3> x) {
+    Obstacle& o = *obstacles_[i];
+    if (o.mode != Mode::Sheet || !consistentlyOriented(o.mesh)) return false;
+    // Each point votes with the side of its closest feature; points closest to the open boundary,
+    // or on the sheet, have no side and abstain.
+    o.mode = Mode::Facing;
+    int front = 0, back = 0;
+    const double onSheet = 1e-12 * std::max(1.0, o.distance->bounds().extents().maxCoeff());
+    for (const auto& p : x) {
+        Vec3 n, c;
+        bool boundary = false;
+        const double sd = localSigned(o, o.pose.inverseTransformPoint(p), n, c, std::numeric_limits<double>::infinity(), &boundary);
+        if (!std::isfinite(sd) || boundary || std::abs(sd) <= onSheet) continue;
+        (sd < 0 ? back : front) += 1;
+    }
+    if (front == back) {
+        o.mode = Mode::Sheet;
+        return false;
+    }
+    if (back > front) {
+        for (auto& t : o.mesh.triangles) std::swap(t[1], t[2]);
+        computeNormals(o);
+    }
+    findConvexFeatures(o);
+    return true;
 }
 
 void ObstacleSet::setPose(int i, const sdk::Pose& pose, const Vec3& linearVelocity, const Vec3& angularVelocity,
@@ -321,8 +408,8 @@ int ObstacleSet::meshTriangle(const Obstacle& o, const Vec3& p, const sdk::MeshD
 }
 
 // Signed distance in the obstacle's frame; `normal` outward at the closest point.
-double ObstacleSet::localSigned(const Obstacle& o, const Vec3& p, Vec3& normal, Vec3& closest,
-                                double maxDistance) const {
+double ObstacleSet::localSigned(const Obstacle& o, const Vec3& p, Vec3& normal, Vec3& closest, double maxDistance,
+                                bool* onBoundary) const {
     const auto q = o.distance->closest(p, maxDistance);
     if (!std::isfinite(q.distance)) return std::numeric_limits<double>::infinity();
     closest = q.point;
@@ -337,6 +424,7 @@ double ObstacleSet::localSigned(const Obstacle& o, const Vec3& p, Vec3& normal, 
     const auto& t = o.mesh.triangles[tri];
     const Vec3 &A = o.mesh.vertices[t[0]], &B = o.mesh.vertices[t[1]], &C = o.mesh.vertices[t[2]];
     Vec3 feature = o.faceNormal[tri];
+    bool boundary = false;  // the closest point on a sheet's open boundary: no side there
     {
         const Vec3 v0 = B - A, v1 = C - A, v2 = q.point - A;
         const double d00 = v0.dot(v0), d01 = v0.dot(v1), d11 = v1.dot(v1), d20 = v2.dot(v0), d21 = v2.dot(v1);
@@ -344,23 +432,34 @@ double ObstacleSet::localSigned(const Obstacle& o, const Vec3& p, Vec3& normal, 
         if (den > 0) {
             const double bv = (d11 * d20 - d01 * d21) / den, bw = (d00 * d21 - d01 * d20) / den, bu = 1 - bv - bw;
             const double tol = 1e-9;
-            if (bu > 1 - tol)
+            const auto& be = o.boundaryEdge[tri];
+            if (bu > 1 - tol) {
                 feature = o.vertexNormal[t[0]];
-            else if (bv > 1 - tol)
+                boundary = o.boundaryVertex[std::size_t(t[0])];
+            } else if (bv > 1 - tol) {
                 feature = o.vertexNormal[t[1]];
-            else if (bw > 1 - tol)
+                boundary = o.boundaryVertex[std::size_t(t[1])];
+            } else if (bw > 1 - tol) {
                 feature = o.vertexNormal[t[2]];
-            else if (bw < tol)
+                boundary = o.boundaryVertex[std::size_t(t[2])];
+            } else if (bw < tol) {
                 feature = o.edgeNormal[tri][0];  // A-B
-            else if (bu < tol)
+                boundary = be[0];
+            } else if (bu < tol) {
                 feature = o.edgeNormal[tri][1];  // B-C
-            else if (bv < tol)
+                boundary = be[1];
+            } else if (bv < tol) {
                 feature = o.edgeNormal[tri][2];  // C-A
+                boundary = be[2];
+            }
         }
     }
+    if (onBoundary) *onBoundary = boundary;
     bool inside;
     if (o.mode == Mode::Parity)
         inside = sdk::containsPoint(o.mesh, p);
+    else if (o.mode == Mode::Facing && boundary)
+        inside = false;
     else
         inside = diff.dot(feature) < 0;
     if (d > 1e-14)
@@ -398,14 +497,26 @@ void ObstacleSet::detectIn(int i, std::span<const Vec3> x, const sdk::Aabb& box,
     if (!o.worldBox.grown(r).overlaps(box)) return;
     const sdk::Aabb localBox = o.distance->bounds().grown(r);
     const double surfaceOffset = o.mode == Mode::Sheet ? sheet_ : 0.0;
+    // The signed distance is 1-Lipschitz: a point that was d outside (obstacle frame) and has moved
+    // less than d - margin since is still beyond the margin, and needs no query.
+    auto& seen = o.seen;
+    if (seen.size() != x.size()) seen.assign(x.size(), {Vec3::Zero(), -1.0});
     for (int k = 0; k < int(x.size()); ++k) {
         const Vec3 local = o.pose.inverseTransformPoint(x[k]);
         if ((local.array() < localBox.min.array()).any() || (local.array() > localBox.max.array()).any()) continue;
+        auto& [at, clear] = seen[std::size_t(k)];
+        if (clear > margin_ && (local - at).squaredNorm() < (clear - margin_) * (clear - margin_)) continue;
         Vec3 n, c;
         const bool inBox = (local.array() >= o.distance->bounds().min.array()).all() &&
                            (local.array() <= o.distance->bounds().max.array()).all();
         const double look = inBox && o.mode != Mode::Sheet ? std::numeric_limits<double>::infinity() : r;
         const double sd = localSigned(o, local, n, c, look);
+        at = local;
+        clear = std::isfinite(sd) ? sd : r;  // not found within the look: at least that far
+        // A facing sheet has no side where the closest point is on its open boundary: a point can
+        // change side there without crossing the surface, so the bound also keeps it from that
+        // region (dist(boundary) - dist(surface), 2-Lipschitz, is 0 there).
+        if (o.mode == Mode::Facing && clear > 0) clear = std::min(clear, 0.5 * (boundaryDistance(o, local) - clear));
         if (!std::isfinite(sd) || sd >= margin_) continue;
         hits.push_back({k, sd, o.pose.transformVector(n), o.pose.transformPoint(c + (surfaceOffset + margin_ + skin_) * n)});
     }

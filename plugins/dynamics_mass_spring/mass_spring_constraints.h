@@ -209,6 +209,17 @@ public:
     int add(const sdk::Mesh& mesh, const sdk::Pose& pose, bool closed = true);
     std::size_t size() const { return obstacles_.size(); }
     bool isSolid(int i) const { return obstacles_[i]->mode != Mode::Sheet; }
+    /// A closed solid, whose contact a collision backend reports however deep the robot is in it
+    /// (not a sheet, not a facing sheet: a robot wholly behind one touches none of its triangles).
+    bool isClosedSolid(int i) const { return obstacles_[i]->mode == Mode::Pseudonormal || obstacles_[i]->mode == Mode::Parity; }
+    /// Makes open obstacle i a facing sheet when its triangles are consistently oriented: solid
+    /// behind the side the points `x` (world) mostly lie on, free in front, with its convex features
+    /// for the two-sided test; no side near its open boundary. Flips the triangles when the points
+    /// lie behind them. Returns false (it stays a two-sided slab) for a closed or unorientable
+    /// mesh, or when the points give no majority.
+    bool faceTowards(int i, std::span<const Vec3> x);
+    /// True for a facing sheet (faceTowards()).
+    bool isFacing(int i) const { return obstacles_[i]->mode == Mode::Facing; }
     /// Pose and velocity (of the mesh-frame point `velocityOrigin`, angular velocity about it).
     void setPose(int i, const sdk::Pose& pose, const Vec3& linearVelocity = Vec3::Zero(),
                  const Vec3& angularVelocity = Vec3::Zero(), const Vec3& velocityOrigin = Vec3::Zero());
@@ -260,14 +271,19 @@ public:
 
 private:
     /// Pseudonormal: closed 2-manifold after welding; Parity: closed only with T-junctions
-    /// (sdk::isClosed), inside-ness by sdk::containsPoint; Sheet: open, two-sided.
-    enum class Mode { Pseudonormal, Parity, Sheet };
+    /// (sdk::isClosed), inside-ness by sdk::containsPoint; Sheet: open, a slab of sheet_ either
+    /// side; Facing: open and consistently oriented, solid behind its triangles (pseudo-normal
+    /// sign, none at the open boundary: outside there).
+    enum class Mode { Pseudonormal, Parity, Sheet, Facing };
     struct Obstacle {
         sdk::Mesh mesh;  ///< welded
         std::unique_ptr<sdk::MeshDistance> distance;
         Mode mode = Mode::Pseudonormal;
         std::vector<Vec3> faceNormal, vertexNormal;
         std::vector<std::array<Vec3, 3>> edgeNormal;  ///< per triangle, edge k = (v_k, v_k+1)
+        std::vector<char> boundaryVertex;              ///< on an edge of one triangle only
+        std::vector<std::array<char, 3>> boundaryEdge; ///< per triangle, edge k in no other triangle
+        std::vector<std::array<Vec3, 2>> boundarySegments;  ///< the boundary edges, mesh frame
         /// MeshDistance::Closest::triangle indexes its own (reordered) copy of the triangles:
         /// this maps it back to the mesh's triangle (-1 where the centroid probe was ambiguous).
         std::vector<int> triangleOf;
@@ -280,13 +296,22 @@ private:
         sdk::Pose pose;
         Vec3 linearVelocity = Vec3::Zero(), angularVelocity = Vec3::Zero(), origin = Vec3::Zero();
         sdk::Aabb worldBox;
+        /// Per point of the last detect(): where it was (obstacle frame) and a lower bound of its
+        /// signed distance there (-1: none; inside points keep none).
+        mutable std::vector<std::pair<Vec3, double>> seen;
     };
-    double localSigned(const Obstacle& o, const Vec3& local, Vec3& normal, Vec3& closest, double maxDistance) const;
+    /// `onBoundary` (optional): whether the closest point lies on the mesh's open boundary.
+    double localSigned(const Obstacle& o, const Vec3& local, Vec3& normal, Vec3& closest, double maxDistance,
+                       bool* onBoundary = nullptr) const;
     double reach(const Obstacle& o) const { return margin_ + (o.mode == Mode::Sheet ? sheet_ : 0.0); }
     /// detect() for points whose box is `box` (skips the obstacle when its reach box misses it).
     void detectIn(int i, std::span<const Vec3> x, const sdk::Aabb& box, std::vector<Hit>& hits) const;
     static int meshTriangle(const Obstacle& o, const Vec3& p, const sdk::MeshDistance::Closest& q);
     static void findConvexFeatures(Obstacle& o);
+    /// Face, vertex and edge pseudo-normals and the boundary flags of o.mesh.
+    static void computeNormals(Obstacle& o);
+    /// Distance from a mesh-frame point to o's open boundary (inf when closed).
+    static double boundaryDistance(const Obstacle& o, const Vec3& local);
     std::vector<std::unique_ptr<Obstacle>> obstacles_;
     double margin_ = 0;
     double sheet_ = 1e-3;

@@ -445,7 +445,23 @@ struct RidgePress {
     int crossingSteps = 0, notConverged = 0, contactSteps = 0;
     double deepest = 0, lowestCentroid = 1;
 };
-RidgePress pressOntoARidge(bool twoSided, int steps) {
+struct Ridge {
+    sdk::Mesh mesh;
+    sdk::Pose pose;
+    std::function<double(const Vec3&)> depth;  // of a world point in the solid, 0 outside
+};
+// The box: a 40 cm bar of 5 cm square section turned 45° about x, its top edge along x at z = 0.
+Ridge boxRidge() {
+    Ridge r;
+    r.mesh = sdk::makeBox({0.4, 0.05, 0.05});
+    r.pose.position = {0, 0, -0.025 * std::sqrt(2.0)};
+    r.pose.orientation = sdk::Quat(Eigen::AngleAxisd(M_PI / 4, Vec3::UnitX()));
+    r.depth = [m = r.mesh, pose = r.pose](const Vec3& p) { return depthInside(m, pose, p); };
+    return r;
+}
+RidgePress pressOntoARidge(const Ridge& ridge, const nlohmann::json& contact, int steps) {
+    // A slab pushes a point that crossed it on out of its far side: its contacts may point up.
+    const bool slab = contact.value("sheets", "") == "slab";
     sdk::Mesh ball = sdk::makeIcosphere(0.05, 1);
     {
         // The triangle of the first face's middle, turned to face -z with its first edge along x.
@@ -460,17 +476,18 @@ RidgePress pressOntoARidge(bool twoSided, int steps) {
     }
     double bottom = 1;
     for (const auto& v : ball.vertices) bottom = std::min(bottom, v.z());
-    const sdk::Mesh box = sdk::makeBox({0.4, 0.05, 0.05});
-    sdk::Pose boxPose;
-    boxPose.position = {0, 0, -0.025 * std::sqrt(2.0)};
-    boxPose.orientation = sdk::Quat(Eigen::AngleAxisd(M_PI / 4, Vec3::UnitX()));
+    const sdk::Mesh& box = ridge.mesh;
+    const sdk::Pose& boxPose = ridge.pose;
+    nlohmann::json nonPenetration = contact;
+    nonPenetration["type"] = "deformable_non_penetration";
+    nonPenetration["robot"] = "ball";
     StudyRun run(ball, {{"stiffness", 150}, {"bending_stiffness", 15}, {"total_mass", 0.1}}, pt::at(0, 0, -bottom + 0.002),
                  {{"box", box, boxPose}});
     const std::string errors = run.setUp(
         {{"linear_damping", 4.0}},
         nlohmann::json::array({{{"type", "material_limits"}, {"robot", "ball"}, {"stress_limit", 0.6}},
                                {{"type", "volume_preservation"}, {"robot", "ball"}, {"tolerance", 0.05}},
-                               {{"type", "deformable_non_penetration"}, {"robot", "ball"}, {"two_sided", twoSided}}}));
+                               nonPenetration}));
     EXPECT_EQ(errors, "");
     const double mass = run.msm().totalMass();
     Field press;  // 30 m/s^2 down at the centroid, damped
@@ -479,14 +496,17 @@ RidgePress pressOntoARidge(bool twoSided, int steps) {
     };
     RidgePress out;
     for (int n = 0; n < steps; ++n) {
+        SCOPED_TRACE("step " + std::to_string(n) + ", contact " + contact.dump());
         out.notConverged += run.step(press).status != sdk::SolverStatus::Converged;
         out.crossingSteps += intersectingPairs(run.msm(), run.x(), box, boxPose) > 0;
-        for (const auto& p : run.x()) out.deepest = std::max(out.deepest, depthInside(box, boxPose, p));
+        for (const auto& p : run.x()) out.deepest = std::max(out.deepest, ridge.depth(p));
         out.contactSteps += !run.state.contacts.empty();
         for (const auto& c : run.state.contacts) {
             EXPECT_EQ(c.bodyA, 0);
             EXPECT_EQ(c.bodyB, 1);
-            EXPECT_LT(c.normal.z(), 0.0);  // from the ball down into the box
+            if (!slab) {
+                EXPECT_LT(c.normal.z(), 0.0);  // from the ball down into the box
+            }
             EXPECT_NEAR(c.normal.norm(), 1.0, 1e-12);
             EXPECT_GE(c.depth, 0.0);
         }
@@ -499,13 +519,13 @@ TEST(DeformableConstraints, SharpEdgeStaysOutOfTheSurfaceBetweenThePoints) {
     // With the robot's points alone kept out (two_sided false), the ridge pokes through the
     // triangle between its vertices: robot and box triangles intersect while the ball presses.
     const int steps = 150;
-    const RidgePress points = pressOntoARidge(false, steps);
+    const RidgePress points = pressOntoARidge(boxRidge(), {{"two_sided", false}}, steps);
     EXPECT_EQ(points.notConverged, 0);
     EXPECT_LE(points.deepest, 1e-9);  // no point inside ...
     EXPECT_GT(points.crossingSteps, steps / 2);  // ... yet the surfaces intersect
     // Two-sided (the default): the ridge's edges push the triangle off, and no robot triangle
     // intersects (or touches) a box triangle at any step.
-    const RidgePress surface = pressOntoARidge(true, steps);
+    const RidgePress surface = pressOntoARidge(boxRidge(), nlohmann::json::object(), steps);
     EXPECT_EQ(surface.notConverged, 0);
     EXPECT_LE(surface.deepest, 1e-9);
     EXPECT_EQ(surface.crossingSteps, 0);
@@ -514,6 +534,152 @@ TEST(DeformableConstraints, SharpEdgeStaysOutOfTheSurfaceBetweenThePoints) {
     // bottom triangle's centre is 4.7 cm below it).
     EXPECT_LT(surface.lowestCentroid, 0.03) << surface.lowestCentroid;
     EXPECT_GT(surface.lowestCentroid, points.lowestCentroid);
+}
+
+// The box ridge's two upper faces alone, as an open sheet (a tent: 6 vertices, 4 triangles),
+// wound with its normals up (out of the box) or down. Behind it is the box's upper part: a
+// point under both faces within the tent's span is (z + |y|) / sqrt(2) deep.
+Ridge tentRidge(bool normalsUp) {
+    const double a = 0.05 / std::sqrt(2.0);
+    Ridge r;
+    r.mesh.vertices = {{-0.2, 0, 0}, {0.2, 0, 0}, {-0.2, -a, -a}, {0.2, -a, -a}, {-0.2, a, -a}, {0.2, a, -a}};
+    r.mesh.triangles = {{0, 2, 3}, {0, 3, 1}, {0, 1, 5}, {0, 5, 4}};
+    if (!normalsUp)
+        for (auto& t : r.mesh.triangles) std::swap(t[1], t[2]);
+    r.depth = [a](const Vec3& p) {
+        if (std::abs(p.x()) > 0.2 || std::abs(p.y()) > a || p.z() < -2 * a) return 0.0;
+        return std::max(0.0, -(p.z() + std::abs(p.y())) / std::sqrt(2.0));
+    };
+    return r;
+}
+
+TEST(DeformableConstraints, AnOpenSheetFacesTheRobotAndKeepsItsRidgeOutOfTheSurface) {
+    const int steps = 150;
+    {
+        const sdk::Mesh up = tentRidge(true).mesh;
+        for (const auto& t : up.triangles)
+            ASSERT_GT((up.vertices[t[1]] - up.vertices[t[0]]).cross(up.vertices[t[2]] - up.vertices[t[0]]).z(), 0);
+    }
+    // Read as a slab, the sheet keeps the points out (none behind it) but its ridge pokes
+    // between them, as the box's did with points only.
+    const RidgePress slab = pressOntoARidge(tentRidge(true), {{"sheets", "slab"}}, steps);
+    EXPECT_GT(slab.crossingSteps, steps / 2);
+    // Facing (the default): solid behind the side the ball starts on, its ridge a convex edge
+    // of the two-sided test, exactly as the closed box: no triangle pair intersects, no point
+    // behind it, and the ball is pressed into it, not held off.
+    const RidgePress up = pressOntoARidge(tentRidge(true), nlohmann::json::object(), steps);
+    EXPECT_EQ(up.notConverged, 0);
+    EXPECT_LE(up.deepest, 1e-9);
+    EXPECT_EQ(up.crossingSteps, 0);
+    EXPECT_GT(up.contactSteps, steps / 2);
+    EXPECT_LT(up.lowestCentroid, 0.03) << up.lowestCentroid;
+    // Wound the other way, the sheet is turned to face the ball: the same run, bit for bit.
+    const RidgePress down = pressOntoARidge(tentRidge(false), nlohmann::json::object(), steps);
+    EXPECT_EQ(down.crossingSteps, up.crossingSteps);
+    EXPECT_EQ(down.contactSteps, up.contactSteps);
+    EXPECT_EQ(down.lowestCentroid, up.lowestCentroid);
+}
+
+TEST(DeformableConstraints, AFacingSheetsOpenEdgeIsAKnifeEdgeOfTheTwoSidedTest) {
+    // A 60 x 30 cm sheet in z = 0 whose open edge (y = 0, along x) cuts 3 mm into a 5 cm ball
+    // centred beyond it and 2 cm above, between the ball's points (none lies behind the sheet;
+    // most are above it, so the sheet faces up). The edge is a convex feature: its deepest point inside
+    // the ball is reported, to be pushed out along the sheet's plane, away from the sheet (+y).
+    const sdk::Mesh ball = sdk::makeIcosphere(0.05, 2);
+    sdk::Mesh sheet;
+    sheet.vertices = {{-0.3, -0.3, 0}, {0.3, -0.3, 0}, {0.3, 0, 0}, {-0.3, 0, 0}};
+    sheet.triangles = {{0, 1, 2}, {0, 2, 3}};
+    const Vec3 centre(0, std::sqrt(0.047 * 0.047 - 0.02 * 0.02), 0.02);
+    std::vector<Vec3> x;
+    for (const auto& v : ball.vertices) x.push_back(centre + v);
+    const sdk::Mesh placed = deformed(ball, x);
+    ObstacleSet set;
+    set.add(sheet, sdk::Pose::identity(), false);
+    ASSERT_FALSE(set.isSolid(0));
+    ASSERT_TRUE(set.faceTowards(0, x));
+    EXPECT_TRUE(set.isFacing(0));
+    EXPECT_EQ(set.convexFeatures(0), (std::pair<std::size_t, std::size_t>{4, 4}));  // its four open edges
+    ASSERT_GT(intersectingPairs(buildModel(ball, {}), x, sheet, sdk::Pose::identity()), 0);
+    std::vector<ObstacleSet::Hit> hits;
+    set.detect(0, x, hits);
+    EXPECT_TRUE(hits.empty());
+    const MassSpringModel m = buildModel(ball, {});
+    RobotSurface surface(m);
+    surface.update(x);
+    std::vector<ObstacleSet::SurfaceHit> features;
+    ObstacleSet::SurfaceScratch scratch;
+    set.detectSurface(0, surface, features, scratch);
+    ASSERT_FALSE(features.empty());
+    for (const auto& h : features) {
+        EXPECT_LT(h.signedDistance, 0);
+        EXPECT_NEAR(h.point.y(), 0, 1e-12);
+        EXPECT_NEAR(h.point.z(), 0, 1e-12);
+        EXPECT_NEAR(-h.normal.y(), 1, 1e-12);  // the push: along -normal = +y
+        EXPECT_TRUE(sdk::containsPoint(placed, h.point));
+    }
+    // A sheet whose sides the points do not decide (as many above as below) stays a slab.
+    std::vector<Vec3> level;
+    for (const auto& v : ball.vertices) {
+        level.push_back(Vec3(0, -0.1, 0) + v);
+        level.push_back(Vec3(0, -0.1, 0) + Vec3(v.x(), v.y(), -v.z()));
+    }
+    ObstacleSet split;
+    split.add(sheet, sdk::Pose::identity(), false);
+    EXPECT_FALSE(split.faceTowards(0, level));
+    EXPECT_FALSE(split.isSolid(0));
+}
+
+TEST(DeformableConstraints, ObstacleQueriesSkippedByTheDistanceBoundChangeNothing) {
+    // detect() skips a point that has moved less than its last distance beyond the margin; with
+    // a facing sheet that bound also keeps away from the open boundary, where a point may change
+    // side without crossing. Over a random walk near a closed box and a facing tent (boundary
+    // included), the hits equal those of a fresh set that has seen nothing, at every step.
+    // Two small patches far off make the tent's box hold its surroundings: a point outside an
+    // obstacle's box is looked up only within the margin, and the bound matters inside it.
+    sdk::Mesh tentMesh = tentRidge(true).mesh;
+    for (const Vec3& corner : {Vec3(-0.3, -0.3, -0.3), Vec3(0.3, 0.3, 0.2)}) {
+        const auto base = std::int32_t(tentMesh.vertices.size());
+        for (const Vec3& d : {Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0, 0.01, 0)}) tentMesh.vertices.push_back(corner + d);
+        tentMesh.triangles.push_back({base, base + 1, base + 2});
+    }
+    const sdk::Mesh box = sdk::makeBox({0.1, 0.1, 0.1});
+    auto build = [&](ObstacleSet& set, const std::vector<Vec3>& start) {
+        set.setMargin(0.002);
+        set.add(box, pt::at(0.3, 0, 0));
+        set.add(tentMesh, sdk::Pose::identity(), false);
+        ASSERT_TRUE(set.faceTowards(1, start));
+    };
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<Vec3> x;
+    for (int k = 0; k < 300; ++k) x.push_back(Vec3(0.35 * u(rng), 0.08 * u(rng), 0.02 + 0.03 * std::abs(u(rng))));
+    // and around the tent's lower open edge (y = a, z = -a), where the side changes at the seam
+    const double a = 0.05 / std::sqrt(2.0);
+    for (int k = 0; k < 300; ++k) x.push_back(Vec3(0.15 * u(rng), a + 0.015 * u(rng), -a + 0.015 * u(rng)));
+    const std::vector<Vec3> start = x;  // both sets face the points where they started
+    ObstacleSet warm;
+    build(warm, start);
+    int hitsSeen = 0;
+    for (int n = 0; n < 200; ++n) {
+        for (std::size_t k = 0; k < x.size(); ++k)
+            x[k] += (k < 300 ? 0.004 : 0.002) * Vec3(u(rng), u(rng), u(rng) - (k < 300 ? 0.1 : 0.0));
+        ObstacleSet fresh;
+        build(fresh, start);
+        for (int i = 0; i < 2; ++i) {
+            std::vector<ObstacleSet::Hit> a, b;
+            warm.detect(i, x, a);
+            fresh.detect(i, x, b);
+            ASSERT_EQ(a.size(), b.size()) << "step " << n << ", obstacle " << i;
+            for (std::size_t k = 0; k < a.size(); ++k) {
+                EXPECT_EQ(a[k].point, b[k].point);
+                EXPECT_EQ(a[k].signedDistance, b[k].signedDistance);
+                EXPECT_EQ(a[k].target, b[k].target);
+            }
+            hitsSeen += int(a.size());
+        }
+
+    }
+    EXPECT_GT(hitsSeen, 1000);
 }
 
 TEST(DeformableConstraints, RobotSurfaceAndConvexFeaturesAgreeWithTheSdk) {
