@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The seed's per-step breakdown table for the deformable scenes (SPEC §4), on this machine.
 
-Runs the deformable studies of tests/data/deformable_scenes (deformable_walls, catheter_vessels;
-not yet in scenes/: see their README) with the collision backends
+Runs the deformable studies scenes/deformable_walls and scenes/catheter_vessels with the
+collision backends
   overlap25d (defaults: the 2.5D tests only above cull_min_pairs candidate pairs),
   overlap25d with cull_min_pairs 0 (the 2.5D culling on every pair, as the seed does),
   fcl (BVH refit, no 2.5D tests),
@@ -28,7 +28,7 @@ VARIANTS = [("overlap25d", {"name": "overlap25d"}),
 
 
 def study(scene, collision):
-    d = os.path.join(ROOT, "tests", "data", "deformable_scenes", scene)
+    d = os.path.join(ROOT, "scenes", scene)
     s = json.load(open(os.path.join(d, "study.json")))
     for o in s["scene"]["obstacles"] + s["scene"]["robots"]:
         m = o["mesh"]
