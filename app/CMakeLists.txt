@@ -56,6 +56,7 @@ add_library(protoplan_host STATIC
   engine/components.cpp
   engine/engine.cpp
   engine/force_field.cpp
+  engine/route_quality.cpp
   plugins/plugin_registry.cpp
   report/html_report.cpp
   report/metrics.cpp

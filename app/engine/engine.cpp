@@ -661,6 +661,13 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         }
         result.robots.push_back(o);
     }
+    if (std::any_of(model_.robots.begin(), model_.robots.end(), [](const sdk::Robot& r) { return r.type == "chain"; })) {
+        const nlohmann::json route = model_.outputs.value("route", nlohmann::json::object());
+        RouteQualityOptions ro;
+        ro.supportDistance = route.value("support_distance", ro.supportDistance);
+        ro.spanThreshold = route.value("span_threshold", ro.spanThreshold);
+        result.routes = measureRoutes(model_, state_.poses(), ro);
+    }
     return result;
 }
 

@@ -6,6 +6,7 @@
 // when the stop flag is raised (Ctrl-C).
 
 #include "engine/components.h"
+#include "engine/route_quality.h"
 #include "report/trajectory.h"
 #include "protoplan/point_system.h"
 #include "protoplan/run_state.h"
@@ -72,6 +73,8 @@ struct RunResult {
     std::int64_t cappedSteps = 0;
     std::int64_t contactSteps = 0;
     std::vector<RobotOutcome> robots;
+    /// How each chain robot lies at the end of the run (outputs.route).
+    std::vector<RouteQuality> routes;
     /// Allowed initial contacts and the step at which each separated (-1: never).
     struct Release {
         sdk::BodyPair pair;

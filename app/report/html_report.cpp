@@ -127,6 +127,25 @@ std::string writeReport(const std::string& runDir) {
              fmt(r.value("final_distance_to_goal_m", nlohmann::json()), "m") + "</td><td>" + fmt(r.value("path_length_m", nlohmann::json()), "m") +
              "</td></tr>";
     h += "</table>\n";
+    // How each chain (cable) lies at the end of the run (outputs.route).
+    std::string routes;
+    for (const auto& r : m.value("robots", nlohmann::json::array())) {
+        if (!r.contains("route")) continue;
+        const auto& q = r["route"];
+        routes += "<tr><td>" + escapeHtml(r.value("name", "")) + "</td><td>" + fmt(q.value("length_m", nlohmann::json()), "m") +
+                  "</td><td>" + fmt(q.value("supported_fraction", nlohmann::json())) + " within " +
+                  fmt(q.value("support_distance_m", nlohmann::json()), "m") + "</td><td>" +
+                  fmt(q.value("mean_gap_m", nlohmann::json()), "m") + "</td><td>" +
+                  fmt(q.value("long_unsupported_spans", nlohmann::json())) + " over " +
+                  fmt(q.value("span_threshold_m", nlohmann::json()), "m") + " (longest " +
+                  fmt(q.value("longest_unsupported_span_m", nlohmann::json()), "m") + ")</td><td>" +
+                  fmt(q.value("bend_limit_violations", nlohmann::json())) + " (largest bend " +
+                  fmt(q.value("largest_bend_rad", nlohmann::json()), "rad") + ")</td></tr>";
+    }
+    if (!routes.empty())
+        h += "<h2>Route quality</h2><table id=\"routes\"><tr><th>robot</th><th>length</th><th>supported</th><th>mean gap to "
+             "the nearest surface</th><th>unsupported spans</th><th>bend-limit violations</th></tr>" +
+             routes + "</table>\n";
     BarChart phases{"plot-phases", "Mean time per step by phase", "ms", {}, {}};
     const nlohmann::json phaseMs = m.value("phase_ms", nlohmann::json::object());
     for (auto it = phaseMs.begin(); it != phaseMs.end(); ++it) {

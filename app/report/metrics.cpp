@@ -1,6 +1,7 @@
 #include "report/metrics.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace protoplan::app {
 
@@ -32,6 +33,17 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
                                                        : nlohmann::json(nullptr);
         if (!goal.configuration.empty()) j["final_joint_error"] = o.finalJointError;
         if (o.pathErrorMax >= 0) j["path_error_m"] = {{"max", o.pathErrorMax}, {"mean", o.pathErrorMean}};
+        for (const auto& q : r.routes)
+            if (q.robot == o.name)
+                j["route"] = {{"length_m", q.length},
+                              {"support_distance_m", q.options.supportDistance},
+                              {"supported_fraction", q.supportedFraction},
+                              {"mean_gap_m", std::isfinite(q.meanGap) ? nlohmann::json(q.meanGap) : nlohmann::json(nullptr)},
+                              {"span_threshold_m", q.options.spanThreshold},
+                              {"long_unsupported_spans", q.longSpans},
+                              {"longest_unsupported_span_m", q.longestSpan},
+                              {"largest_bend_rad", q.largestBend},
+                              {"bend_limit_violations", q.bendViolations}};
         robots.push_back(std::move(j));
     }
     nlohmann::json initial = nlohmann::json::array();

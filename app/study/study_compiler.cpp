@@ -1149,7 +1149,9 @@ void StudyCompiler::outputs(const nlohmann::json& j) {
         param("contacts", ParamType::Bool, "markers at the contacts of each frame's step").withDefault(true),
         param("views", ParamType::Array, "named cameras [{name, eye, target, up, fov_deg}]; default: one framed automatically")
             .withDefault(nlohmann::json::array()),
-        param("coverage", ParamType::Object, "spray coverage of a surface region {robot, target, region, ...}").optional()};
+        param("coverage", ParamType::Object, "spray coverage of a surface region {robot, target, region, ...}").optional(),
+        param("route", ParamType::Object, "how chain robots (cables) lie at the end: {support_distance, span_threshold}")
+            .withDefault(nlohmann::json::object())};
     nlohmann::json shape = j.is_object() ? j : nlohmann::json::object();
     for (const char* k : {"frames", "video"})
         if (shape.contains(k) && shape[k].is_boolean()) shape[k] = nlohmann::json::object();
@@ -1162,6 +1164,15 @@ void StudyCompiler::outputs(const nlohmann::json& j) {
     if (out["frames"].is_object())
         sdk::resolveParams({param("every", ParamType::Int, "steps between frames").withDefault(100).range(1, 1e9)},
                            out["frames"], "/outputs/frames", {}, nullptr, "outputs frames", diag_);
+    if (out["route"].is_object())
+        out["route"] = sdk::resolveParams(
+                           {param("support_distance", ParamType::Double,
+                                  "a cable surface point this close to an obstacle is supported")
+                                .withDefault(0.01).above(0).inUnit("m"),
+                            param("span_threshold", ParamType::Double, "unsupported spans longer than this are counted")
+                                .withDefault(0.25).above(0).inUnit("m")},
+                           out["route"], "/outputs/route", {}, nullptr, "outputs route", diag_)
+                           .json();
     if (out["video"].is_object()) {
         const auto vv = sdk::resolveParams(
             {param("fps", ParamType::Double, "frames per second").withDefault(30.0).range(1, 240),

@@ -104,7 +104,9 @@ TEST_F(Deformable, SoftBallSqueezesThroughAHoleAndTheTrajectoryVerifies) {
         ASSERT_EQ(st.vertices[0].size(), n);
         const sdk::Vec3 c = st.poses[ball].position;
         for (const auto& v : st.vertices[0]) {
-            if (st.step == 0) EXPECT_NEAR((v - c).norm(), 0.05, 1e-9);
+            if (st.step == 0) {
+                EXPECT_NEAR((v - c).norm(), 0.05, 1e-9);
+            }
             innermost = std::min(innermost, (v - c).norm());
             if (std::abs(v.x() - 0.15) < 0.01) slabWorst = std::max(slabWorst, std::hypot(v.y(), v.z()));
         }
