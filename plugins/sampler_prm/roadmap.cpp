@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <limits>
-#include <queue>
 
 namespace protoplan::plugins::sampler_prm {
 
@@ -60,33 +59,6 @@ std::optional<Roadmap> buildRoadmap(const sdk::Aabb& box, const RoadmapOptions& 
         connect(map, p, o, valid);
     }
     return map;
-}
-
-std::vector<int> shortestPath(const Roadmap& map, int from, int to) {
-    const int n = int(map.nodes.size());
-    std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-    std::vector<int> prev(n, -1);
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-    dist[from] = 0;
-    queue.emplace(0.0, from);
-    while (!queue.empty()) {
-        const auto [d, u] = queue.top();
-        queue.pop();
-        if (d > dist[u]) continue;
-        if (u == to) break;
-        for (const auto& [v, len] : map.edges[u])
-            if (d + len < dist[v]) {
-                dist[v] = d + len;
-                prev[v] = u;
-                queue.emplace(dist[v], v);
-            }
-    }
-    if (!std::isfinite(dist[to])) return {};
-    std::vector<int> path;
-    for (int v = to; v >= 0; v = prev[v]) path.push_back(v);
-    std::reverse(path.begin(), path.end());
-    return path;
 }
 
 std::vector<sdk::Vec3> shortcut(const std::vector<sdk::Vec3>& path, double resolution, const PointValid& valid) {

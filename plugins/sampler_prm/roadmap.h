@@ -5,6 +5,7 @@
 // segments the robot can travel, searched with Dijkstra. Validity is a callback, so the same
 // roadmap serves a bounding-sphere check and a check of the actual geometry.
 
+#include "protoplan/graph.h"
 #include "protoplan/geometry.h"
 #include "protoplan/rng.h"
 #include "protoplan/termination.h"
@@ -43,7 +44,7 @@ bool segmentValid(const sdk::Vec3& a, const sdk::Vec3& b, double resolution, con
 int connect(Roadmap& map, const sdk::Vec3& p, const RoadmapOptions& o, const PointValid& valid);
 
 /// Shortest path of node indices from `from` to `to` (Dijkstra); empty when none.
-std::vector<int> shortestPath(const Roadmap& map, int from, int to);
+inline std::vector<int> shortestPath(const Roadmap& map, int from, int to) { return sdk::shortestPath(map.edges, from, to); }
 
 /// Drops milestones while the straight segment that skips them stays valid.
 std::vector<sdk::Vec3> shortcut(const std::vector<sdk::Vec3>& path, double resolution, const PointValid& valid);

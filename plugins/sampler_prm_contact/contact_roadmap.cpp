@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <limits>
 #include <numeric>
-#include <queue>
 
 namespace protoplan::plugins::sampler_prm_contact {
 namespace {
@@ -340,33 +339,6 @@ bool LocalPlanner::near(const Roadmap& map, const sdk::Vec3& p, double distance)
     for (const auto& n : map.nodes)
         if ((n - p).squaredNorm() <= distance * distance) return true;
     return false;
-}
-
-std::vector<int> shortestPath(const Roadmap& map, int from, int to) {
-    const int n = int(map.nodes.size());
-    std::vector<double> dist(n, kInf);
-    std::vector<int> prev(n, -1);
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-    dist[from] = 0;
-    queue.emplace(0.0, from);
-    while (!queue.empty()) {
-        const auto [d, u] = queue.top();
-        queue.pop();
-        if (d > dist[u]) continue;
-        if (u == to) break;
-        for (const auto& [v, len] : map.edges[u])
-            if (d + len < dist[v]) {
-                dist[v] = d + len;
-                prev[v] = u;
-                queue.emplace(dist[v], v);
-            }
-    }
-    if (!std::isfinite(dist[to])) return {};
-    std::vector<int> path;
-    for (int v = to; v >= 0; v = prev[v]) path.push_back(v);
-    std::reverse(path.begin(), path.end());
-    return path;
 }
 
 bool joined(const Roadmap& map, int a, int b) {

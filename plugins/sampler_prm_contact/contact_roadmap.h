@@ -8,6 +8,7 @@
 // ("prm_random") shares the roadmap and the local planner. Everything here is Qt-free and
 // deterministic: the only randomness is the Rng passed in.
 
+#include "protoplan/graph.h"
 #include "protoplan/geometry.h"
 #include "protoplan/mesh.h"
 #include "protoplan/mesh_query.h"
@@ -146,7 +147,7 @@ private:
 };
 
 /// Shortest path of node indices from `from` to `to` (Dijkstra, edge weight = length); empty when none.
-std::vector<int> shortestPath(const Roadmap& map, int from, int to);
+inline std::vector<int> shortestPath(const Roadmap& map, int from, int to) { return sdk::shortestPath(map.edges, from, to); }
 bool joined(const Roadmap& map, int a, int b);
 
 // ---- whole plans --------------------------------------------------------------------------
