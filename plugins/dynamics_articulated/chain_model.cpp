@@ -1,5 +1,7 @@
 #include "chain_model.h"
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -20,6 +22,11 @@ void ChainModel::validate() const {
         if (std::abs(l.axis.norm() - 1) > 1e-9)
             throw std::invalid_argument("link " + std::to_string(i) + ": axis must be a unit vector");
         if (!(l.mass > 0)) throw std::invalid_argument("link " + std::to_string(i) + ": mass must be > 0");
+    }
+    if (freeBase) {
+        if (!(baseMass > 0)) throw std::invalid_argument("free base: mass must be > 0");
+        if (Eigen::LLT<Eigen::Matrix3d>(baseInertia).info() != Eigen::Success || !baseInertia.isApprox(baseInertia.transpose()))
+            throw std::invalid_argument("free base: inertia must be symmetric positive definite");
     }
 }
 
@@ -53,6 +60,13 @@ std::vector<Eigen::Isometry3d> forwardKinematics(const ChainModel& model, const 
         }
         pose[i] = l.parent < 0 ? local : pose[l.parent] * local;
     }
+    return pose;
+}
+
+std::vector<Eigen::Isometry3d> forwardKinematics(const ChainModel& model, const Eigen::Isometry3d& basePose,
+                                                 const Eigen::VectorXd& q) {
+    std::vector<Eigen::Isometry3d> pose = forwardKinematics(model, q);
+    for (auto& p : pose) p = basePose * p;
     return pose;
 }
 

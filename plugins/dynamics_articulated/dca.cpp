@@ -104,9 +104,9 @@ int Dca::pieceOf(int body, const std::vector<char>& rigid) const {
 }
 
 double Dca::freeCompliance(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& n, const std::vector<char>& rigid) const {
-    if (body <= 0 || body > model_.dof()) return 0;
+    if (body < 0 || body > model_.dof() || (body == 0 && !model_.freeBase)) return 0;
     const int node = pieceOf(body, rigid);
-    if (nodes_[node].lo == 0) return 0;  // welded to the base
+    if (nodes_[node].lo == 0 && !model_.freeBase) return 0;  // welded to the fixed base
     Vec6 f;
     f.head<3>() = (p - p_[nodes_[node].lo]).cross(n);
     f.tail<3>() = n;
@@ -120,7 +120,7 @@ void Dca::setAddedInertia(const std::vector<double>& mass, const std::vector<dou
     addedMass_ = mass;
     addedRot_ = rotational;
     anyAdded_ = false;
-    for (std::size_t b = 1; b < n; ++b) {
+    for (std::size_t b = model_.freeBase ? 0 : 1; b < n; ++b) {  // a fixed base's entry is ignored
         if (!(mass[b] >= 0) || !(rotational[b] >= 0)) throw std::invalid_argument("Dca: added inertia must be >= 0");
         anyAdded_ = anyAdded_ || mass[b] > 0 || rotational[b] > 0;
     }
@@ -149,14 +149,22 @@ int Dca::build(int lo, int hi, int parent) {
     return id;
 }
 
-void Dca::kinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
+void Dca::requireBase(bool free) const {
+    if (model_.freeBase == free) return;
+    throw std::invalid_argument(free ? "Dca: the base-state overloads need a free-base model"
+                                     : "Dca: a free-base model needs the base state (BaseState overloads)");
+}
+
+void Dca::kinematics(const Eigen::Isometry3d& basePose, const Vec6& baseTwist, const Eigen::VectorXd& q,
+                     const Eigen::VectorXd& qdot) {
     // Body b (1..n) = link b-1; its reference point is joint b-1's point J(b-1) = origin of link
     // b-1's frame. All vectors are world-aligned, at that point. Only what every body needs is
     // computed here (O(n), no 6x6 work); spatial inertias are formed when a leaf is visited.
     const int n = model_.dof();
-    v_[0].setZero();
-    Eigen::Matrix3d Rp = Eigen::Matrix3d::Identity();  // parent link's world rotation
-    Eigen::Vector3d pp = Eigen::Vector3d::Zero();       // parent link's world origin
+    // Body 0 (the base) sits at the base frame's origin J(-1); identity and at rest when fixed.
+    v_[0] = baseTwist;
+    Eigen::Matrix3d Rp = basePose.linear();        // parent link's world rotation
+    Eigen::Vector3d pp = basePose.translation();   // parent link's world origin
     for (int i = 0; i < n; ++i) {
         const Link& l = model_.links[i];
         const Eigen::Vector3d t = l.joint == JointType::Revolute ? l.offset : Eigen::Vector3d(l.offset + l.axis * q[i]);
@@ -168,7 +176,7 @@ void Dca::kinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
         }
         const Eigen::Matrix3d R = l.joint == JointType::Revolute ? Eigen::Matrix3d(Rp * turn_[i]) : Rp;
         const Eigen::Vector3d p = pp + d;
-        d_[i] = d;  // lever from body i's point to J(i) (body i = link i-1; body 0 = base at the origin)
+        d_[i] = d;  // lever from body i's point to J(i) (body i = link i-1; body 0 = base at J(-1))
         p_[i + 1] = p;
         R_[i + 1] = R;
         if (l.joint == JointType::Revolute)
@@ -186,9 +194,11 @@ void Dca::kinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
         pp = p;
     }
     d_[n].setZero();  // the last body's second handle point is its own joint point
-    p_[0].setZero();
-    R_[0].setIdentity();
+    p_[0] = basePose.translation();
+    R_[0] = basePose.linear();
+    if (model_.freeBase) com_[0] = p_[0] + R_[0] * model_.baseCom;
     lastQ_ = q;
+    lastBasePose_ = basePose;
 }
 
 bool Dca::cacheValid(int node, const Eigen::VectorXd& q) const {
@@ -208,10 +218,9 @@ void Dca::buildCache(int node, const Eigen::VectorXd& q) {
     const Eigen::Matrix3d Rt = R_[nd.lo].transpose();
     const Eigen::Vector3d& p1 = p_[nd.lo];
     Mat6 Ic = Mat6::Zero();
-    for (int b = nd.lo; b <= nd.hi; ++b) {
-        const Link& l = model_.links[b - 1];
+    for (int b = nd.lo; b <= nd.hi; ++b) {  // b = 0 (a free base) included
         const Eigen::Matrix3d Rl = Rt * R_[b];  // body b in body lo's frame
-        Ic += spatial::inertia(l.mass, Rt * (com_[b] - p1), Rl * l.inertia * Rl.transpose());
+        Ic += spatial::inertia(bodyMass(b), Rt * (com_[b] - p1), Rl * bodyInertia(b) * Rl.transpose());
     }
     k.I = Ic;
     k.Iinv = Eigen::LLT<Mat6>(Ic).solve(Mat6::Identity());
@@ -235,7 +244,7 @@ Mat6 rotated(const Mat6& M, const Eigen::Matrix3d& R) {
 void Dca::rigidBody(int node) {
     const Node& nd = nodes_[node];
     Data& d = data_[node];
-    if (nd.lo == 0) {  // contains the fixed base: immovable
+    if (nd.lo == 0 && !model_.freeBase) {  // contains the fixed base: immovable
         d.P11.setZero();
         d.P12.setZero();
         d.P21.setZero();
@@ -246,18 +255,18 @@ void Dca::rigidBody(int node) {
     }
     Eigen::Vector3d lever;
     if (nd.leaf()) {
-        const int b = nd.lo;
-        const Link& l = model_.links[b - 1];
+        const int b = nd.lo;  // a link, or a free base
+        const double mass = bodyMass(b);
         const Eigen::Vector3d c = com_[b] - p_[b];
-        const Eigen::Matrix3d Ic = R_[b] * l.inertia * R_[b].transpose();
-        const Mat6 I = spatial::inertia(l.mass, c, Ic);
+        const Eigen::Matrix3d Ic = R_[b] * bodyInertia(b) * R_[b].transpose();
+        const Mat6 I = spatial::inertia(mass, c, Ic);
         Vec6 f = -(spatial::crf(v_[b]) * (I * v_[b]));
         if (fext_) f += (*fext_)[b];
         if (addedMass_[b] > 0 || addedRot_[b] > 0) {  // implicit damping: the body weighs more
-            d.P11 = spatial::inverseInertia(l.mass + addedMass_[b], c, Ic + addedRot_[b] * Eigen::Matrix3d::Identity());
+            d.P11 = spatial::inverseInertia(mass + addedMass_[b], c, Ic + addedRot_[b] * Eigen::Matrix3d::Identity());
             d.b1 = d.P11 * (f + I * ag_);
         } else {
-            d.P11 = spatial::inverseInertia(l.mass, c, Ic);
+            d.P11 = spatial::inverseInertia(mass, c, Ic);
             d.b1 = ag_ + d.P11 * f;
         }
         lever = d_[nd.hi];
@@ -357,23 +366,36 @@ Eigen::VectorXd Dca::forwardDynamics(const Eigen::VectorXd& q, const Eigen::Vect
 
 void Dca::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
                           const std::vector<char>& rigid, Eigen::VectorXd& qddot) {
-    pass(q, qdot, tau, rigid, nullptr, qddot);
+    requireBase(false);
+    pass(Eigen::Isometry3d::Identity(), Vec6::Zero(), q, qdot, tau, rigid, nullptr, qddot);
 }
 
 void Dca::forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
                           const std::vector<char>& rigid, const std::vector<Vec6>& fext, Eigen::VectorXd& qddot) {
+    requireBase(false);
     if (fext.size() != std::size_t(model_.dof() + 1))
         throw std::invalid_argument("Dca: fext needs one entry per body (links + 1)");
-    pass(q, qdot, tau, rigid, &fext, qddot);
+    pass(Eigen::Isometry3d::Identity(), Vec6::Zero(), q, qdot, tau, rigid, &fext, qddot);
 }
 
-void Dca::pass(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
-               const std::vector<char>& rigid, const std::vector<Vec6>* fext, Eigen::VectorXd& qddot) {
+void Dca::forwardDynamics(const BaseState& base, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                          const Eigen::VectorXd& tau, const std::vector<char>& rigid, const std::vector<Vec6>& fext,
+                          Eigen::VectorXd& qddot, Vec6& baseAcc) {
+    requireBase(true);
+    if (!fext.empty() && fext.size() != std::size_t(model_.dof() + 1))
+        throw std::invalid_argument("Dca: fext needs one entry per body (links + 1) or none");
+    pass(base.pose, base.twist, q, qdot, tau, rigid, fext.empty() ? nullptr : &fext, qddot);
+    baseAcc = data_[root_].b1;  // the root's handle 1 is body 0, and no force acts on the root
+}
+
+void Dca::pass(const Eigen::Isometry3d& basePose, const Vec6& baseTwist, const Eigen::VectorXd& q,
+               const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau, const std::vector<char>& rigid,
+               const std::vector<Vec6>* fext, Eigen::VectorXd& qddot) {
     qddot.setZero(model_.dof());
-    if (model_.dof() == 0) return;
+    if (model_.dof() == 0 && !model_.freeBase) return;  // a free base alone still moves
     fext_ = fext;
     q_ = &q;
-    kinematics(q, qdot);
+    kinematics(basePose, baseTwist, q, qdot);
     up(root_, tau, rigid);
     down(root_, Vec6::Zero(), Vec6::Zero(), tau, rigid, qddot);
     fext_ = nullptr;
@@ -381,14 +403,28 @@ void Dca::pass(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eige
 
 void Dca::impulseResponse(const Eigen::VectorXd& q, const std::vector<Vec6>& impulses, const std::vector<char>& rigid,
                           Eigen::VectorXd& dqdot) {
+    requireBase(false);
+    impulsePass(Eigen::Isometry3d::Identity(), q, impulses, rigid, dqdot);
+}
+
+void Dca::impulseResponse(const Eigen::Isometry3d& basePose, const Eigen::VectorXd& q, const std::vector<Vec6>& impulses,
+                          const std::vector<char>& rigid, Eigen::VectorXd& dqdot, Vec6& dTwist) {
+    requireBase(true);
+    impulsePass(basePose, q, impulses, rigid, dqdot);
+    dTwist = data_[root_].b1;  // as baseAcc in forwardDynamics, with impulses for forces
+}
+
+void Dca::impulsePass(const Eigen::Isometry3d& basePose, const Eigen::VectorXd& q, const std::vector<Vec6>& impulses,
+                      const std::vector<char>& rigid, Eigen::VectorXd& dqdot) {
     if (impulses.size() != std::size_t(model_.dof() + 1))
         throw std::invalid_argument("Dca: impulses need one entry per body (links + 1)");
     const int n = model_.dof();
     zeros_.setZero(n);
     dqdot.setZero(n);
-    if (n == 0) return;
-    // No velocity or gravity terms; the positions are those of the last call when q is the same.
-    const bool same = lastQ_.size() == q.size() && lastQ_ == q;
+    if (n == 0 && !model_.freeBase) return;
+    // No velocity or gravity terms; the positions are those of the last call when q (and the
+    // base pose) are the same.
+    const bool same = lastQ_.size() == q.size() && lastQ_ == q && lastBasePose_.matrix() == basePose.matrix();
     const Vec6 ag = ag_;
     ag_.setZero();
     fext_ = &impulses;
@@ -397,7 +433,7 @@ void Dca::impulseResponse(const Eigen::VectorXd& q, const std::vector<Vec6>& imp
         for (auto& v : v_) v.setZero();
         for (auto& c : c_) c.setZero();
     } else {
-        kinematics(q, zeros_);
+        kinematics(basePose, Vec6::Zero(), q, zeros_);
     }
     up(root_, zeros_, rigid);
     down(root_, Vec6::Zero(), Vec6::Zero(), zeros_, rigid, dqdot);

@@ -1,7 +1,7 @@
 #pragma once
 
 // Featherstone's divide-and-conquer articulated-body forward dynamics (DCA) for a serial chain
-// with a fixed base (SPEC §3). O(n) time.
+// on a fixed or a free base (SPEC §3). O(n) time.
 //
 // Spatial algebra: Featherstone's Plücker coordinates with world-aligned axes, but never at the
 // world origin: every quantity sits at a nearby joint point, so no matrix carries a lever arm
@@ -10,10 +10,11 @@
 // [w; v_P] (angular first; v_P = velocity of the body-fixed point at P), force vector [n_P; f].
 // Spatial acceleration is the time derivative of the spatial velocity (not the classical
 // acceleration); gravity enters as the body force I [0; g]. Let J(j) be joint j's point (the
-// origin of link j's frame). Body b's inertia, inverse inertia and velocity are at J(b-1); joint
+// origin of link j's frame; J(-1) = the base frame's origin, the world origin for a fixed base).
+// Body b's inertia, inverse inertia and velocity are at J(b-1); joint
 // j's S = [axis; 0] (revolute) or [0; axis] (prismatic) and its bias at J(j).
 //
-// Assembly tree: leaves are bodies 0..n (body 0 = fixed base, body b = link b-1), internal nodes
+// Assembly tree: leaves are bodies 0..n (body 0 = the base, body b = link b-1), internal nodes
 // are joints; node over bodies [lo, hi] splits at the middle joint m = (lo+hi)/2 (dof m joins
 // bodies m and m+1), so the root is the middle joint and the depth is ceil(log2(n+1)). A
 // subassembly's handles are its end bodies lo (1) and hi (2); with f_k the external spatial force
@@ -25,6 +26,14 @@
 // Measured on makeCylinderChain(n, 0.1, 0.01, 0.1): 1e-13 relative at n = 300 (see the tests).
 // Bottom-up pass: Phi, b of every node. Top-down pass: from the root (no force on either end),
 // each joint's constraint force and acceleration.
+//
+// Base: fixed (model.freeBase false): body 0 is the world at the origin, immovable (zero inverse
+// inertia, also for any rigidified node containing it), its external force is ignored. Free: body
+// 0 is the base body at J(-1) = the base frame's origin, with its own inertia, velocity (the
+// BaseState twist), gravity and external force like any link; a rigidified node containing it is
+// the composite body including the base. The root is free at both ends, so the base's spatial
+// acceleration is the root's handle-1 bias b1. The base-state overloads below serve free-base
+// models only, the others fixed-base models only (each throws std::invalid_argument otherwise).
 
 #include "chain_model.h"
 
@@ -71,7 +80,8 @@ public:
     void setArmature(const Eigen::VectorXd& armature);
 
     /// Extra mass (kg, at the centre of mass) and rotational inertia (kg m^2, isotropic) per body
-    /// (index 0 ignored), seen by the solve but not by gravity or the velocity terms: with h D for
+    /// (index 0, the base, ignored unless the base is free), seen by the solve but not by gravity
+    /// or the velocity terms: with h D for
     /// a force -D v at a body this is backward Euler in D (linearly implicit damping). Zero by default.
     void setAddedInertia(const std::vector<double>& mass, const std::vector<double>& rotational);
 
@@ -95,18 +105,34 @@ public:
     void forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
                          const std::vector<char>& rigid, const std::vector<spatial::Vec6>& fext, Eigen::VectorXd& qddot);
 
+    /// Free base: qddot and the base's spatial acceleration baseAcc = [dw/dt; dv_o/dt - w x v_o]
+    /// (world axes, at the base origin; the classical acceleration of the origin is
+    /// baseAcc.tail(3) + w x v_o) for the base state `base`, joint state, joint forces and
+    /// optional external forces `fext` (empty = none, else one per body laid out as above, with
+    /// fext[0] acting on the base at its origin). `rigid` as above; a rigidified node containing
+    /// body 0 moves with the base as one composite body.
+    void forwardDynamics(const BaseState& base, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                         const Eigen::VectorXd& tau, const std::vector<char>& rigid,
+                         const std::vector<spatial::Vec6>& fext, Eigen::VectorXd& qddot, spatial::Vec6& baseAcc);
+
     /// Joint-velocity change caused by spatial impulses `impulses` (laid out like `fext`) on the
     /// chain at configuration q: dqdot = M^-1 J^T impulses, solved by the same recursion with no
     /// velocity or gravity terms (joints inside rigid nodes stay locked: the hybrid body). At the
     /// q of the previous call the kinematics are reused.
     void impulseResponse(const Eigen::VectorXd& q, const std::vector<spatial::Vec6>& impulses,
                          const std::vector<char>& rigid, Eigen::VectorXd& dqdot);
+    /// Free base: the same with the base frame at basePose, also returning the change of the
+    /// base twist dTwist = [dw; dv_o] (impulses[0] acts on the base). The kinematics are reused
+    /// when q and basePose are those of the previous call.
+    void impulseResponse(const Eigen::Isometry3d& basePose, const Eigen::VectorXd& q,
+                         const std::vector<spatial::Vec6>& impulses, const std::vector<char>& rigid,
+                         Eigen::VectorXd& dqdot, spatial::Vec6& dTwist);
 
     /// After a forwardDynamics() call with these `rigid` flags: n^T Phi f for a unit force along n
     /// (model frame) at point p on body b, Phi being the inverse inertia of the rigid piece of the
     /// hybrid body that b belongs to (b itself, or its rigidified subassembly) as if it were free:
     /// the normal velocity a unit impulse there would give it, an upper bound of the articulated
-    /// one (m/s per N s). 0 for the base.
+    /// one (m/s per N s). 0 for a fixed base and anything welded to it.
     double freeCompliance(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& n, const std::vector<char>& rigid) const;
     /// The assembly node of that rigid piece: body b's leaf or its highest rigidified ancestor.
     int pieceOf(int body, const std::vector<char>& rigid) const;
@@ -121,9 +147,19 @@ private:
     };
     int build(int lo, int hi, int parent);
     /// One forward pass; `fext` may be null (no external forces).
-    void pass(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
-              const std::vector<char>& rigid, const std::vector<spatial::Vec6>* fext, Eigen::VectorXd& qddot);
-    void kinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot);
+    void pass(const Eigen::Isometry3d& basePose, const spatial::Vec6& baseTwist, const Eigen::VectorXd& q,
+              const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau, const std::vector<char>& rigid,
+              const std::vector<spatial::Vec6>* fext, Eigen::VectorXd& qddot);
+    /// Fills the per-body and per-joint quantities; basePose/baseTwist: identity/zero for a fixed base.
+    void kinematics(const Eigen::Isometry3d& basePose, const spatial::Vec6& baseTwist, const Eigen::VectorXd& q,
+                    const Eigen::VectorXd& qdot);
+    void impulsePass(const Eigen::Isometry3d& basePose, const Eigen::VectorXd& q, const std::vector<spatial::Vec6>& impulses,
+                     const std::vector<char>& rigid, Eigen::VectorXd& dqdot);
+    // Mass, com (body frame) and inertia about the com (body frame) of body b (0 = the base).
+    double bodyMass(int b) const { return b == 0 ? model_.baseMass : model_.links[b - 1].mass; }
+    const Eigen::Vector3d& bodyCom(int b) const { return b == 0 ? model_.baseCom : model_.links[b - 1].com; }
+    const Eigen::Matrix3d& bodyInertia(int b) const { return b == 0 ? model_.baseInertia : model_.links[b - 1].inertia; }
+    void requireBase(bool free) const;
     void rigidBody(int node);
     bool cacheValid(int node, const Eigen::VectorXd& q) const;
     void buildCache(int node, const Eigen::VectorXd& q);
@@ -156,6 +192,7 @@ private:
     std::vector<Eigen::Matrix3d> turn_;   // Rot(axis_i, q_i) of each revolute joint, for qTurn_[i]
     std::vector<double> qTurn_;
     Eigen::VectorXd lastQ_;               // q of the last kinematics()
+    Eigen::Isometry3d lastBasePose_ = Eigen::Isometry3d::Identity();  // base pose of the last kinematics()
     spatial::Vec6 ag_;  // [0; g]
     const std::vector<spatial::Vec6>* fext_ = nullptr;  // during a call, or null
     Eigen::VectorXd zeros_, armature_;

@@ -14,16 +14,21 @@ struct LinkMotion {
     Eigen::Matrix3d Iw; // inertia about com, world frame
 };
 
-std::vector<LinkMotion> propagate(const ChainModel& m, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                  const Eigen::VectorXd& qdd, const Vector3d& baseAcc) {
-    const auto pose = forwardKinematics(m, q);
+// Motion of the base frame (the world for a fixed base): pose, angular velocity / acceleration,
+// velocity / classical acceleration of its origin (minus gravity when gravity is included).
+struct BaseMotion {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    Vector3d w = Vector3d::Zero(), dw = Vector3d::Zero(), vo = Vector3d::Zero(), ao = Vector3d::Zero();
+};
+
+std::vector<LinkMotion> propagate(const ChainModel& m, const std::vector<Eigen::Isometry3d>& pose,
+                                  const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, const BaseMotion& base) {
     std::vector<LinkMotion> s(m.links.size());
     for (int i = 0; i < m.dof(); ++i) {
         const Link& l = m.links[i];
         LinkMotion& k = s[i];
-        const Eigen::Matrix3d Rp = l.parent < 0 ? Eigen::Matrix3d(Eigen::Matrix3d::Identity()) : Eigen::Matrix3d(pose[l.parent].linear());
-        Vector3d wp = Vector3d::Zero(), dwp = Vector3d::Zero(), vp = Vector3d::Zero(), ap = baseAcc,
-                 op = Vector3d::Zero();
+        const Eigen::Matrix3d Rp = l.parent < 0 ? Eigen::Matrix3d(base.pose.linear()) : Eigen::Matrix3d(pose[l.parent].linear());
+        Vector3d wp = base.w, dwp = base.dw, vp = base.vo, ap = base.ao, op = base.pose.translation();
         if (l.parent >= 0) {
             const LinkMotion& p = s[l.parent];
             wp = p.w, dwp = p.dw, vp = p.vo, ap = p.ao, op = p.o;
@@ -48,11 +53,11 @@ std::vector<LinkMotion> propagate(const ChainModel& m, const Eigen::VectorXd& q,
     return s;
 }
 
-}  // namespace
-
-Eigen::VectorXd inverseDynamics(const ChainModel& m, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                const Eigen::VectorXd& qdd, bool withGravity) {
-    const auto s = propagate(m, q, qd, qdd, withGravity ? Vector3d(-m.gravity) : Vector3d::Zero());
+// Newton-Euler backward pass: joint forces; with `baseWrench`, also the wrench [moment about the
+// base origin; force] the links with parent -1 put on the base, plus the base body's own
+// d/dt momentum (a free base).
+Eigen::VectorXd backward(const ChainModel& m, const std::vector<LinkMotion>& s, const BaseMotion& base,
+                         Eigen::Matrix<double, 6, 1>* baseWrench) {
     const int n = m.dof();
     std::vector<Vector3d> f(n, Vector3d::Zero()), mo(n, Vector3d::Zero());  // force, moment about o
     for (int i = 0; i < n; ++i) {
@@ -63,6 +68,14 @@ Eigen::VectorXd inverseDynamics(const ChainModel& m, const Eigen::VectorXd& q, c
         f[i] = F;
         mo[i] = k.Iw * k.dw + k.w.cross(k.Iw * k.w) + rc.cross(F);
     }
+    Vector3d fb = Vector3d::Zero(), mb = Vector3d::Zero();
+    if (baseWrench) {  // the base body itself
+        const Eigen::Matrix3d& Rb = base.pose.linear();
+        const Vector3d rc = Rb * m.baseCom;
+        const Eigen::Matrix3d Iw = Rb * m.baseInertia * Rb.transpose();
+        fb = m.baseMass * (base.ao + base.dw.cross(rc) + base.w.cross(base.w.cross(rc)));
+        mb = Iw * base.dw + base.w.cross(Iw * base.w) + rc.cross(fb);
+    }
     Eigen::VectorXd tau(n);
     for (int i = n - 1; i >= 0; --i) {
         const int p = m.links[i].parent;
@@ -70,9 +83,48 @@ Eigen::VectorXd inverseDynamics(const ChainModel& m, const Eigen::VectorXd& q, c
         if (p >= 0) {
             f[p] += f[i];
             mo[p] += mo[i] + (s[i].o - s[p].o).cross(f[i]);
+        } else if (baseWrench) {
+            fb += f[i];
+            mb += mo[i] + (s[i].o - base.pose.translation()).cross(f[i]);
         }
     }
+    if (baseWrench) *baseWrench << mb, fb;
     return tau;
+}
+
+BaseMotion freeBaseMotion(const BaseState& base, const Eigen::Matrix<double, 6, 1>& acc, const Vector3d& shift) {
+    BaseMotion b;
+    b.pose = base.pose;
+    b.w = base.twist.head<3>();
+    b.vo = base.twist.tail<3>();
+    b.dw = acc.head<3>();
+    b.ao = acc.tail<3>() + shift;
+    return b;
+}
+
+// x = A^-1 b restricted to the free indices (others 0).
+Eigen::VectorXd solveOn(const Eigen::MatrixXd& M, const Eigen::VectorXd& rhs, const std::vector<int>& a) {
+    const int na = static_cast<int>(a.size());
+    Eigen::MatrixXd Maa(na, na);
+    Eigen::VectorXd ra(na);
+    for (int r = 0; r < na; ++r) {
+        ra[r] = rhs[a[r]];
+        for (int c = 0; c < na; ++c) Maa(r, c) = M(a[r], a[c]);
+    }
+    const Eigen::VectorXd xa = Maa.ldlt().solve(ra);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(M.rows());
+    for (int r = 0; r < na; ++r) x[a[r]] = xa[r];
+    return x;
+}
+
+}  // namespace
+
+Eigen::VectorXd inverseDynamics(const ChainModel& m, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                const Eigen::VectorXd& qdd, bool withGravity) {
+    BaseMotion base;
+    if (withGravity) base.ao = -m.gravity;
+    const auto s = propagate(m, forwardKinematics(m, q), qd, qdd, base);
+    return backward(m, s, base, nullptr);
 }
 
 Eigen::MatrixXd massMatrix(const ChainModel& m, const Eigen::VectorXd& q) {
@@ -93,25 +145,14 @@ Eigen::VectorXd denseForwardDynamicsLocked(const ChainModel& m, const Eigen::Vec
                                            const Eigen::VectorXd& tau, const std::vector<char>& locked) {
     const int n = m.dof();
     const Eigen::VectorXd rhs = tau - inverseDynamics(m, q, qd, Eigen::VectorXd::Zero(n), true);
-    const Eigen::MatrixXd M = massMatrix(m, q);
     std::vector<int> a;
     for (int i = 0; i < n; ++i)
         if (!locked[i]) a.push_back(i);
-    const int na = static_cast<int>(a.size());
-    Eigen::MatrixXd Maa(na, na);
-    Eigen::VectorXd ra(na);
-    for (int r = 0; r < na; ++r) {
-        ra[r] = rhs[a[r]];
-        for (int c = 0; c < na; ++c) Maa(r, c) = M(a[r], a[c]);
-    }
-    const Eigen::VectorXd xa = Maa.ldlt().solve(ra);
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
-    for (int r = 0; r < na; ++r) x[a[r]] = xa[r];
-    return x;
+    return solveOn(massMatrix(m, q), rhs, a);
 }
 
 double kineticEnergy(const ChainModel& m, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
-    const auto s = propagate(m, q, qd, Eigen::VectorXd::Zero(m.dof()), Vector3d::Zero());
+    const auto s = propagate(m, forwardKinematics(m, q), qd, Eigen::VectorXd::Zero(m.dof()), BaseMotion{});
     double e = 0;
     for (int i = 0; i < m.dof(); ++i) {
         const Vector3d vc = s[i].vo + s[i].w.cross(s[i].c - s[i].o);
@@ -125,6 +166,95 @@ double potentialEnergy(const ChainModel& m, const Eigen::VectorXd& q) {
     double e = 0;
     for (int i = 0; i < m.dof(); ++i) e -= m.links[i].mass * m.gravity.dot(pose[i] * m.links[i].com);
     return e;
+}
+
+// ---- free base: u = [w; v_o; qdot], du/dt = [dw; a_o; qddot] --------------------------------
+
+Eigen::VectorXd inverseDynamics(const ChainModel& m, const BaseState& base, const Eigen::VectorXd& q,
+                                const Eigen::VectorXd& qd, const Eigen::VectorXd& acc, bool withGravity) {
+    const int n = m.dof();
+    const BaseMotion b = freeBaseMotion(base, acc.head<6>(), withGravity ? Vector3d(-m.gravity) : Vector3d::Zero());
+    const auto s = propagate(m, forwardKinematics(m, base.pose, q), qd, acc.tail(n), b);
+    Eigen::Matrix<double, 6, 1> wrench;
+    Eigen::VectorXd out(6 + n);
+    out.tail(n) = backward(m, s, b, &wrench);
+    out.head<6>() = wrench;
+    return out;
+}
+
+Eigen::MatrixXd massMatrix(const ChainModel& m, const Eigen::Isometry3d& basePose, const Eigen::VectorXd& q) {
+    const int n = m.dof();
+    Eigen::MatrixXd M(6 + n, 6 + n);
+    BaseState still;
+    still.pose = basePose;
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+    for (int j = 0; j < 6 + n; ++j)
+        M.col(j) = inverseDynamics(m, still, q, zero, Eigen::VectorXd::Unit(6 + n, j), false);
+    return 0.5 * (M + M.transpose());
+}
+
+Eigen::VectorXd denseForwardDynamics(const ChainModel& m, const BaseState& base, const Eigen::VectorXd& q,
+                                     const Eigen::VectorXd& qd, const Eigen::VectorXd& force) {
+    const Eigen::VectorXd C = inverseDynamics(m, base, q, qd, Eigen::VectorXd::Zero(6 + m.dof()), true);
+    return massMatrix(m, base.pose, q).ldlt().solve(force - C);
+}
+
+Eigen::VectorXd denseForwardDynamicsLocked(const ChainModel& m, const BaseState& base, const Eigen::VectorXd& q,
+                                           const Eigen::VectorXd& qd, const Eigen::VectorXd& force,
+                                           const std::vector<char>& locked) {
+    const int n = m.dof();
+    const Eigen::VectorXd rhs = force - inverseDynamics(m, base, q, qd, Eigen::VectorXd::Zero(6 + n), true);
+    std::vector<int> a{0, 1, 2, 3, 4, 5};
+    for (int i = 0; i < n; ++i)
+        if (!locked[i]) a.push_back(6 + i);
+    return solveOn(massMatrix(m, base.pose, q), rhs, a);
+}
+
+double kineticEnergy(const ChainModel& m, const BaseState& base, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+    const BaseMotion b = freeBaseMotion(base, Eigen::Matrix<double, 6, 1>::Zero(), Vector3d::Zero());
+    const auto s = propagate(m, forwardKinematics(m, base.pose, q), qd, Eigen::VectorXd::Zero(m.dof()), b);
+    const Eigen::Matrix3d& Rb = base.pose.linear();
+    const Vector3d vcb = b.vo + b.w.cross(Rb * m.baseCom);
+    double e = 0.5 * m.baseMass * vcb.squaredNorm() + 0.5 * b.w.dot(Rb * m.baseInertia * Rb.transpose() * b.w);
+    for (int i = 0; i < m.dof(); ++i) {
+        const Vector3d vc = s[i].vo + s[i].w.cross(s[i].c - s[i].o);
+        e += 0.5 * m.links[i].mass * vc.squaredNorm() + 0.5 * s[i].w.dot(s[i].Iw * s[i].w);
+    }
+    return e;
+}
+
+double potentialEnergy(const ChainModel& m, const Eigen::Isometry3d& basePose, const Eigen::VectorXd& q) {
+    const auto pose = forwardKinematics(m, basePose, q);
+    double e = -m.baseMass * m.gravity.dot(basePose * m.baseCom);
+    for (int i = 0; i < m.dof(); ++i) e -= m.links[i].mass * m.gravity.dot(pose[i] * m.links[i].com);
+    return e;
+}
+
+Eigen::Matrix<double, 6, 1> momentumRate(const ChainModel& m, const BaseState& base, const Eigen::VectorXd& q,
+                                         const Eigen::VectorXd& qd, const Eigen::VectorXd& acc) {
+    const int n = m.dof();
+    const BaseMotion b = freeBaseMotion(base, acc.head<6>(), Vector3d::Zero());
+    const auto s = propagate(m, forwardKinematics(m, base.pose, q), qd, acc.tail(n), b);
+    const Vector3d P = base.pose.translation();
+    // One body: com c (world), its acceleration, angular velocity / acceleration, world inertia.
+    Vector3d dL = Vector3d::Zero(), dp = Vector3d::Zero();
+    auto add = [&](double mass, const Vector3d& c, const Vector3d& ac, const Vector3d& w, const Vector3d& dw,
+                   const Eigen::Matrix3d& Iw) {
+        dp += mass * ac;
+        dL += (c - P).cross(mass * ac) + Iw * dw + w.cross(Iw * w);
+    };
+    const Eigen::Matrix3d& Rb = base.pose.linear();
+    const Vector3d rb = Rb * m.baseCom;
+    add(m.baseMass, P + rb, b.ao + b.dw.cross(rb) + b.w.cross(b.w.cross(rb)), b.w, b.dw,
+        Rb * m.baseInertia * Rb.transpose());
+    for (int i = 0; i < n; ++i) {
+        const LinkMotion& k = s[i];
+        const Vector3d rc = k.c - k.o;
+        add(m.links[i].mass, k.c, k.ao + k.dw.cross(rc) + k.w.cross(k.w.cross(rc)), k.w, k.dw, k.Iw);
+    }
+    Eigen::Matrix<double, 6, 1> r;
+    r << dL, dp;
+    return r;
 }
 
 }  // namespace protoplan::plugins::dynamics_articulated
