@@ -648,13 +648,15 @@ void StudyCompiler::articulatedRobot(const nlohmann::json& j, const std::string&
 // A chain of equal cylinders (SPEC §3): link i runs along its own x axis from joint i; joint 0
 // is at the base (revolute about z, or prismatic along x when the chain is fed in), and the
 // revolute joints after it alternate z and y axes, so each pair acts as a 2-DOF joint. The chain
-// starts straight along the base's x axis; the goal and waypoints are for its tip.
+// starts straight along the base's x axis; the goal and waypoints are for its tip. With
+// free_base, link 0 (the head) is a free rigid body at the base pose and has no joint: n bodies,
+// n-1 joints (joint i joins link i-1 and link i as with a fixed base).
 void StudyCompiler::chainRobot(const nlohmann::json& j, const std::string& ptr, const std::string& name) {
     const std::string owner = "robot \"" + name + "\"";
     const std::vector<sdk::ParamSpec> specs = {
         param("name", ParamType::String, "unique name"),
         param("type", ParamType::Enum, "robot type").withDefault("chain").oneOf({"chain"}),
-        param("chain", ParamType::Object, "{links, link_length, radius, link_mass, sides, bend_limit_deg, insertion}"),
+        param("chain", ParamType::Object, "{links, link_length, radius, link_mass, sides, bend_limit_deg, insertion, free_base}"),
         param("base", ParamType::Object, "pose of the first joint; the chain starts straight along its x axis")
             .withDefault(nlohmann::json::object()),
         param("goal", ParamType::Object, "tip position with tolerance"),
@@ -673,13 +675,21 @@ void StudyCompiler::chainRobot(const nlohmann::json& j, const std::string& ptr, 
          param("sides", ParamType::Int, "sides of each cylinder (2 triangles each, open ends)").withDefault(10).range(3, 64),
          param("bend_limit_deg", ParamType::Double, "limit of each revolute joint, +-; 0 = none").withDefault(0.0).range(0, 180).inUnit("deg"),
          param("insertion", ParamType::Double, "travel of a prismatic first joint along the base's x axis (the chain "
-                                               "fed in, as a catheter); 0 = a revolute first joint").withDefault(0.0).atLeast(0).inUnit("m")},
+                                               "fed in, as a catheter); 0 = a revolute first joint").withDefault(0.0).atLeast(0).inUnit("m"),
+         param("free_base", ParamType::Bool, "link 0 is a free rigid body (the head) at the base pose, with no joint_0")
+             .withDefault(false)},
         v.get("chain"), cptr, {}, nullptr, owner + " chain", diag_);
     if (diag_.errorCount() != before) return;
     const int n = int(c.getInt("links"));
     const double L = c.getDouble("link_length"), r = c.getDouble("radius"), m = c.getDouble("link_mass");
     const int sides = int(c.getInt("sides"));
     const double limit = c.getDouble("bend_limit_deg") * M_PI / 180, travel = c.getDouble("insertion");
+    const bool freeBase = c.getBool("free_base");
+    if (freeBase && travel > 0) {
+        diag_.error(childPointer(cptr, "insertion"), owner + " chain: a free base has no joint_0 to feed the chain in along; "
+                                                     "insertion must be 0 with free_base");
+        return;
+    }
     const sdk::Pose base = sdk::parsePose(v.get("base"), childPointer(ptr, "base"), owner + " base", {}, diag_);
     if (diag_.errorCount() != before) return;
 
@@ -742,6 +752,7 @@ void StudyCompiler::chainRobot(const nlohmann::json& j, const std::string& ptr, 
         robot.bodies.push_back(int(model_->bodies.size()));
         model_->bodies.push_back(std::move(b));
 
+        if (freeBase && i == 0) continue;  // the head: a free rigid body, no joint_0
         sdk::Joint jt;
         jt.name = name + "/joint_" + std::to_string(i);
         jt.parent = i == 0 ? -1 : first + i - 1;
@@ -767,7 +778,7 @@ void StudyCompiler::chainRobot(const nlohmann::json& j, const std::string& ptr, 
     robot.start = robot.reference(model_->bodies[robot.referenceBody].initialPose);
     robot.waypoints = v.getVec3List("waypoints");
     robot.options = {{"links", n}, {"link_length", L}, {"radius", r}, {"link_mass", m}, {"sides", sides},
-                     {"bend_limit_rad", limit}, {"insertion", travel}};
+                     {"bend_limit_rad", limit}, {"insertion", travel}, {"free_base", freeBase}};
     robot.goal.position = goal.position;
     robot.goal.local = sdk::Pose{goal.position, sdk::Quat::Identity()};
     robot.goal.positionTolerance = g.getDouble("tolerance");

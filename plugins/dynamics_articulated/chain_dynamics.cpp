@@ -32,16 +32,42 @@ std::vector<ChainRobot> ChainDynamics::buildChains(const sdk::SceneModel& model,
         c.robot = int(r);
         c.bodies = robot.bodies;
         c.joints = robot.joints;
-        if (c.joints.size() != c.bodies.size() || c.bodies.empty()) {
-            diag.error("", who + "a chain needs one joint per link (" + std::to_string(c.bodies.size()) + " links, " +
+        // A free base (the study's free_base): link 0 is a free body with no joint of its own.
+        c.freeBase = robot.options.is_object() && robot.options.value("free_base", false);
+        if (c.freeBase && c.bodies.size() < 2) {
+            diag.error("", who + "a free-base chain needs at least 2 links (the head and one jointed link)");
+            continue;
+        }
+        if (c.joints.size() + (c.freeBase ? 1 : 0) != c.bodies.size() || c.bodies.empty()) {
+            diag.error("", who + (c.freeBase ? "a free-base chain needs one joint per link after the head ("
+                                             : "a chain needs one joint per link (") + std::to_string(c.bodies.size()) + " links, " +
                                std::to_string(c.joints.size()) + " joints)");
             continue;
         }
-        c.model.links.resize(c.bodies.size());
+        c.model.links.resize(c.joints.size());
+        c.model.freeBase = c.freeBase;
         bool ok = true;
         for (std::size_t i = 0; i < c.bodies.size() && ok; ++i) {
-            const sdk::Joint& j = model.joints[c.joints[i]];
             const sdk::Body& b = model.bodies[c.bodies[i]];
+            // The link's axis segment runs from its joint along x to its bounds' end; the shell
+            // covers the mesh's cross-section.
+            c.length.push_back(std::max(0.0, b.localBounds.max.x()));
+            const double radius = std::max({std::abs(b.localBounds.min.y()), std::abs(b.localBounds.max.y()),
+                                            std::abs(b.localBounds.min.z()), std::abs(b.localBounds.max.z())});
+            // Spheres of radius R every s along the axis cover the cylinder of radius r when
+            // R^2 = r^2 + (s/2)^2; with s <= r, R <= 1.118 r.
+            const int segments = std::max(1, int(std::ceil(c.length.back() / std::max(radius, 1e-9))));
+            const double s = c.length.back() / segments;
+            c.samples.push_back(segments + 1);
+            c.shell.push_back(std::sqrt(radius * radius + 0.25 * s * s));
+            if (c.freeBase && i == 0) {  // the head: the model's free base, its frame the link's
+                c.model.baseMass = b.mass;
+                c.model.baseCom = b.centerOfMass;
+                c.model.baseInertia = b.inertia;
+                continue;
+            }
+            const std::size_t dof = c.freeBase ? i - 1 : i;
+            const sdk::Joint& j = model.joints[c.joints[dof]];
             const int parent = i == 0 ? -1 : c.bodies[i - 1];
             if (j.child != c.bodies[i] || j.parent != parent) {
                 diag.error("", who + "joint \"" + j.name + "\" does not join link " + std::to_string(i) +
@@ -60,28 +86,18 @@ std::vector<ChainRobot> ChainDynamics::buildChains(const sdk::SceneModel& model,
                 ok = false;
                 break;
             }
-            Link& l = c.model.links[i];
-            l.parent = int(i) - 1;
+            Link& l = c.model.links[dof];
+            l.parent = int(dof) - 1;
             l.joint = j.type == sdk::JointType::Prismatic ? JointType::Prismatic : JointType::Revolute;
             l.axis = i == 0 ? j.axis : sdk::Vec3(j.origin.orientation * j.axis);
             l.offset = i == 0 ? sdk::Vec3::Zero() : j.origin.position;
             l.mass = b.mass;
             l.com = b.centerOfMass;
             l.inertia = b.inertia;
-            // The link's axis segment runs from its joint along x to its bounds' end; the shell
-            // covers the mesh's cross-section.
-            c.length.push_back(std::max(0.0, b.localBounds.max.x()));
-            const double radius = std::max({std::abs(b.localBounds.min.y()), std::abs(b.localBounds.max.y()),
-                                            std::abs(b.localBounds.min.z()), std::abs(b.localBounds.max.z())});
-            // Spheres of radius R every s along the axis cover the cylinder of radius r when
-            // R^2 = r^2 + (s/2)^2; with s <= r, R <= 1.118 r.
-            const int segments = std::max(1, int(std::ceil(c.length.back() / std::max(radius, 1e-9))));
-            const double s = c.length.back() / segments;
-            c.samples.push_back(segments + 1);
-            c.shell.push_back(std::sqrt(radius * radius + 0.25 * s * s));
         }
         if (!ok) continue;
-        c.base = model.joints[c.joints[0]].origin;
+        // The model frame: joint 0's origin (fixed base) or the head's starting pose (free base).
+        c.base = c.freeBase ? model.bodies[c.bodies[0]].initialPose : model.joints[c.joints[0]].origin;
         try {
             c.model.validate();
         } catch (const std::exception& e) {
@@ -105,19 +121,20 @@ ChainDynamics::ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOp
         c.adaptive = std::make_unique<AdaptiveDynamics>(c.model);
         const int n = c.model.dof();
         c.q.setZero(n), c.qd.setZero(n), c.qdd.setZero(n), c.dqd.setZero(n), c.tau.setZero(n);
+        const int nl = c.links();  // n + 1 bodies of the DCA either way (the world or the head first)
         c.fext.assign(n + 1, spatial::Vec6::Zero());
         c.impulses.assign(n + 1, spatial::Vec6::Zero());
-        c.w.assign(n, Eigen::Vector3d::Zero());
+        c.w.assign(nl, Eigen::Vector3d::Zero());
         c.damping.assign(n + 1, 0.0), c.angularDamping.assign(n + 1, 0.0);
         c.addedMass.assign(n + 1, 0.0), c.addedRot.assign(n + 1, 0.0);
-        c.frames.assign(n, Eigen::Isometry3d::Identity());
+        c.frames.assign(nl, Eigen::Isometry3d::Identity());
         c.turn.assign(n, Eigen::Matrix3d::Identity());
         c.qTurn.assign(n, std::numeric_limits<double>::quiet_NaN());
-        c.v.assign(n, Eigen::Vector3d::Zero());
-        c.obstacles.assign(n, {});
+        c.v.assign(nl, Eigen::Vector3d::Zero());
+        c.obstacles.assign(nl, {});
         std::set<int> links(c.bodies.begin(), c.bodies.end());
         std::vector<int> linkOf(model.bodies.size(), -1);
-        for (int i = 0; i < n; ++i) linkOf[c.bodies[i]] = i;
+        for (int i = 0; i < nl; ++i) linkOf[c.bodies[i]] = i;
         for (const auto& [a, b] : model.collisionPairs) {
             const bool la = links.count(a) > 0, lb = links.count(b) > 0;
             if (la == lb) continue;  // self-collision of chains is not handled (see the README)
@@ -136,6 +153,7 @@ ChainDynamics::ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOp
 void ChainDynamics::initialize(sdk::RunState& state) {
     for (auto& c : chains_) {
         c.q.setZero(), c.qd.setZero();
+        c.baseState = BaseState{};  // the head at the model frame (its starting pose), at rest
         c.steps = 0;
         c.selection = {};
         positions(c);
@@ -145,34 +163,47 @@ void ChainDynamics::initialize(sdk::RunState& state) {
 }
 
 void ChainDynamics::positions(ChainRobot& c) {
-    const int n = c.model.dof();
-    for (int i = 0; i < n; ++i) {
-        const Link& l = c.model.links[i];
+    const int nl = c.links();
+    for (int i = 0; i < nl; ++i) {
+        if (c.freeBase && i == 0) {
+            c.frames[0] = c.baseState.pose;
+            continue;
+        }
+        const int j = c.dofOf(i);
+        const Link& l = c.model.links[j];
         Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
         if (l.joint == JointType::Revolute) {
-            if (!(c.qTurn[i] == c.q[i])) {  // locked joints keep their rotation
-                c.turn[i] = Eigen::AngleAxisd(c.q[i], l.axis).toRotationMatrix();
-                c.qTurn[i] = c.q[i];
+            if (!(c.qTurn[j] == c.q[j])) {  // locked joints keep their rotation
+                c.turn[j] = Eigen::AngleAxisd(c.q[j], l.axis).toRotationMatrix();
+                c.qTurn[j] = c.q[j];
             }
             local.translation() = l.offset;
-            local.linear() = c.turn[i];
+            local.linear() = c.turn[j];
         } else {
-            local.translation() = l.offset + l.axis * c.q[i];
+            local.translation() = l.offset + l.axis * c.q[j];
         }
         c.frames[i] = i == 0 ? local : c.frames[i - 1] * local;
     }
 }
 
 void ChainDynamics::velocities(ChainRobot& c, const Eigen::VectorXd& qd) {
-    const int n = c.model.dof();
+    const int nl = c.links();
     Eigen::Vector3d w = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(), o = Eigen::Vector3d::Zero();
-    for (int i = 0; i < n; ++i) {
-        const Link& l = c.model.links[i];
+    for (int i = 0; i < nl; ++i) {
         const Eigen::Vector3d oi = c.frames[i].translation();
+        if (c.freeBase && i == 0) {  // the head moves with the base twist [w; v_o]
+            w = c.baseState.twist.head<3>();
+            v = c.baseState.twist.tail<3>();
+            c.w[0] = w, c.v[0] = v;
+            o = oi;
+            continue;
+        }
+        const int j = c.dofOf(i);
+        const Link& l = c.model.links[j];
         v += w.cross(oi - o);
         const Eigen::Vector3d z = i == 0 ? l.axis : Eigen::Vector3d(c.frames[i - 1].linear() * l.axis);
-        if (l.joint == JointType::Revolute) w += z * qd[i];
-        else v += z * qd[i];
+        if (l.joint == JointType::Revolute) w += z * qd[j];
+        else v += z * qd[j];
         c.w[i] = w;
         c.v[i] = v;
         o = oi;
@@ -182,10 +213,10 @@ void ChainDynamics::velocities(ChainRobot& c, const Eigen::VectorXd& qd) {
 void ChainDynamics::writeState(ChainRobot& c, sdk::RunState& state) const {
     const Eigen::Isometry3d base = toIso(c.base);
     const Eigen::Matrix3d R = base.linear();
-    for (int i = 0; i < c.model.dof(); ++i) {
+    for (int i = 0; i < c.links(); ++i) {
         auto& s = state.bodies[c.bodies[i]];
         s.pose = toPose(base * c.frames[i]);
-        const Eigen::Vector3d com = c.frames[i].linear() * c.model.links[i].com;  // from the link origin
+        const Eigen::Vector3d com = c.frames[i].linear() * c.com(i);  // from the link origin
         s.angularVelocity = R * c.w[i];
         s.linearVelocity = R * (c.v[i] + c.w[i].cross(com));
     }
@@ -221,7 +252,7 @@ void ChainDynamics::selectJoints(ChainRobot& c) {
 void ChainDynamics::findContacts(ChainRobot& c, const sdk::RunState& state, double h) {
     const Eigen::Isometry3d base = toIso(c.base);
     const Eigen::Matrix3d Rt = base.linear().transpose();
-    for (int i = 0; i < c.model.dof(); ++i) {
+    for (int i = 0; i < c.links(); ++i) {
         if (c.obstacles[i].empty()) continue;
         const Eigen::Isometry3d f = base * c.frames[i];
         const sdk::Vec3 a = f.translation(), b = f * sdk::Vec3(c.length[i], 0, 0);
@@ -267,7 +298,8 @@ void ChainDynamics::lockJoints(ChainRobot& c) {
     std::vector<int> leaving;
     for (int j = 0; j < n; ++j)
         if (!c.selection.active[j] && c.qd[j] != 0) leaving.push_back(j);
-    if (!leaving.empty() && !c.wasActive.empty() && leaving.size() <= 256) {
+    // (A free-base chain runs with every joint active: nothing leaves, see create().)
+    if (!c.freeBase && !leaving.empty() && !c.wasActive.empty() && leaving.size() <= 256) {
         const auto& nodes = c.adaptive->dca().nodes();
         std::vector<char> rigid(nodes.size(), 0);
         for (std::size_t i = 0; i < nodes.size(); ++i)
@@ -318,19 +350,27 @@ void ChainDynamics::findLimits(ChainRobot& c, double h) {
 void ChainDynamics::addJointImpulse(ChainRobot& c, int j, double mu) {
     // +mu along the axis on the child, -mu on the parent: pure moments for a hinge; for a slider
     // forces along one line through the child's point J(j), the parent's share moved to its own
-    // point J(j-1). The base (parent of joint 0) takes none.
+    // point J(j-1). A fixed base (parent of joint 0) takes none; a free one (the head) does.
     const Link& k = c.model.links[j];
-    const Eigen::Vector3d z = j == 0 ? k.axis : Eigen::Vector3d(c.frames[j - 1].linear() * k.axis);
+    const int child = c.childLink(j), parent = child - 1;  // links; -1: the world
+    const Eigen::Vector3d z = parent < 0 ? k.axis : Eigen::Vector3d(c.frames[parent].linear() * k.axis);
     if (k.joint == JointType::Revolute) {
-        c.impulses[j + 1].head<3>() += mu * z;
-        if (j > 0) c.impulses[j].head<3>() -= mu * z;
+        c.impulses[c.body(child)].head<3>() += mu * z;
+        if (parent >= 0) c.impulses[c.body(parent)].head<3>() -= mu * z;
     } else {
-        c.impulses[j + 1].tail<3>() += mu * z;
-        if (j > 0) {
-            c.impulses[j].tail<3>() -= mu * z;
-            c.impulses[j].head<3>() -= (c.frames[j].translation() - c.frames[j - 1].translation()).cross(mu * z);
+        c.impulses[c.body(child)].tail<3>() += mu * z;
+        if (parent >= 0) {
+            c.impulses[c.body(parent)].tail<3>() -= mu * z;
+            c.impulses[c.body(parent)].head<3>() -= (c.frames[child].translation() - c.frames[parent].translation()).cross(mu * z);
         }
     }
+}
+
+void ChainDynamics::impulseResponse(ChainRobot& c) {
+    if (c.freeBase)
+        c.adaptive->dca().impulseResponse(c.baseState.pose, c.q, c.impulses, c.selection.rigid, c.dqd, c.dTwist);
+    else
+        c.adaptive->dca().impulseResponse(c.q, c.impulses, c.selection.rigid, c.dqd);
 }
 
 void ChainDynamics::solveContacts(ChainRobot& c, double h) {
@@ -339,14 +379,14 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
     // A piece welded to the base (compliance 0) cannot be moved: its contacts are left out.
     for (auto& cp : contacts_) {
         const Eigen::Vector3d point = c.frames[cp.link].translation() + cp.lever;
-        cp.invMass = cp.compliance = c.adaptive->dca().freeCompliance(cp.link + 1, point, cp.normal, c.selection.rigid);
+        cp.invMass = cp.compliance = c.adaptive->dca().freeCompliance(c.body(cp.link), point, cp.normal, c.selection.rigid);
     }
     std::erase_if(contacts_, [](const ContactPoint& cp) { return !(cp.invMass > 0); });
     if (contacts_.empty() && limits_.empty()) return;
     // Jacobi: the contacts on one rigid piece of the hybrid body (a link, or a rigidified
     // subassembly) share its correction, or together they would push it several times too far.
     std::vector<int> perPiece(c.adaptive->dca().nodes().size(), 0);
-    for (auto& cp : contacts_) ++perPiece[cp.piece = c.adaptive->dca().pieceOf(cp.link + 1, c.selection.rigid)];
+    for (auto& cp : contacts_) ++perPiece[cp.piece = c.adaptive->dca().pieceOf(c.body(cp.link), c.selection.rigid)];
     const double tolerance = 1e-6 / h;  // normal velocity, m/s: 1 um per step
     auto normalVelocity = [&](const ContactPoint& cp) {
         return cp.normal.dot(c.v[cp.link] + c.w[cp.link].cross(cp.lever) - cp.obstacleVelocity);
@@ -356,7 +396,7 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
     for (auto& l : limits_) {
         std::fill(c.impulses.begin(), c.impulses.end(), spatial::Vec6::Zero());
         addJointImpulse(c, l.joint, 1.0);
-        c.adaptive->dca().impulseResponse(c.q, c.impulses, c.selection.rigid, c.dqd);
+        impulseResponse(c);
         l.invMass = l.compliance = c.dqd[l.joint];
     }
     velocities(c, c.qd);
@@ -371,7 +411,7 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
             cp.delta = std::max(-cp.lambda, viol / (cp.compliance * perPiece[cp.piece]));
             if (cp.delta == 0) continue;
             cp.lambda += cp.delta;
-            auto& J = c.impulses[cp.link + 1];  // body = link + 1, at the link origin
+            auto& J = c.impulses[c.body(cp.link)];  // at the link origin
             J.head<3>() += cp.lever.cross(cp.normal * cp.delta);
             J.tail<3>() += cp.normal * cp.delta;
             any = true;
@@ -381,7 +421,7 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
             l.v = l.sign * c.qd[l.joint];
             const double viol = l.target - l.v;
             // In the contacts' units: the speed it gives the child link's far end (a slider's: itself).
-            worst = std::max(worst, viol * (c.model.links[l.joint].joint == JointType::Revolute ? c.length[l.joint] : 1.0));
+            worst = std::max(worst, viol * (c.model.links[l.joint].joint == JointType::Revolute ? c.length[c.childLink(l.joint)] : 1.0));
             l.delta = std::max(-l.lambda, viol / l.compliance);
             if (l.delta == 0) continue;
             l.lambda += l.delta;
@@ -389,9 +429,10 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
             any = true;
         }
         if (worst <= tolerance || !any) break;
-        c.adaptive->dca().impulseResponse(c.q, c.impulses, c.selection.rigid, c.dqd);
+        impulseResponse(c);
         for (int j = 0; j < c.model.dof(); ++j)
             if (c.selection.active[j]) c.qd[j] += c.dqd[j];
+        if (c.freeBase) c.baseState.twist += c.dTwist;
         velocities(c, c.qd);
         // Secant estimate of each contact's compliance, from the response just measured (it
         // includes its neighbours' pushes, so it errs on the side of smaller steps), never above
@@ -425,10 +466,10 @@ void ChainDynamics::estimateDamping(const sdk::RunState& state, const sdk::Force
     std::fill(probeWrenches_.begin(), probeWrenches_.end(), sdk::Wrench{});
     forces.evaluate(probe_, probeWrenches_);
     for (auto& c : chains_)
-        for (int i = 0; i < c.model.dof(); ++i) {
+        for (int i = 0; i < c.links(); ++i) {
             const int b = c.bodies[i];
-            c.damping[i + 1] = std::max(0.0, -(probeWrenches_[b].force - wrenches_[b].force).dot(e) / delta);
-            c.angularDamping[i + 1] = std::max(0.0, -(probeWrenches_[b].torque - wrenches_[b].torque).dot(e) / delta);
+            c.damping[c.body(i)] = std::max(0.0, -(probeWrenches_[b].force - wrenches_[b].force).dot(e) / delta);
+            c.angularDamping[c.body(i)] = std::max(0.0, -(probeWrenches_[b].torque - wrenches_[b].torque).dot(e) / delta);
         }
 }
 
@@ -438,18 +479,19 @@ void ChainDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, do
     if (o_.implicitDamping) estimateDamping(state, forces);
     for (auto& c : chains_) {
         if (o_.implicitDamping) {  // backward Euler in the soft forces' damping: added inertia h D
-            for (std::size_t b = 1; b < c.damping.size(); ++b) c.addedMass[b] = h * c.damping[b], c.addedRot[b] = h * c.angularDamping[b];
+            for (std::size_t b = c.freeBase ? 0 : 1; b < c.damping.size(); ++b) c.addedMass[b] = h * c.damping[b], c.addedRot[b] = h * c.angularDamping[b];
             c.adaptive->dca().setAddedInertia(c.addedMass, c.addedRot);
         }
         const int n = c.model.dof();
         const Eigen::Matrix3d Rt = c.base.orientation.conjugate().toRotationMatrix();
-        // Link wrenches (world, at the com) as spatial forces at the link origins (model frame).
-        for (int i = 0; i < n; ++i) {
+        // Link wrenches (world, at the com) as spatial forces at the link origins (model frame);
+        // a free head's at the base origin (fext[0]).
+        for (int i = 0; i < c.links(); ++i) {
             const sdk::Wrench& w = wrenches_[c.bodies[i]];
             const Eigen::Vector3d f = Rt * w.force;
-            const Eigen::Vector3d com = c.frames[i].linear() * c.model.links[i].com;
-            c.fext[i + 1].head<3>() = Rt * w.torque + com.cross(f);
-            c.fext[i + 1].tail<3>() = f;
+            const Eigen::Vector3d com = c.frames[i].linear() * c.com(i);
+            c.fext[c.body(i)].head<3>() = Rt * w.torque + com.cross(f);
+            c.fext[c.body(i)].tail<3>() = f;
         }
         // Joint damping, implicit: armature h c with tau = -c qdot (see Dca::setArmature).
         c.tau = -o_.jointDamping * c.qd;
@@ -459,7 +501,17 @@ void ChainDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, do
         }
         selectJoints(c);
         lockJoints(c);
-        c.adaptive->reducedAccelerations(c.q, c.qd, c.tau, c.selection, c.qdd, &c.fext);
+        if (c.freeBase) {
+            // Semi-implicit Euler for the base too: w += h dw/dt, v_o += h (classical
+            // acceleration of the origin = baseAcc.tail + w x v_o, Dca::forwardDynamics).
+            c.adaptive->dca().forwardDynamics(c.baseState, c.q, c.qd, c.tau, c.selection.rigid, c.fext, c.qdd, c.baseAcc);
+            auto& t = c.baseState.twist;
+            const Eigen::Vector3d vdot = c.baseAcc.tail<3>() + t.head<3>().cross(t.tail<3>());
+            t.head<3>() += h * c.baseAcc.head<3>();
+            t.tail<3>() += h * vdot;
+        } else {
+            c.adaptive->reducedAccelerations(c.q, c.qd, c.tau, c.selection, c.qdd, &c.fext);
+        }
         for (int j = 0; j < n; ++j)
             if (c.selection.active[j]) c.qd[j] += h * c.qdd[j];
         contacts_.clear();
@@ -473,6 +525,17 @@ void ChainDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, do
             if (!jt.limited || jt.type == sdk::JointType::Continuous) continue;
             // Position only: zeroing the rate here would jolt everything hanging on the joint.
             c.q[j] = std::clamp(c.q[j], jt.lower, jt.upper);
+        }
+        if (c.freeBase) {  // origin += h v_o; orientation by the exponential map of h w, renormalised
+            auto& b = c.baseState;
+            b.pose.translation() += h * b.twist.tail<3>();
+            const Eigen::Vector3d turn = h * b.twist.head<3>();
+            const double angle = turn.norm();
+            if (angle > 0) {
+                const Eigen::Quaterniond r = Eigen::Quaterniond(Eigen::AngleAxisd(angle, turn / angle)) *
+                                             Eigen::Quaterniond(b.pose.linear());
+                b.pose.linear() = r.normalized().toRotationMatrix();
+            }
         }
         positions(c);
         velocities(c, c.qd);
@@ -563,6 +626,12 @@ std::unique_ptr<sdk::Dynamics> ChainDynamicsProvider::create(const sdk::SceneMod
     o.feedAlwaysActive = params.getBool("feed_always_active");
     auto chains = ChainDynamics::buildChains(model, diag);
     if (diag.hasErrors()) return nullptr;
+    for (const auto& c : chains)
+        if (c.freeBase && o.adaptive != ChainDynamicsOptions::Adaptive::Off) {
+            diag.error("/adaptive", "robot \"" + model.robots[c.robot].name + "\" has a free base: adaptive dynamics ranks and "
+                                    "rigidifies joints only and cannot yet carry the base; use adaptive \"off\"");
+            return nullptr;
+        }
     return std::make_unique<ChainDynamics>(model, o, std::move(chains));
 }
 

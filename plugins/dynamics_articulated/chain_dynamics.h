@@ -1,7 +1,7 @@
 #pragma once
 
 // The "articulated" dynamics provider (SPEC §3): robots of type "chain" — serial chains of rigid
-// links on 1-DOF joints from a fixed base — in reduced coordinates, advanced by Featherstone's
+// links on 1-DOF joints from a fixed or a free base — in reduced coordinates, advanced by Featherstone's
 // DCA, full or adaptive (Redon), with contacts and joint limits handled here rather than by the
 // hard-constraint solver (a link moved on its own would tear the chain).
 //
@@ -29,6 +29,23 @@
 //     (its position only);
 //  6. link poses and velocities from forward kinematics into the run state, q/qdot into the
 //     robot state.
+//
+// Free base (the study's `free_base`: link 0, the head, has no joint): the model's base is link
+// 0's body, its model links are links 1..n-1 (dof j = SceneModel joint `joints[j]`, between
+// links j and j+1). The base state (BaseState: pose of the head's frame in the model frame, and
+// twist [w; v_o] on model axes, v_o the velocity of its origin) is kept in ChainRobot::baseState
+// next to q/qd. Steps 3 and 4 use Dca's BaseState overloads (the head's own forces, gravity,
+// contacts and joint impulses on it move the base), and the base is integrated like the joints,
+// semi-implicit Euler: w += h dw/dt, v_o += h a_o (a_o = classical acceleration of the origin),
+// then origin += h v_o and orientation = exp(h w) R, renormalised. Adaptive modes are refused for
+// it (create() errs at /adaptive): AdaptiveDynamics has no base-state metrics yet.
+//
+// Run-state layout: bodies[link i].pose/velocities = every link's (link 0 = the head = the base
+// pose; linear velocity at each link's centre of mass) in both cases; robots[r].q, qd = the
+// joint positions and rates, one per robot joint (n with a fixed base, n-1 with a free one), so
+// that the host and constraints read them as reduced coordinates; a free base's pose and twist
+// are read from link 0's body state (its pose; angular velocity w; v_o = linear velocity - w x
+// (R com)).
 
 #include "adaptive.h"
 #include "chain_model.h"
@@ -62,9 +79,22 @@ struct ChainDynamicsOptions {
 struct ChainRobot {
     int robot = -1;
     std::vector<int> bodies;  ///< link i's body
-    std::vector<int> joints;  ///< SceneModel joint of link i
-    sdk::Pose base;           ///< world pose of the model frame (joint 0's origin)
+    std::vector<int> joints;  ///< SceneModel joint of dof j (= of link j, or of link j+1 with a free base)
+    sdk::Pose base;           ///< world pose of the model frame (joint 0's origin; a free head's starting pose)
     ChainModel model;         ///< in the model frame
+    bool freeBase = false;    ///< link 0 is the model's free base (no joint), links 1.. its model links
+    BaseState baseState;      ///< free base: head pose in the model frame, twist [w; v_o] (model axes)
+    spatial::Vec6 baseAcc = spatial::Vec6::Zero(), dTwist = spatial::Vec6::Zero();  ///< free base scratch
+    int links() const { return int(bodies.size()); }
+    /// DCA body of link i (body 0 is the world for a fixed base, the head for a free one).
+    int body(int link) const { return freeBase ? link : link + 1; }
+    /// dof moving link i (-1: the free head), and the link dof j moves.
+    int dofOf(int link) const { return freeBase ? link - 1 : link; }
+    int childLink(int dof) const { return freeBase ? dof + 1 : dof; }
+    /// Centre of mass of link i in its frame.
+    const Eigen::Vector3d& com(int link) const {
+        return freeBase && link == 0 ? model.baseCom : model.links[dofOf(link)].com;
+    }
     std::unique_ptr<AdaptiveDynamics> adaptive;
     std::vector<double> length;  ///< axis segment of each link, m (from its joint along x)
     std::vector<double> shell;   ///< swept-sphere radius of each link, m
@@ -74,13 +104,13 @@ struct ChainRobot {
     std::vector<char> wasActive;  ///< active joints of the previous step
     Eigen::VectorXd q, qd, qdd, dqd, tau;
     std::vector<spatial::Vec6> fext, impulses;
-    std::vector<Eigen::Isometry3d> frames;  ///< model frame
-    std::vector<Eigen::Matrix3d> turn;      ///< Rot(axis_i, q_i), valid for qTurn[i]
+    std::vector<Eigen::Isometry3d> frames;  ///< per link, model frame
+    std::vector<Eigen::Matrix3d> turn;      ///< per dof, Rot(axis_i, q_i), valid for qTurn[i]
     std::vector<double> qTurn;
     std::vector<Eigen::Vector3d> w, v;      ///< angular velocity, velocity of each link origin (model frame)
     std::int64_t steps = 0;
     double armatureStep = 0;  ///< h the armature was set for
-    std::vector<double> damping, angularDamping;  ///< per body (index link + 1): -dF/dv, -dT/dw
+    std::vector<double> damping, angularDamping;  ///< per DCA body (body(link)): -dF/dv, -dT/dw
     std::vector<double> addedMass, addedRot;
 };
 
@@ -119,6 +149,8 @@ private:
     void findContacts(ChainRobot& c, const sdk::RunState& state, double h);
     void findLimits(ChainRobot& c, double h);
     static void addJointImpulse(ChainRobot& c, int joint, double mu);
+    /// c.dqd (and c.dTwist for a free base) from c.impulses on the hybrid body.
+    static void impulseResponse(ChainRobot& c);
     void solveContacts(ChainRobot& c, double h);
     void writeState(ChainRobot& c, sdk::RunState& state) const;
 

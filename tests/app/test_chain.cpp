@@ -2,13 +2,15 @@
 // follow their joint coordinates exactly and stay joined, the provider integrates exactly as the
 // core DCA does, contacts keep links out of an obstacle, joint limits hold under forcing,
 // adaptive dynamics moves only its active joints, runs repeat bit for bit, and bad chain
-// parameters are errors at their place.
+// parameters are errors at their place. A free-base chain (its head a free body) keeps its
+// momentum under internal torques, falls freely and lands without penetrating, and verifies.
 
 #include "chain_model.h"
 #include "dca.h"
 #include "run_study.h"
 #include "engine/components.h"
 #include "study/study_loader.h"
+#include "verify/verifier.h"
 
 #include <gtest/gtest.h>
 
@@ -246,6 +248,173 @@ TEST_F(Chain, BadChainParametersAreErrorsAtTheirPlace) {
     sdk::Diagnostics diag;
     EXPECT_FALSE(app::createComponents(*v.model, *registry_, diag));
     EXPECT_NE(diag.format().find("/components/dynamics/active_joints"), std::string::npos) << diag.format();
+}
+
+// Mass-weighted centre of mass of a robot's links in a recorded state.
+sdk::Vec3 centreOfMass(const sdk::SceneModel& m, const app::TrajectoryState& st, double* total = nullptr) {
+    sdk::Vec3 c = sdk::Vec3::Zero();
+    double mass = 0;
+    for (int b : m.robots[0].bodies) {
+        c += m.bodies[b].mass * st.poses[b].transformPoint(m.bodies[b].centerOfMass);
+        mass += m.bodies[b].mass;
+    }
+    if (total) *total = mass;
+    return c / mass;
+}
+
+nlohmann::json freeChain(int links) {
+    nlohmann::json robot = {{"name", "snake"},
+                            {"chain", {{"links", links}, {"link_length", kLength}, {"radius", kRadius}, {"link_mass", kMass},
+                                       {"free_base", true}}},
+                            {"goal", {{"position", {50, 0, 0}}}}};
+    return robot;
+}
+
+TEST_F(Chain, AFreeBaseChainKeepsItsMomentumUnderInternalTorques) {
+    // Torsion springs towards 0.5 rad bend every joint of a straight, resting chain in zero
+    // gravity: only internal torque pairs act (no external force), so the total linear momentum
+    // stays 0 and the centre of mass stays where it was. A head that did not take the joints'
+    // reactions (a fixed base) would let the centre of mass swing by centimetres.
+    const int n = 8, steps = 400;
+    const double h = 1e-3;
+    auto s = load(freeChain(n), {{"name", "articulated"}},
+                  nlohmann::json::array({{{"type", "torsion_springs"}, {"robot", "snake"}, {"stiffness", 5e-4},
+                                          {"damping", 0.0}, {"rest", {0.5}}}}),
+                  nlohmann::json::array(), steps, h);
+    ASSERT_TRUE(s.ok()) << s.diagnostics.format();
+    const sdk::SceneModel& m = *s.model;
+    ASSERT_EQ(m.robots[0].bodies.size(), std::size_t(n));
+    ASSERT_EQ(m.robots[0].joints.size(), std::size_t(n - 1));
+    const auto r = run(m);
+    const auto& st = r.trajectory.states;
+    ASSERT_EQ(st.size(), std::size_t(steps + 1));
+    // Semi-implicit Euler with exact accelerations (momentum rate 0) moves the joints and the
+    // head by h u_{k+1}, but the links' centres of mass X_i are nonlinear in them:
+    //   X_i(k+1) - X_i(k) = h J_i u_{k+1} + (h^2/2) c_i + O(h^3),
+    // c_i the velocity-product (centripetal) acceleration of link i, at most about its whole
+    // acceleration: h^2 |c_i| <~ 2 |X_i(k+1) - 2 X_i(k) + X_i(k-1)| =: 2 |D2_i|. So per step the
+    // centre of mass moves h P/M plus at most sum m_i |D2_i| / M (P starts at 0: bound boundX,
+    // summed over the steps). The true momentum J(x) u changes per step by the O(h^2) terms of
+    // J(x_{k+1}) - J(x_k) along u (the links' jerk: h^2 |d^3 X_i/dt^3| ~ |D3_i| / h, D3 the third
+    // difference; factor 1 for the 1/2 of the Taylor term plus the joint accelerations' share),
+    // summed over the steps; the momentum read from the recorded positions, M (C_{k+1} - C_k)/h,
+    // adds the current chord term (h/2) sum m_i |c_i| <= sum m_i |D2_i| / h. Round-off:
+    // positions ~0.4 m, eps 2e-16, / h: 1e-12.
+    double M = 0;
+    const sdk::Vec3 c0 = centreOfMass(m, st[0], &M);
+    auto com = [&](int b, std::size_t k) { return st[k].poses[b].transformPoint(m.bodies[b].centerOfMass); };
+    double boundX = 0, driftP = 0, worstX = 0, worstP = 0, bend = 0;
+    for (std::size_t k = 1; k + 1 < st.size(); ++k) {
+        double chord = 0;
+        for (int b : m.robots[0].bodies) {
+            const double d2 = (com(b, k + 1) - 2 * com(b, k) + com(b, k - 1)).norm();
+            boundX += 2 * m.bodies[b].mass / M * d2;
+            chord += m.bodies[b].mass * d2 / h;
+            if (k >= 2)
+                driftP += m.bodies[b].mass / h * (com(b, k + 1) - 3 * com(b, k) + 3 * com(b, k - 1) - com(b, k - 2)).norm();
+        }
+        const double dx = (centreOfMass(m, st[k + 1]) - c0).norm();
+        const double p = M * (centreOfMass(m, st[k + 1]) - centreOfMass(m, st[k])).norm() / h;
+        EXPECT_LE(dx, boundX + 1e-12) << "step " << k;
+        EXPECT_LE(p, driftP + chord + 1e-12) << "step " << k;
+        worstX = std::max(worstX, dx);
+        worstP = std::max(worstP, p);
+        for (double q : st[k + 1].joints) bend = std::max(bend, std::abs(q));
+    }
+    // It moved a lot (not a vacuous bound): joints beyond 0.3 rad, the links' centres by
+    // centimetres, while the bound on the centre of mass stays millimetres.
+    EXPECT_GT(bend, 0.3);
+    double swing = 0;
+    for (int b : m.robots[0].bodies) swing = std::max(swing, (com(b, st.size() - 1) - com(b, 0)).norm());
+    EXPECT_GT(swing, 5e-3);
+    EXPECT_LT(boundX, 0.1 * swing) << "worst " << worstX;
+    // The momentum scale it is judged against: the links' own, M * (swing / run time).
+    EXPECT_LT(worstP, 0.02 * M * swing / (steps * h)) << "bound " << driftP;
+}
+
+TEST_F(Chain, AFreeBaseChainFallsFreelyLandsOnTheFloorAndVerifies) {
+    // The 10-link free chain (axis at z = 0) falls onto a box floor whose top is at z = -0.03.
+    const int n = 10, steps = 700;
+    const double top = -0.03, h = 1e-3, g = 9.81;
+    std::ofstream(dir_ / "floor.shape.json") << R"({"protoplan_shape": 1, "parts": [{"box": {"size": [2, 1, 0.1]}}]})";
+    const nlohmann::json floor = {{"name", "floor"}, {"mesh", (dir_ / "floor.shape.json").string()},
+                                  {"pose", {{"position", {0.2, 0, top - 0.05}}}}};
+    auto s = load(freeChain(n), {{"name", "articulated"}, {"gravity", {0, 0, -g}}, {"joint_damping", 1e-4}},
+                  nlohmann::json::array(), nlohmann::json::array({floor}), steps, h);
+    ASSERT_TRUE(s.ok()) << s.diagnostics.format();
+    const sdk::SceneModel& m = *s.model;
+    const auto r = run(m);
+    const auto& st = r.trajectory.states;
+    ASSERT_EQ(st.size(), std::size_t(steps + 1));
+    // Free fall until the shells come within one step's approach of the floor: a straight chain
+    // in uniform gravity has qddot = 0 and every link accelerates at g, and semi-implicit Euler
+    // is exact for a constant acceleration: z_{k+1} - 2 z_k + z_{k-1} = -g h^2 (9.8e-6 m), x and
+    // y second differences 0; round-off of z ~ 0.03 m and of the DCA's accelerations ~ 1e-15:
+    // 1e-12. Judged while every axis point is more than two radii above the top (the shell is
+    // 1.118 r, the step's approach < 1 mm).
+    int freeSteps = 0;
+    double lowest = 1e9;
+    for (std::size_t k = 1; k + 1 < st.size(); ++k) {
+        double low = 1e9;
+        for (int i = 0; i < n; ++i)
+            for (double x : {0.0, kLength}) low = std::min(low, st[k + 1].poses[i].transformPoint({x, 0, 0}).z());
+        if (low < top + 2 * kRadius) break;
+        ++freeSteps;
+        for (int i = 0; i < n; ++i) {
+            const sdk::Vec3 d2 = st[k + 1].poses[i].position - 2 * st[k].poses[i].position + st[k - 1].poses[i].position;
+            EXPECT_NEAR(d2.z(), -g * h * h, 1e-12) << "link " << i << " step " << k;
+            EXPECT_NEAR(d2.x(), 0, 1e-12);
+            EXPECT_NEAR(d2.y(), 0, 1e-12);
+        }
+    }
+    // sqrt(2 (0.03 - 0.01) / g) = 64 ms of fall before that band.
+    EXPECT_GE(freeSteps, 55);
+    for (const auto& state : st)
+        for (int i = 0; i < n; ++i)
+            for (double x : {0.0, kLength}) lowest = std::min(lowest, state.poses[i].transformPoint({x, 0, 0}).z());
+    // Never into the floor (as for a fixed base: the shell, 1.118 r, keeps the mesh out) ...
+    EXPECT_GE(lowest - kRadius, top - 1e-6) << "lowest axis point " << lowest;
+    // ... and it lies on it at the end: every link's middle within its shell (+1 mm) of the top.
+    for (int i = 0; i < n; ++i)
+        EXPECT_LE(st.back().poses[i].transformPoint({kLength / 2, 0, 0}).z(), top + 1.2 * kRadius + 1e-3) << "link " << i;
+    EXPECT_GT(r.contactSteps, 0);
+    // verify: every state and the motion between them (the head rigidly, the links through their
+    // joints) free of the floor.
+    sdk::Diagnostics diag;
+    const auto* provider = registry_->get<sdk::CollisionProvider>(sdk::ProviderKind::Collision, m.collision.name);
+    ASSERT_TRUE(provider);
+    auto world = provider->createWorld(m, m.collision.params, diag);
+    ASSERT_TRUE(world) << diag.format();
+    // A 0.1 mm resolution (the default, a tenth of the 1 cm link diameter, exceeds a step's
+    // motion) makes it sample between the states, through ChainInterpolation.
+    app::VerifyOptions vo;
+    vo.resolution = 1e-4;
+    const auto rep = app::verifyTrajectory(m, r.trajectory, *world, vo);
+    ASSERT_TRUE(rep.errors.empty()) << rep.errors.front();
+    EXPECT_TRUE(rep.violations.empty()) << rep.violations.size() << " violations, first: " << rep.violations.front();
+    EXPECT_GT(rep.samples, st.size() + 100);  // 910 samples for 701 states
+}
+
+TEST_F(Chain, AFreeBaseHasNoFirstJointAndRefusesAFeedAndAdaptiveDynamics) {
+    auto ok = load(freeChain(4), {{"name", "articulated"}});
+    ASSERT_TRUE(ok.ok()) << ok.diagnostics.format();
+    ASSERT_EQ(ok.model->robots[0].bodies.size(), 4u);
+    ASSERT_EQ(ok.model->robots[0].joints.size(), 3u);
+    EXPECT_EQ(ok.model->joints[ok.model->robots[0].joints[0]].name, "snake/joint_1");
+    EXPECT_EQ(ok.model->joints[ok.model->robots[0].joints[0]].parent, ok.model->robots[0].bodies[0]);
+    // A feed needs joint 0: an error at the insertion.
+    nlohmann::json fed = freeChain(4);
+    fed["chain"]["insertion"] = 0.3;
+    auto s = load(fed, {{"name", "articulated"}});
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.diagnostics.format().find("/scene/robots/0/chain/insertion"), std::string::npos) << s.diagnostics.format();
+    EXPECT_NE(s.diagnostics.format().find("free base"), std::string::npos) << s.diagnostics.format();
+    // Adaptive dynamics cannot carry the base yet: an error at the dynamics' parameter.
+    auto a = load(freeChain(4), {{"name", "articulated"}, {"adaptive", "threshold"}, {"epsilon", 1e-3}});
+    ASSERT_TRUE(a.ok()) << a.diagnostics.format();
+    sdk::Diagnostics diag;
+    EXPECT_FALSE(app::createComponents(*a.model, *registry_, diag));
+    EXPECT_NE(diag.format().find("/components/dynamics/adaptive"), std::string::npos) << diag.format();
 }
 
 }  // namespace
