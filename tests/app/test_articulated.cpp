@@ -24,19 +24,9 @@ const std::string kUrdf = std::string(PROTOPLAN_TEST_DATA_DIR) + "/urdf/";
 // shoulder 0.1 m above the base link's frame; limits shoulder [-2, 2], elbow [-2.5, 2.5].
 constexpr double kL1 = 0.4, kL2 = 0.3, kShoulderHeight = 0.1;
 
-class Articulated : public ::testing::Test {
+class Articulated : public testing_support::StudyTest {
 protected:
-    static void SetUpTestSuite() {
-        registry_ = new app::PluginRegistry;
-        registry_->loadDirectories({PROTOPLAN_PLUGIN_DIR});
-    }
-    static void TearDownTestSuite() { delete registry_; }
-
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() / ("protoplan_articulated_" + std::to_string(::getpid()));
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
+    Articulated() : StudyTest("articulated") {}
 
     app::LoadedStudy load(const nlohmann::json& robot, const nlohmann::json& constraints = nlohmann::json::array(),
                           std::int64_t maxSteps = 4000) {
@@ -73,11 +63,7 @@ protected:
                sdk::Vec3(kL1 * std::cos(a) + kL2 * std::cos(b), kL1 * std::sin(a) + kL2 * std::sin(b), 0);
     }
 
-    static app::PluginRegistry* registry_;
-    fs::path dir_;
 };
-
-app::PluginRegistry* Articulated::registry_ = nullptr;
 
 int jointIndex(const sdk::SceneModel& m, const std::string& name) {
     for (std::size_t k = 0; k < m.joints.size(); ++k)

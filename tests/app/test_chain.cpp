@@ -27,19 +27,9 @@ namespace da = protoplan::plugins::dynamics_articulated;
 
 constexpr double kLength = 0.05, kRadius = 0.005, kMass = 0.02;
 
-class Chain : public ::testing::Test {
+class Chain : public testing_support::StudyTest {
 protected:
-    static void SetUpTestSuite() {
-        registry_ = new app::PluginRegistry;
-        registry_->loadDirectories({PROTOPLAN_PLUGIN_DIR});
-    }
-    static void TearDownTestSuite() { delete registry_; }
-
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() / ("protoplan_chain_" + std::to_string(::getpid()));
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
+    Chain() : StudyTest("chain") {}
 
     // A chain of `links` along +x from the origin (or `base`), goal far away unless given.
     static nlohmann::json chain(int links, double bendLimitDeg = 0, const nlohmann::json& goal = {{"position", {50, 0, 0}}}) {
@@ -74,11 +64,7 @@ protected:
         return m;
     }
 
-    static app::PluginRegistry* registry_;
-    fs::path dir_;
 };
-
-app::PluginRegistry* Chain::registry_ = nullptr;
 
 double poseDistance(const sdk::Pose& a, const Eigen::Isometry3d& b) {
     return (a.position - b.translation()).norm() + sdk::angleBetween(a.orientation, sdk::Quat(b.linear()));

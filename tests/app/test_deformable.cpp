@@ -23,24 +23,18 @@ namespace {
 using namespace protoplan;
 namespace fs = std::filesystem;
 
-class Deformable : public ::testing::Test {
+class Deformable : public testing_support::StudyTest {
 protected:
-    static void SetUpTestSuite() {
-        registry_ = new app::PluginRegistry;
-        registry_->loadDirectories({PROTOPLAN_PLUGIN_DIR});
-    }
-    static void TearDownTestSuite() { delete registry_; }
+    Deformable() : StudyTest("deformable") {}
 
     void SetUp() override {
-        dir_ = fs::temp_directory_path() / ("protoplan_deformable_" + std::to_string(::getpid()));
-        fs::create_directories(dir_);
+        StudyTest::SetUp();
         std::ofstream(dir_ / "ball.shape.json") << R"({"protoplan_shape": 1, "parts": [{"sphere": {"radius": 0.05, "subdivisions": 2}}]})";
         // A 20 x 20 cm plate, 2 cm thick, facing x, with an 8 cm hole: smaller than the 10 cm ball.
         std::ofstream(dir_ / "plate.shape.json")
             << R"({"protoplan_shape": 1, "parts": [{"plate_with_hole": {"size": [0.2, 0.2], "thickness": 0.02,)"
                R"( "hole_radius": 0.04, "segments": 64}, "position": [0.15, 0, 0], "rpy_deg": [0, 90, 0]}]})";
     }
-    void TearDown() override { fs::remove_all(dir_); }
 
     static nlohmann::json ballStudy(const nlohmann::json& options = {{"stiffness", 3}, {"bending_stiffness", 0.3}}) {
         return {
@@ -72,11 +66,7 @@ protected:
         return app::loadStudy(file.string(), *registry_);
     }
 
-    static app::PluginRegistry* registry_;
-    fs::path dir_;
 };
-
-app::PluginRegistry* Deformable::registry_ = nullptr;
 
 std::unique_ptr<sdk::CollisionWorld> world(const sdk::SceneModel& model, const app::PluginRegistry& registry) {
     sdk::Diagnostics diag;

@@ -22,18 +22,9 @@ namespace fs = std::filesystem;
 constexpr double kLength = 0.05, kRadius = 0.005;
 constexpr int kLinks = 10;
 
-class RouteQuality : public ::testing::Test {
+class RouteQuality : public testing_support::StudyTest {
 protected:
-    static void SetUpTestSuite() {
-        registry_ = new app::PluginRegistry;
-        registry_->loadDirectories({PROTOPLAN_PLUGIN_DIR});
-    }
-    static void TearDownTestSuite() { delete registry_; }
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() / ("protoplan_route_" + std::to_string(::getpid()));
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
+    RouteQuality() : StudyTest("route") {}
 
     // A 10-link chain along +x whose axis lies 2 mm + radius above a floor (top face z = 0),
     // bends limited to 30°.
@@ -64,11 +55,7 @@ protected:
         return p;
     }
 
-    static app::PluginRegistry* registry_;
-    fs::path dir_;
 };
-
-app::PluginRegistry* RouteQuality::registry_ = nullptr;
 
 TEST_F(RouteQuality, SupportedLengthGapAndSpansOfAChainWithALiftedTail) {
     auto s = load();
