@@ -1,6 +1,7 @@
 #include "adaptive.h"
 
 #include <queue>
+#include <stdexcept>
 #include <utility>
 
 namespace protoplan::plugins::dynamics_articulated {
@@ -11,10 +12,19 @@ AdaptiveDynamics::AdaptiveDynamics(const ChainModel& model) : dca_(model) {
 }
 
 void AdaptiveDynamics::computeMetrics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
-                                      const Eigen::VectorXd& tau, const std::vector<spatial::Vec6>* fext) {
-    // Exact metrics by a full pass (see header: not Redon's force-based evaluation).
-    if (fext) dca_.forwardDynamics(q, qdot, tau, {}, *fext, full_);
-    else dca_.forwardDynamics(q, qdot, tau, {}, full_);
+                                      const Eigen::VectorXd& tau, const std::vector<spatial::Vec6>* fext,
+                                      const BaseState* base) {
+    // Exact metrics by a full pass (see header: not Redon's force-based evaluation). A free base
+    // is simulated whatever the selection: only the joints are ranked.
+    if (dca_.model().freeBase) {
+        if (!base) throw std::invalid_argument("AdaptiveDynamics::computeMetrics: a free-base model needs its base state");
+        static const std::vector<spatial::Vec6> none;
+        dca_.forwardDynamics(*base, q, qdot, tau, {}, fext ? *fext : none, full_, baseAcc_);
+    } else if (fext) {
+        dca_.forwardDynamics(q, qdot, tau, {}, *fext, full_);
+    } else {
+        dca_.forwardDynamics(q, qdot, tau, {}, full_);
+    }
     const auto& nodes = dca_.nodes();
     // Children come after their parent in nodes(), so a reverse sweep is bottom-up.
     for (int i = static_cast<int>(nodes.size()) - 1; i >= 0; --i) {

@@ -56,8 +56,9 @@ public:
 
     /// Fills the metrics for the state (one full DCA pass).
     /// `fext` (optional): external spatial forces per body, as Dca::forwardDynamics takes them.
+    /// `base`: the base state of a free-base model (required for one, ignored otherwise).
     void computeMetrics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
-                        const std::vector<spatial::Vec6>* fext = nullptr);
+                        const std::vector<spatial::Vec6>* fext = nullptr, const BaseState* base = nullptr);
     /// Active joints from the current metrics.
     Selection select(const Options& options) const;
     /// qddot of the reduced chain (inactive joints locked; they must have qdot = 0).
@@ -77,6 +78,7 @@ private:
     Dca dca_;
     std::vector<double> A_, V_;
     Eigen::VectorXd full_, reduced_;
+    spatial::Vec6 baseAcc_ = spatial::Vec6::Zero();  // free base: the full pass's, unused
 };
 
 }  // namespace protoplan::plugins::dynamics_articulated

@@ -245,7 +245,7 @@ void ChainDynamics::selectJoints(ChainRobot& c) {
     if (o_.feedAlwaysActive)
         for (int j = 0; j < n; ++j)
             if (c.model.links[j].joint == JointType::Prismatic) ao.alwaysActive.push_back(j);
-    c.adaptive->computeMetrics(c.q, c.qd, c.tau, &c.fext);
+    c.adaptive->computeMetrics(c.q, c.qd, c.tau, &c.fext, c.freeBase ? &c.baseState : nullptr);
     c.selection = c.adaptive->select(ao);
 }
 
@@ -298,18 +298,22 @@ void ChainDynamics::lockJoints(ChainRobot& c) {
     std::vector<int> leaving;
     for (int j = 0; j < n; ++j)
         if (!c.selection.active[j] && c.qd[j] != 0) leaving.push_back(j);
-    // (A free-base chain runs with every joint active: nothing leaves, see create().)
-    if (!c.freeBase && !leaving.empty() && !c.wasActive.empty() && leaving.size() <= 256) {
+    if (!leaving.empty() && !c.wasActive.empty() && leaving.size() <= 256) {
         const auto& nodes = c.adaptive->dca().nodes();
         std::vector<char> rigid(nodes.size(), 0);
         for (std::size_t i = 0; i < nodes.size(); ++i)
             rigid[i] = !nodes[i].leaf() && !c.selection.active[nodes[i].joint] && !c.wasActive[nodes[i].joint];
         const int m = int(leaving.size());
-        Eigen::MatrixXd cols(n, m);
+        Eigen::MatrixXd cols(n, m), twists(6, c.freeBase ? m : 0);  // joint rates and (free base) base twist per unit impulse
         for (int k = 0; k < m; ++k) {
             std::fill(c.impulses.begin(), c.impulses.end(), spatial::Vec6::Zero());
             addJointImpulse(c, leaving[k], 1.0);
-            c.adaptive->dca().impulseResponse(c.q, c.impulses, rigid, c.dqd);
+            if (c.freeBase) {
+                c.adaptive->dca().impulseResponse(c.baseState.pose, c.q, c.impulses, rigid, c.dqd, c.dTwist);
+                twists.col(k) = c.dTwist;
+            } else {
+                c.adaptive->dca().impulseResponse(c.q, c.impulses, rigid, c.dqd);
+            }
             cols.col(k) = c.dqd;
         }
         Eigen::MatrixXd G(m, m);
@@ -319,7 +323,10 @@ void ChainDynamics::lockJoints(ChainRobot& c) {
             for (int k = 0; k < m; ++k) G(i, k) = cols(leaving[i], k);
         }
         const Eigen::VectorXd mu = G.ldlt().solve(-rate);
-        if (mu.allFinite()) c.qd += cols * mu;
+        if (mu.allFinite()) {
+            c.qd += cols * mu;
+            if (c.freeBase) c.baseState.twist += twists * mu;  // the lock's joint impulses move the head too
+        }
     }
     for (int j = 0; j < n; ++j)
         if (!c.selection.active[j]) c.qd[j] = 0;
@@ -626,12 +633,6 @@ std::unique_ptr<sdk::Dynamics> ChainDynamicsProvider::create(const sdk::SceneMod
     o.feedAlwaysActive = params.getBool("feed_always_active");
     auto chains = ChainDynamics::buildChains(model, diag);
     if (diag.hasErrors()) return nullptr;
-    for (const auto& c : chains)
-        if (c.freeBase && o.adaptive != ChainDynamicsOptions::Adaptive::Off) {
-            diag.error("/adaptive", "robot \"" + model.robots[c.robot].name + "\" has a free base: adaptive dynamics ranks and "
-                                    "rigidifies joints only and cannot yet carry the base; use adaptive \"off\"");
-            return nullptr;
-        }
     return std::make_unique<ChainDynamics>(model, o, std::move(chains));
 }
 

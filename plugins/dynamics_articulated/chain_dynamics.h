@@ -37,8 +37,9 @@
 // next to q/qd. Steps 3 and 4 use Dca's BaseState overloads (the head's own forces, gravity,
 // contacts and joint impulses on it move the base), and the base is integrated like the joints,
 // semi-implicit Euler: w += h dw/dt, v_o += h a_o (a_o = classical acceleration of the origin),
-// then origin += h v_o and orientation = exp(h w) R, renormalised. Adaptive modes are refused for
-// it (create() errs at /adaptive): AdaptiveDynamics has no base-state metrics yet.
+// then origin += h v_o and orientation = exp(h w) R, renormalised. Adaptive modes rank and lock
+// the joints only: the metrics come from the BaseState pass, the base is always simulated, and
+// a leaving joint's inelastic lock impulses change the base twist too.
 //
 // Run-state layout: bodies[link i].pose/velocities = every link's (link 0 = the head = the base
 // pose; linear velocity at each link's centre of mass) in both cases; robots[r].q, qd = the

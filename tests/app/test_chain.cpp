@@ -56,6 +56,7 @@ protected:
     }
 
     static app::RunResult run(const sdk::SceneModel& model) { return testing_support::runStudy(model, *registry_); }
+    void expectMomentumKept(const nlohmann::json& dynamics);
 
     // The chain model the compiler describes: link i at the tip of link i-1, hinges about
     // alternating z and y.
@@ -256,14 +257,16 @@ nlohmann::json freeChain(int links) {
     return robot;
 }
 
-TEST_F(Chain, AFreeBaseChainKeepsItsMomentumUnderInternalTorques) {
-    // Torsion springs towards 0.5 rad bend every joint of a straight, resting chain in zero
-    // gravity: only internal torque pairs act (no external force), so the total linear momentum
-    // stays 0 and the centre of mass stays where it was. A head that did not take the joints'
-    // reactions (a fixed base) would let the centre of mass swing by centimetres.
+// Torsion springs towards 0.5 rad bend every joint of a straight, resting chain in zero
+// gravity: only internal torque pairs act (no external force), so the total linear momentum
+// stays 0 and the centre of mass stays where it was. A head that did not take the joints'
+// reactions (a fixed base) would let the centre of mass swing by centimetres. `dynamics`: the
+// articulated provider's parameters (full DCA, or adaptive: joints locked by internal impulses,
+// which keep the momentum too).
+void Chain::expectMomentumKept(const nlohmann::json& dynamics) {
     const int n = 8, steps = 400;
     const double h = 1e-3;
-    auto s = load(freeChain(n), {{"name", "articulated"}},
+    auto s = load(freeChain(n), dynamics,
                   nlohmann::json::array({{{"type", "torsion_springs"}, {"robot", "snake"}, {"stiffness", 5e-4},
                                           {"damping", 0.0}, {"rest", {0.5}}}}),
                   nlohmann::json::array(), steps, h);
@@ -316,6 +319,38 @@ TEST_F(Chain, AFreeBaseChainKeepsItsMomentumUnderInternalTorques) {
     EXPECT_LT(boundX, 0.1 * swing) << "worst " << worstX;
     // The momentum scale it is judged against: the links' own, M * (swing / run time).
     EXPECT_LT(worstP, 0.02 * M * swing / (steps * h)) << "bound " << driftP;
+}
+
+TEST_F(Chain, AFreeBaseChainKeepsItsMomentumUnderInternalTorques) { expectMomentumKept({{"name", "articulated"}}); }
+
+TEST_F(Chain, AFreeBaseChainKeepsItsMomentumWithAdaptiveDynamics) {
+    // Joints taken until the acceleration left is below epsilon, re-selected every step: joints
+    // leave the active set (five times here), locked by inelastic joint impulses that move the
+    // head too (without the head's share the centre of mass leaves its bound from step 132).
+    expectMomentumKept({{"name", "articulated"}, {"adaptive", "threshold"}, {"epsilon", 1e-2}, {"reprioritize_every", 1}});
+}
+
+TEST_F(Chain, AFreeBaseChainWithEveryJointActiveRunsAsFullDca) {
+    // Adaptive with more active joints than the chain has selects them all and rigidifies
+    // nothing: the same run as full DCA, bit for bit (the metrics' extra pass changes no state).
+    const nlohmann::json springs = nlohmann::json::array(
+        {{{"type", "torsion_springs"}, {"robot", "snake"}, {"stiffness", 5e-4}, {"damping", 0.0}, {"rest", {0.5}}}});
+    auto full = load(freeChain(8), {{"name", "articulated"}, {"gravity", {0, 0, -9.81}}}, springs, nlohmann::json::array(), 200);
+    ASSERT_TRUE(full.ok()) << full.diagnostics.format();
+    const auto a = run(*full.model);
+    auto adaptive = load(freeChain(8),
+                         {{"name", "articulated"}, {"gravity", {0, 0, -9.81}}, {"adaptive", "count"}, {"active_joints", 100}},
+                         springs, nlohmann::json::array(), 200);
+    ASSERT_TRUE(adaptive.ok()) << adaptive.diagnostics.format();
+    const auto b = run(*adaptive.model);
+    ASSERT_EQ(a.trajectory.states.size(), b.trajectory.states.size());
+    for (std::size_t k = 0; k < a.trajectory.states.size(); ++k) {
+        ASSERT_EQ(a.trajectory.states[k].joints, b.trajectory.states[k].joints) << "state " << k;
+        for (std::size_t i = 0; i < a.trajectory.states[k].poses.size(); ++i) {
+            ASSERT_EQ(a.trajectory.states[k].poses[i].position, b.trajectory.states[k].poses[i].position) << k;
+            ASSERT_EQ(a.trajectory.states[k].poses[i].orientation.coeffs(), b.trajectory.states[k].poses[i].orientation.coeffs()) << k;
+        }
+    }
 }
 
 TEST_F(Chain, AFreeBaseChainFallsFreelyLandsOnTheFloorAndVerifies) {
@@ -381,7 +416,7 @@ TEST_F(Chain, AFreeBaseChainFallsFreelyLandsOnTheFloorAndVerifies) {
     EXPECT_GT(rep.samples, st.size() + 100);  // 910 samples for 701 states
 }
 
-TEST_F(Chain, AFreeBaseHasNoFirstJointAndRefusesAFeedAndAdaptiveDynamics) {
+TEST_F(Chain, AFreeBaseHasNoFirstJointAndRefusesAFeed) {
     auto ok = load(freeChain(4), {{"name", "articulated"}});
     ASSERT_TRUE(ok.ok()) << ok.diagnostics.format();
     ASSERT_EQ(ok.model->robots[0].bodies.size(), 4u);
@@ -395,12 +430,6 @@ TEST_F(Chain, AFreeBaseHasNoFirstJointAndRefusesAFeedAndAdaptiveDynamics) {
     ASSERT_FALSE(s.ok());
     EXPECT_NE(s.diagnostics.format().find("/scene/robots/0/chain/insertion"), std::string::npos) << s.diagnostics.format();
     EXPECT_NE(s.diagnostics.format().find("free base"), std::string::npos) << s.diagnostics.format();
-    // Adaptive dynamics cannot carry the base yet: an error at the dynamics' parameter.
-    auto a = load(freeChain(4), {{"name", "articulated"}, {"adaptive", "threshold"}, {"epsilon", 1e-3}});
-    ASSERT_TRUE(a.ok()) << a.diagnostics.format();
-    sdk::Diagnostics diag;
-    EXPECT_FALSE(app::createComponents(*a.model, *registry_, diag));
-    EXPECT_NE(diag.format().find("/components/dynamics/adaptive"), std::string::npos) << diag.format();
 }
 
 }  // namespace
