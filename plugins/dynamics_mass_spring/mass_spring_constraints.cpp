@@ -899,25 +899,40 @@ RobotSurface::Closest RobotSurface::closest(const Vec3& p, int hint) const {
     return best;
 }
 
+namespace {
+
+// Möller–Trumbore: where the line o + s dir meets triangle (a, b, c): s, the barycentric
+// coordinates u, v of b and c, and det = -dir · (b - a) x (c - a) (positive where the line
+// enters an outward-wound triangle). False when parallel or outside the triangle; s unchecked.
+struct LineHit {
+    double s = 0, u = 0, v = 0, det = 0;
+};
+bool lineTriangle(const Vec3& o, const Vec3& dir, const Vec3& a, const Vec3& b, const Vec3& c, LineHit& h) {
+    const Vec3 e1 = b - a, e2 = c - a;
+    const Vec3 pv = dir.cross(e2);
+    h.det = e1.dot(pv);
+    if (h.det == 0) return false;
+    const double inv = 1 / h.det;
+    const Vec3 tv = o - a;
+    h.u = tv.dot(pv) * inv;
+    if (h.u < 0 || h.u > 1) return false;
+    const Vec3 qv = tv.cross(e1);
+    h.v = dir.dot(qv) * inv;
+    if (h.v < 0 || h.u + h.v > 1) return false;
+    h.s = e2.dot(qv) * inv;
+    return true;
+}
+
+}  // namespace
+
 void RobotSurface::crossings(const Vec3& a, const Vec3& b, std::vector<Crossing>& out) const {
     out.clear();
     const Vec3 dir = b - a;
     tree_.query(segmentBox(a, b), [&](int t) {
         const auto& f = tri_[std::size_t(t)];
-        const Vec3 e1 = x_[f[1]] - x_[f[0]], e2 = x_[f[2]] - x_[f[0]];
-        const Vec3 pv = dir.cross(e2);
-        const double det = e1.dot(pv);  // = -dir · (e1 x e2): positive when entering
-        if (det == 0) return;
-        const double inv = 1 / det;
-        const Vec3 tv = a - x_[f[0]];
-        const double u = tv.dot(pv) * inv;
-        if (u < 0 || u > 1) return;
-        const Vec3 qv = tv.cross(e1);
-        const double v = dir.dot(qv) * inv;
-        if (v < 0 || u + v > 1) return;
-        const double s = e2.dot(qv) * inv;
-        if (s < 0 || s > 1) return;
-        out.push_back({s, t, det > 0});
+        LineHit h;
+        if (!lineTriangle(a, dir, x_[f[0]], x_[f[1]], x_[f[2]], h) || h.s < 0 || h.s > 1) return;
+        out.push_back({h.s, t, h.det > 0});
     });
     std::sort(out.begin(), out.end(), [](const Crossing& p, const Crossing& q) {
         return p.t < q.t || (p.t == q.t && p.triangle < q.triangle);
@@ -960,25 +975,14 @@ RobotSurface::RayHit RobotSurface::raycast(const Vec3& o, const Vec3& dir, doubl
         for (int k = n.first; k < n.first + n.count; ++k) {
             const int t = items[std::size_t(k)];
             const auto& f = tri_[std::size_t(t)];
-            const Vec3 e1 = x_[f[1]] - x_[f[0]], e2 = x_[f[2]] - x_[f[0]];
-            const Vec3 pv = dir.cross(e2);
-            const double det = e1.dot(pv);  // = -dir · (e1 x e2): negative where the ray leaves
-            if (det == 0) continue;
-            const double id = 1 / det;
-            const Vec3 tv = o - x_[f[0]];
-            const double u = tv.dot(pv) * id;
-            if (u < 0 || u > 1) continue;
-            const Vec3 qv = tv.cross(e1);
-            const double v = dir.dot(qv) * id;
-            if (v < 0 || u + v > 1) continue;
-            const double s = e2.dot(qv) * id;
-            if (s < 0 || s > maxT) continue;
-            best.winding += det < 0 ? 1 : -1;
-            if (s < best.t || (s == best.t && t < best.triangle)) {
-                best.t = s;
+            LineHit h;
+            if (!lineTriangle(o, dir, x_[f[0]], x_[f[1]], x_[f[2]], h) || h.s < 0 || h.s > maxT) continue;
+            best.winding += h.det < 0 ? 1 : -1;  // negative det: the ray leaves there
+            if (h.s < best.t || (h.s == best.t && t < best.triangle)) {
+                best.t = h.s;
                 best.triangle = t;
-                best.bary = {1 - u - v, u, v};
-                best.exiting = det < 0;
+                best.bary = {1 - h.u - h.v, h.u, h.v};
+                best.exiting = h.det < 0;
             }
         }
     }

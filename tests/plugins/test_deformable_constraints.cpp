@@ -11,6 +11,7 @@
 #include "gauss_seidel.h"
 #include "mass_spring_dynamics.h"
 
+#include "protoplan/testing/null_world.h"
 #include "protoplan/mesh.h"
 #include "protoplan/testing/scene_builders.h"
 
@@ -114,17 +115,7 @@ private:
 };
 
 // A backend that cannot follow deforming meshes.
-class RigidOnlyWorld final : public sdk::CollisionWorld {
-public:
-    using sdk::CollisionWorld::CollisionWorld;
-    sdk::CollisionCapabilities capabilities() const override { return {}; }
-
-protected:
-    void doUpdate(std::span<const sdk::Pose>) override {}
-    void doUpdateBody(int, const sdk::Pose&) override {}
-    void doCollide(const sdk::CollisionRequest&, sdk::CollisionResult&) override {}
-    void doDistance(const sdk::DistanceRequest&, sdk::DistanceResult&) override {}
-};
+using RigidOnlyWorld = protoplan::testing::NullCollisionWorld;
 
 const sdk::ConstraintProvider& providerFor(const std::string& type) {
     static const VolumePreservationProvider volume;

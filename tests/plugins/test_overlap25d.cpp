@@ -651,19 +651,21 @@ o25::Volumes allFaces(const o25::VolumeSet& s) {
 }
 
 TEST(Overlap25dEgl, SameSeparationDecisionsAsOsmesa) {
-    // Both contexts are Mesa's llvmpipe on this machine, so every 2.5D test must come out the
-    // same, bit for bit. (On a GPU the hardware rasteriser may decide pixels on the edge of a
-    // volume differently from llvmpipe: the answers are then both conservative, but they need
-    // not be equal, and this test is not meant for such a machine.)
+    // When both contexts are Mesa's llvmpipe (this machine), every 2.5D test must come out the
+    // same, bit for bit. On a GPU the hardware rasteriser may decide pixels on the edge of a
+    // volume differently: the culling decisions may then differ, but the culling is
+    // conservative either way, so the contacts of whole worlds must still be the same, and each
+    // context must agree with itself.
     PROTOPLAN_REQUIRE_EGL();
     std::string error;
     auto egl = o25::createEglTester(32, 3, 3, error);
     ASSERT_TRUE(egl) << error;
     auto osm = o25::createOsmesaTester(32, 3, 3, error);
     ASSERT_TRUE(osm) << error;
-    if (o25::isSoftwareRenderer(egl->contextInfo().renderer) != o25::isSoftwareRenderer(osm->contextInfo().renderer))
-        GTEST_SKIP() << "EGL renders on " << egl->contextInfo().renderer << ", not on the software rasteriser of OSMesa ("
-                     << osm->contextInfo().renderer << "): their decisions may differ at pixel edges";
+    const bool sameRasteriser =
+        o25::isSoftwareRenderer(egl->contextInfo().renderer) == o25::isSoftwareRenderer(osm->contextInfo().renderer);
+    std::printf("EGL renders on %s, OSMesa on %s: %s\n", egl->contextInfo().renderer.c_str(),
+                osm->contextInfo().renderer.c_str(), sameRasteriser ? "decisions compared bit for bit" : "contacts compared");
 
     // (1) The testers themselves on random boxes: separated, separatedBatch, separatedEach.
     sdk::Rng rng(41);
@@ -710,7 +712,11 @@ TEST(Overlap25dEgl, SameSeparationDecisionsAsOsmesa) {
             return out;
         };
         const auto a = run(*egl), b = run(*osm);
-        ASSERT_EQ(a, b) << "round " << round;
+        if (sameRasteriser) {
+            ASSERT_EQ(a, b) << "round " << round;
+        }
+        // separated() and separatedBatch() answer the same question in each context.
+        EXPECT_TRUE(std::equal(b.begin(), b.begin() + 8, b.begin() + 8)) << "round " << round;
         for (char x : a) separatedCount += x;
         tests += int(a.size());
         // separated() and separatedBatch() answer the same question.
@@ -760,7 +766,9 @@ TEST(Overlap25dEgl, SameSeparationDecisionsAsOsmesa) {
         (i % 2 ? wo : we)->collide(req, i % 2 ? ro : re);  // alternate which context goes first
         (i % 2 ? we : wo)->collide(req, i % 2 ? re : ro);
         ASSERT_EQ(key(re.contacts), key(ro.contacts)) << "at " << p.position.transpose();
-        ASSERT_EQ(counters(*we), counters(*wo)) << "at " << p.position.transpose();
+        if (sameRasteriser) {
+            ASSERT_EQ(counters(*we), counters(*wo)) << "at " << p.position.transpose();
+        }
         contacts += int(ro.contacts.size());
     }
     EXPECT_GT(contacts, 100);

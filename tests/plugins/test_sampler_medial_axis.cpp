@@ -1,6 +1,7 @@
 #include "medial_axis_sampler.h"
 
 #include "assimp_importer.h"
+#include "protoplan/testing/null_world.h"
 #include "protoplan/testing/scene_builders.h"
 
 #include <gtest/gtest.h>
@@ -15,17 +16,7 @@ using plugins::sampler_medial_axis::MedialAxisSamplerProvider;
 using protoplan::testing::at;
 
 // The sampler never queries the collision world; it only has to exist.
-class NoWorld final : public sdk::CollisionWorld {
-public:
-    using sdk::CollisionWorld::CollisionWorld;
-    sdk::CollisionCapabilities capabilities() const override { return {}; }
-
-protected:
-    void doUpdate(std::span<const sdk::Pose>) override {}
-    void doUpdateBody(int, const sdk::Pose&) override {}
-    void doCollide(const sdk::CollisionRequest&, sdk::CollisionResult&) override {}
-    void doDistance(const sdk::DistanceRequest&, sdk::DistanceResult&) override {}
-};
+using NoWorld = protoplan::testing::NullCollisionWorld;
 
 class StopAtOnce final : public sdk::Termination {
 public:

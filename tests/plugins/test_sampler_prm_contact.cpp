@@ -1,6 +1,7 @@
 #include "contact_roadmap.h"
 #include "prm_contact_sampler.h"
 
+#include "protoplan/testing/null_world.h"
 #include "protoplan/mesh_query.h"
 #include "protoplan/testing/scene_builders.h"
 
@@ -14,17 +15,7 @@ using namespace protoplan;
 using namespace protoplan::plugins::sampler_prm_contact;
 using protoplan::testing::at;
 
-class NoWorld final : public sdk::CollisionWorld {
-public:
-    using sdk::CollisionWorld::CollisionWorld;
-    sdk::CollisionCapabilities capabilities() const override { return {}; }
-
-protected:
-    void doUpdate(std::span<const sdk::Pose>) override {}
-    void doUpdateBody(int, const sdk::Pose&) override {}
-    void doCollide(const sdk::CollisionRequest&, sdk::CollisionResult&) override {}
-    void doDistance(const sdk::DistanceRequest&, sdk::DistanceResult&) override {}
-};
+using NoWorld = protoplan::testing::NullCollisionWorld;
 
 sdk::Mesh boxAt(const sdk::Vec3& lo, const sdk::Vec3& hi) {
     const sdk::Vec3 c = 0.5 * (lo + hi);

@@ -1,6 +1,7 @@
 #include "raster_layout.h"
 #include "raster_sampler.h"
 
+#include "protoplan/testing/null_world.h"
 #include "protoplan/testing/scene_builders.h"
 
 #include <gtest/gtest.h>
@@ -17,17 +18,7 @@ using plugins::sampler_raster::strokeLines;
 using protoplan::testing::at;
 
 // The sampler never queries collisions; the world only has to exist.
-class EmptyWorld final : public sdk::CollisionWorld {
-public:
-    using sdk::CollisionWorld::CollisionWorld;
-    sdk::CollisionCapabilities capabilities() const override { return {}; }
-
-protected:
-    void doUpdate(std::span<const sdk::Pose>) override {}
-    void doUpdateBody(int, const sdk::Pose&) override {}
-    void doCollide(const sdk::CollisionRequest&, sdk::CollisionResult&) override {}
-    void doDistance(const sdk::DistanceRequest&, sdk::DistanceResult&) override {}
-};
+using EmptyWorld = protoplan::testing::NullCollisionWorld;
 
 class AlwaysStop final : public sdk::Termination {
 public:

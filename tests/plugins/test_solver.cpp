@@ -1,4 +1,5 @@
 #include "gauss_seidel.h"
+#include "protoplan/testing/null_world.h"
 
 #include <gtest/gtest.h>
 
@@ -27,17 +28,7 @@ private:
 };
 
 // The constraints here never query collisions; the world only has to exist.
-class EmptyWorld final : public sdk::CollisionWorld {
-public:
-    using sdk::CollisionWorld::CollisionWorld;
-    sdk::CollisionCapabilities capabilities() const override { return {}; }
-
-protected:
-    void doUpdate(std::span<const sdk::Pose>) override {}
-    void doUpdateBody(int, const sdk::Pose&) override {}
-    void doCollide(const sdk::CollisionRequest&, sdk::CollisionResult&) override {}
-    void doDistance(const sdk::DistanceRequest&, sdk::DistanceResult&) override {}
-};
+using EmptyWorld = protoplan::testing::NullCollisionWorld;
 
 struct Fixture {
     sdk::SceneModel model;
