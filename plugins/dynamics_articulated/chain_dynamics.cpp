@@ -396,42 +396,21 @@ void ChainDynamics::penaltyForces(ChainRobot& c) {
 }
 
 void ChainDynamics::lockJoints(ChainRobot& c) {
-    // Joints leaving the active set stop as in a perfectly inelastic joint collision: impulses mu
-    // on them, on the hybrid body of the old and new active joints, with M^-1 S mu cancelling
-    // their rates. Zeroing a rate alone would jolt everything that hangs on the joint (it can
-    // raise the kinetic energy); the projection can only lower it.
+    // Joints leaving the active set stop as in a perfectly inelastic joint collision: impulses on
+    // them alone, the rest of the chain keeping its generalized momentum (Dca::lockedRates, one
+    // pass whatever the number leaving). Zeroing a rate alone would jolt everything that hangs on
+    // the joint (it can raise the kinetic energy); the projection can only lower it.
     const int n = c.model.dof();
-    std::vector<int> leaving;
-    for (int j = 0; j < n; ++j)
-        if (!c.selection.active[j] && c.qd[j] != 0) leaving.push_back(j);
-    if (!leaving.empty() && !c.wasActive.empty() && leaving.size() <= 256) {
-        const auto& nodes = c.adaptive->dca().nodes();
-        std::vector<char> rigid(nodes.size(), 0);
-        for (std::size_t i = 0; i < nodes.size(); ++i)
-            rigid[i] = !nodes[i].leaf() && !c.selection.active[nodes[i].joint] && !c.wasActive[nodes[i].joint];
-        const int m = int(leaving.size());
-        Eigen::MatrixXd cols(n, m), twists(6, c.freeBase ? m : 0);  // joint rates and (free base) base twist per unit impulse
-        for (int k = 0; k < m; ++k) {
-            std::fill(c.impulses.begin(), c.impulses.end(), spatial::Vec6::Zero());
-            addJointImpulse(c, leaving[k], 1.0);
-            if (c.freeBase) {
-                c.adaptive->dca().impulseResponse(c.baseState.pose, c.q, c.impulses, rigid, c.dqd, c.dTwist);
-                twists.col(k) = c.dTwist;
-            } else {
-                c.adaptive->dca().impulseResponse(c.q, c.impulses, rigid, c.dqd);
-            }
-            cols.col(k) = c.dqd;
-        }
-        Eigen::MatrixXd G(m, m);
-        Eigen::VectorXd rate(m);
-        for (int i = 0; i < m; ++i) {
-            rate[i] = c.qd[leaving[i]];
-            for (int k = 0; k < m; ++k) G(i, k) = cols(leaving[i], k);
-        }
-        const Eigen::VectorXd mu = G.ldlt().solve(-rate);
-        if (mu.allFinite()) {
-            c.qd += cols * mu;
-            if (c.freeBase) c.baseState.twist += twists * mu;  // the lock's joint impulses move the head too
+    bool leaving = false;
+    for (int j = 0; j < n && !leaving; ++j) leaving = !c.selection.active[j] && c.qd[j] != 0;
+    if (leaving && !c.wasActive.empty()) {
+        if (c.freeBase)
+            c.adaptive->dca().lockedRates(c.baseState, c.q, c.qd, c.selection.rigid, c.dqd, c.dTwist);
+        else
+            c.adaptive->dca().lockedRates(c.q, c.qd, c.selection.rigid, c.dqd);
+        if (c.dqd.allFinite() && c.dTwist.allFinite()) {
+            c.qd = c.dqd;
+            if (c.freeBase) c.baseState.twist = c.dTwist;  // the head takes its share of the momentum
         }
     }
     for (int j = 0; j < n; ++j)

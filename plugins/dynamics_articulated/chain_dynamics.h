@@ -13,8 +13,8 @@
 //     need D h < m/2); joint damping -c qdot, implicit as joint armature h c;
 //  2. adaptive selection (every `reprioritize_every` steps) from the metrics of the state; the
 //     inactive joints get qdot = 0 — joints leaving the active set through joint impulses that
-//     stop them as an inelastic lock would (the rest of the chain takes the momentum) — and
-//     their subtrees are rigidified;
+//     stop them as an inelastic lock would (the rest of the chain keeps its generalized
+//     momentum: Dca::lockedRates, one pass for all of them) — and their subtrees are rigidified;
 //  3. reduced accelerations, qdot += h qddot on the active joints;
 //  3b. (penalty_stiffness > 0) penalty contacts, SPEC 2: the contacts of step 4 are found before
 //     the accelerations, and each within the band `penalty_distance` of the shell pushes its

@@ -708,4 +708,44 @@ void Dca::impulsePass(const Eigen::Isometry3d& basePose, const Eigen::VectorXd& 
     ag_ = ag;
 }
 
+void Dca::lockedRates(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const std::vector<char>& rigid,
+                      Eigen::VectorXd& qdotOut) {
+    requireBase(false);
+    lockPass(Eigen::Isometry3d::Identity(), Vec6::Zero(), q, qdot, rigid, qdotOut);
+}
+
+void Dca::lockedRates(const BaseState& base, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                      const std::vector<char>& rigid, Eigen::VectorXd& qdotOut, Vec6& twistOut) {
+    requireBase(true);
+    lockPass(base.pose, base.twist, q, qdot, rigid, qdotOut);
+    twistOut = serial_ ? data_[root_].b1 : baseAcc_;
+}
+
+void Dca::lockPass(const Eigen::Isometry3d& basePose, const Vec6& baseTwist, const Eigen::VectorXd& q,
+                   const Eigen::VectorXd& qdot, const std::vector<char>& rigid, Eigen::VectorXd& qdotOut) {
+    const int n = model_.dof();
+    qdotOut.setZero(n);
+    if (n == 0 && !model_.freeBase) return;
+    kinematics(basePose, baseTwist, q, qdot);
+    // (M qdot)_A as impulses: each body's momentum (its inertia as the solve sees it, added
+    // inertia included) at its point, and the armature's a_j qdot_j as joint impulses.
+    momentum_.resize(std::size_t(n + 1));
+    momentum_[0].setZero();
+    for (int b = model_.freeBase ? 0 : 1; b <= n; ++b) {
+        const Eigen::Matrix3d Ic = R_[b] * bodyInertia(b) * R_[b].transpose() + addedRot_[b] * Eigen::Matrix3d::Identity();
+        momentum_[b] = spatial::inertia(bodyMass(b) + addedMass_[b], com_[b] - p_[b], Ic) * v_[b];
+    }
+    lockTau_ = armature_.cwiseProduct(qdot);
+    // Then the hybrid body at rest takes them: no velocity or gravity terms.
+    for (auto& v : v_) v.setZero();
+    for (auto& c : c_) c.setZero();
+    const Vec6 ag = ag_;
+    ag_.setZero();
+    fext_ = &momentum_;
+    q_ = &q;
+    solve(lockTau_, rigid, qdotOut);
+    fext_ = nullptr;
+    ag_ = ag;
+}
+
 }  // namespace protoplan::plugins::dynamics_articulated

@@ -168,6 +168,22 @@ public:
                          const std::vector<spatial::Vec6>& impulses, const std::vector<char>& rigid,
                          Eigen::VectorXd& dqdot, spatial::Vec6& dTwist);
 
+    /// Rigidification as a perfectly inelastic joint collision (Redon's adaptive dynamics, the
+    /// provider's lock of joints leaving the active set): the rates once the joints inside rigid
+    /// nodes are stopped by impulses on those joints alone. The generalized momentum of the joints
+    /// left free is kept, M_AA qdot'_A = (M qdot)_A (M with the armature and added inertia the
+    /// solves use), so qdot' is the M-orthogonal projection of qdot onto qdot_locked = 0: the
+    /// kinetic energy in that metric can only drop, and with no armature a free chain's spatial
+    /// momentum is kept. (M qdot)_A = J_A^T (I v) + armature qdot_A, so one kinematics pass, every
+    /// body's momentum I v applied as an impulse, and one impulse pass on the hybrid body give it,
+    /// whatever the number of joints locked. `qdotOut` (resized to dof()) is 0 on locked joints.
+    void lockedRates(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const std::vector<char>& rigid,
+                     Eigen::VectorXd& qdotOut);
+    /// Free base: the same from the base state `base`, also giving the base twist after the lock
+    /// (the base is never locked: its momentum is kept with the free joints').
+    void lockedRates(const BaseState& base, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                     const std::vector<char>& rigid, Eigen::VectorXd& qdotOut, spatial::Vec6& twistOut);
+
     /// After a forwardDynamics() call with these `rigid` flags: n^T Phi f for a unit force along n
     /// (model frame) at point p on body b, Phi being the inverse inertia of the rigid piece of the
     /// hybrid body that b belongs to (b itself, or its rigidified subassembly) as if it were free:
@@ -249,6 +265,10 @@ private:
                     const Eigen::VectorXd& qdot);
     void impulsePass(const Eigen::Isometry3d& basePose, const Eigen::VectorXd& q, const std::vector<spatial::Vec6>& impulses,
                      const std::vector<char>& rigid, Eigen::VectorXd& dqdot);
+    void lockPass(const Eigen::Isometry3d& basePose, const spatial::Vec6& baseTwist, const Eigen::VectorXd& q,
+                  const Eigen::VectorXd& qdot, const std::vector<char>& rigid, Eigen::VectorXd& qdotOut);
+    std::vector<spatial::Vec6> momentum_;  // lockPass: each body's momentum, as an impulse
+    Eigen::VectorXd lockTau_;
     // Mass, com (body frame) and inertia about the com (body frame) of body b (0 = the base).
     double bodyMass(int b) const { return b == 0 ? model_.baseMass : model_.links[b - 1].mass; }
     const Eigen::Vector3d& bodyCom(int b) const { return b == 0 ? model_.baseCom : model_.links[b - 1].com; }

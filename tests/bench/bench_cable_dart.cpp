@@ -326,56 +326,25 @@ struct Ours {
         integratePose(s.base, kH);
     }
     // As the provider's lockJoints (chain_dynamics.cpp): joints leaving the active set stop in a
-    // perfectly inelastic joint collision, impulses mu on them on the hybrid body of the old and
-    // new active joints (M^-1 S mu cancels their rates; the head moves too). Zeroing the rates
-    // alone made this cable diverge within 60-80 steps (measured with damping 2e-4, m = 280, 10 %
-    // re-selected every step or every 10); with the lock it did not in 3,000.
-    std::vector<char> wasActive, hybrid;
-    std::vector<int> leaving;
-    std::vector<Vec6> impulses;
-    Eigen::MatrixXd cols, twists;
-    Eigen::VectorXd dqd;
-    Vec6 dTwist;
+    // perfectly inelastic joint collision, the rest (the head too) keeping its generalized
+    // momentum (Dca::lockedRates, one pass however many leave). Zeroing the rates alone made this
+    // cable diverge within 60-80 steps (measured with damping 2e-4, m = 280, 10 % re-selected
+    // every step or every 10); with the lock it did not in 3,000.
+    std::vector<char> wasActive;
+    Eigen::VectorXd lockedQd;
+    Vec6 lockedTwist;
     long locked = 0;
     void lockLeavingJoints() {
         const int n = model.dof();
-        leaving.clear();
-        for (int j = 0; j < n; ++j)
-            if (!sel.active[j] && s.qd[j] != 0) leaving.push_back(j);
-        if (!leaving.empty() && !wasActive.empty() && leaving.size() <= 256) {
-            const auto& nodes = ad.dca().nodes();
-            hybrid.assign(nodes.size(), 0);
-            for (std::size_t i = 0; i < nodes.size(); ++i)
-                hybrid[i] = !nodes[i].leaf() && !sel.active[nodes[i].joint] && !wasActive[nodes[i].joint];
-            const std::vector<Eigen::Isometry3d> frames = forwardKinematics(model, s.base.pose, s.q);  // world = model frame here
-            const int k = int(leaving.size());
-            cols.resize(n, k);
-            twists.resize(6, k);
-            impulses.assign(n + 1, Vec6::Zero());
-            for (int c = 0; c < k; ++c) {
-                const int j = leaving[c], parent = model.links[j].parent;  // link; -1: the head
-                const Eigen::Matrix3d R = parent < 0 ? s.base.pose.rotation() : frames[parent].rotation();
-                const Eigen::Vector3d z = R * model.links[j].axis;
-                impulses[j + 1].head<3>() += z;  // body j + 1 = link j; the parent body parent + 1
-                impulses[parent + 1].head<3>() -= z;
-                ad.dca().impulseResponse(s.base.pose, s.q, impulses, hybrid, dqd, dTwist);
-                impulses[j + 1].setZero();
-                impulses[parent + 1].setZero();
-                cols.col(c) = dqd;
-                twists.col(c) = dTwist;
+        int leaving = 0;
+        for (int j = 0; j < n; ++j) leaving += !sel.active[j] && s.qd[j] != 0;
+        if (leaving > 0 && !wasActive.empty()) {
+            ad.dca().lockedRates(s.base, s.q, s.qd, sel.rigid, lockedQd, lockedTwist);
+            if (lockedQd.allFinite() && lockedTwist.allFinite()) {
+                s.qd = lockedQd;
+                s.base.twist = lockedTwist;
             }
-            Eigen::MatrixXd G(k, k);
-            Eigen::VectorXd rate(k);
-            for (int a = 0; a < k; ++a) {
-                rate[a] = s.qd[leaving[a]];
-                for (int c = 0; c < k; ++c) G(a, c) = cols(leaving[a], c);
-            }
-            const Eigen::VectorXd mu = G.ldlt().solve(-rate);
-            if (mu.allFinite()) {
-                s.qd += cols * mu;
-                s.base.twist += twists * mu;
-            }
-            locked += k;
+            locked += leaving;
         }
         for (int j = 0; j < n; ++j)
             if (!sel.active[j]) s.qd[j] = 0;

@@ -141,6 +141,25 @@ void BM_AdaptiveReduced(benchmark::State& st) {
     st.counters["active"] = sel.numActive;
 }
 
+// The inelastic lock of a re-selection (Dca::lockedRates, the provider's lockJoints): the chain
+// moving with every joint, k = range(1) % kept active, the rest stopped with the momentum of the
+// free joints kept. One pass whatever the number locked (here 90 % or 85 % of the joints).
+void BM_LockedRates(benchmark::State& st) {
+    const int n = static_cast<int>(st.range(0));
+    Setup s(n);
+    AdaptiveDynamics ad(s.model);
+    AdaptiveDynamics::Options o;
+    o.k = n * static_cast<int>(st.range(1)) / 100;
+    ad.computeMetrics(s.q, s.qd, s.tau);
+    const auto sel = ad.select(o);
+    Eigen::VectorXd out;
+    for (auto _ : st) {
+        ad.dca().lockedRates(s.q, s.qd, sel.rigid, out);
+        benchmark::DoNotOptimize(out.data());
+    }
+    st.counters["locked"] = n - sel.numActive;
+}
+
 void BM_Dense(benchmark::State& st) {
     Setup s(static_cast<int>(st.range(0)));
     for (auto _ : st) benchmark::DoNotOptimize(denseForwardDynamics(s.model, s.q, s.qd, s.tau));
@@ -155,6 +174,7 @@ BENCHMARK(BM_StepLocalFullDca)->ArgsProduct({{300, 2500}, {10}})->Unit(benchmark
 BENCHMARK(BM_StepLocalAdaptiveExact)->ArgsProduct({{300, 2500}, {10, 15}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepLocalAdaptiveForces)->ArgsProduct({{300, 2500}, {10, 15}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AdaptiveReduced)->ArgsProduct({{300, 1000, 2500}, {5, 10, 15, 25, 50}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LockedRates)->ArgsProduct({{300, 2500}, {10, 15}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dense)->Arg(300)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -6,8 +6,11 @@ in count mode, k active joints, re-selected every R steps), with full DCA as the
 Fig. 5: the largest joint-angle difference from the full-dynamics run over time, for several
 thresholds epsilon (threshold mode).
 
-usage: chain_figures.py PROTOPLAN OUTDIR [--quick]
-Writes OUTDIR/fig3.md, OUTDIR/fig5.md and OUTDIR/fig3_<scene>.svg; prints the tables.
+usage: chain_figures.py PROTOPLAN OUTDIR [--quick] [--scene NAME]
+Fig. 3 for chain_serial_walls (300 joints), chain_tunnel (600) and chain_catheter (2,500; 5, 10 and
+15 % active), Fig. 5 on the serial walls. Writes OUTDIR/fig3.md, OUTDIR/fig5.md and
+OUTDIR/fig3_<scene>.svg; prints the tables. --scene NAME: Fig. 3 of that scene only
+(OUTDIR/fig3_NAME.md).
 
 usage: chain_figures.py PROTOPLAN OUTDIR --metrics
 How the adaptive metrics are computed (the articulated dynamics' `metrics` and
@@ -28,7 +31,10 @@ def study(scene, dynamics, record_every=None):
     path = os.path.join(ROOT, "scenes", scene, "study.json")
     s = json.load(open(path))
     for o in s["scene"]["obstacles"]:
-        o["mesh"] = os.path.join(ROOT, "scenes", scene, o["mesh"])
+        if isinstance(o["mesh"], dict):  # {"file": ..., "scale": ...}
+            o["mesh"]["file"] = os.path.join(ROOT, "scenes", scene, o["mesh"]["file"])
+        else:
+            o["mesh"] = os.path.join(ROOT, "scenes", scene, o["mesh"])
     s["components"]["dynamics"].update(dynamics)
     s["outputs"] = {"clearance_every": 0}
     if record_every:
@@ -160,18 +166,25 @@ def main():
         open(os.path.join(outdir, "metrics.md"), "w").write("\n".join(lines) + "\n")
         print("\n".join(lines))
         return
+    only = sys.argv[sys.argv.index("--scene") + 1] if "--scene" in sys.argv else None
+    wide = [0.15] if quick else [0.05, 0.10, 0.15, 0.25, 0.5]
+    scenes = [("chain_serial_walls", 300, wide), ("chain_tunnel", 600, wide),
+              ("chain_catheter", 2500, [0.10] if quick else [0.05, 0.10, 0.15])]  # the issue's 2,500 joints at 10-15 %
     with tempfile.TemporaryDirectory() as tmp:
         all3 = []
-        for scene, n in [("chain_serial_walls", 300), ("chain_tunnel", 600)]:
-            lines, rows, full = fig3(exe, tmp, scene, n, [0.15] if quick else [0.05, 0.10, 0.15, 0.25, 0.5], [10] if quick else [1, 10])
+        for scene, n, fractions in scenes:
+            if only and scene != only:
+                continue
+            lines, rows, full = fig3(exe, tmp, scene, n, fractions, [10] if quick else [1, 10])
             all3 += lines if not all3 else lines[2:]
             open(os.path.join(outdir, "fig3_%s.svg" % scene), "w").write(svg(rows, full, "%s (%d joints)" % (scene, n)))
-        open(os.path.join(outdir, "fig3.md"), "w").write("\n".join(all3) + "\n")
+        open(os.path.join(outdir, "fig3_%s.md" % only if only else "fig3.md"), "w").write("\n".join(all3) + "\n")
         print("\n".join(all3))
+        if only:
+            return
         f5 = fig5(exe, tmp, "chain_serial_walls", [1.0] if quick else [0.1, 1.0, 10.0, 100.0], [0.5, 1, 2, 4, 8])
         open(os.path.join(outdir, "fig5.md"), "w").write("\n".join(f5) + "\n")
         print("\n".join(f5))
-
 
 if __name__ == "__main__":
     main()
