@@ -78,6 +78,37 @@ Vec6 shiftForce(const Vec6& f, const Eigen::Vector3d& d) {
     return r;
 }
 
+Mat6 inverseSpd(const Mat6& A) {
+    // A = L L^T, then A^-1 = L^-T L^-1. Fixed bounds, so the loops unroll (Eigen's LLT solve of a
+    // 6x6 goes through its general triangular-solve kernels, a fifth of a DCA pass).
+    double L[6][6] = {}, N[6][6] = {};  // L and N = L^-1, lower triangular
+    for (int j = 0; j < 6; ++j) {
+        double s = A(j, j);
+        for (int k = 0; k < j; ++k) s -= L[j][k] * L[j][k];
+        L[j][j] = std::sqrt(s);
+        N[j][j] = 1.0 / L[j][j];
+        for (int i = j + 1; i < 6; ++i) {
+            double t = A(i, j);
+            for (int k = 0; k < j; ++k) t -= L[i][k] * L[j][k];
+            L[i][j] = t * N[j][j];
+        }
+    }
+    for (int j = 0; j < 6; ++j)
+        for (int i = j + 1; i < 6; ++i) {
+            double t = 0;
+            for (int k = j; k < i; ++k) t -= L[i][k] * N[k][j];
+            N[i][j] = t * N[i][i];
+        }
+    Mat6 X;
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j <= i; ++j) {
+            double t = 0;
+            for (int k = i; k < 6; ++k) t += N[k][i] * N[k][j];
+            X(i, j) = X(j, i) = t;
+        }
+    return X;
+}
+
 Mat6 rotated(const Mat6& M, const Eigen::Matrix3d& R) {
     Mat6 r;
     r.topLeftCorner<3, 3>() = R * M.topLeftCorner<3, 3>() * R.transpose();
@@ -366,7 +397,7 @@ void Dca::buildCache(int node, const Eigen::VectorXd& q) {
         if (b != nd.top) k.q.push_back(q[b - 1]);
     }
     k.I = Ic;
-    k.Iinv = Eigen::LLT<Mat6>(Ic).solve(Mat6::Identity());
+    k.Iinv = spatial::inverseSpd(Ic);
     if (serial_) k.lever = Rt * (p_[nd.hi] + d_[nd.hi] - p1);
     k.valid = true;
 }
@@ -433,7 +464,7 @@ void Dca::rigidBody(int node) {
                     anyAdded = true;
                 }
         if (anyAdded) {
-            d.P11 = Eigen::LLT<Mat6>(Ic + added).solve(Mat6::Identity());
+            d.P11 = spatial::inverseSpd(Ic + added);
             d.b1 = d.P11 * (f + Ic * ag_);
         } else {
             d.P11 = spatial::rotated(k.Iinv, R);
@@ -481,7 +512,7 @@ void Dca::up(int node, const Eigen::VectorXd& tau, const std::vector<char>& rigi
     // W f + r = S qddot, r = Phi^B_12 f2 - Phi^A_21 f1 + beta, so with D = S^T W^-1 S
     // qddot = D^-1 (tau + S^T W^-1 r), f = W^-1 S D^-1 tau - K r.
     const Mat6 W = A.P22 + B.P11;
-    const Mat6 Wi = Eigen::LLT<Mat6>(W).solve(Mat6::Identity());
+    const Mat6 Wi = spatial::inverseSpd(W);
     d.beta = B.b1 - A.b2 - c_[j];
     d.WiS = Wi * S;
     d.Dinv = 1.0 / (S.dot(d.WiS) + armature_[j]);
@@ -543,7 +574,7 @@ void Dca::joinTreeJoint(int node, const Eigen::VectorXd& tau, const Mat6* PA, co
     // At J(j), as on a chain (up()): joint force f on B at w, -f on A at J(j) (moved to u).
     // W f + r = S qddot with r = sum_B Phi^B_wy f_y - X_L sum_A Phi^A_ux f_x + beta.
     const Mat6 W = PB[3 * iw + iw] + spatial::shiftMotionRows(spatial::shiftForceCols(PA[3 * iu + iu], L), L);
-    const Mat6 Wi = Eigen::LLT<Mat6>(W).solve(Mat6::Identity());
+    const Mat6 Wi = spatial::inverseSpd(W);
     beta = bB[iw] - spatial::shiftMotion(bA[iu], L) - c_[j];
     WiS = Wi * S;
     Dinv = 1.0 / (S.dot(WiS) + armature_[j]);
@@ -731,9 +762,11 @@ void Dca::lockPass(const Eigen::Isometry3d& basePose, const Vec6& baseTwist, con
     // inertia included) at its point, and the armature's a_j qdot_j as joint impulses.
     momentum_.resize(std::size_t(n + 1));
     momentum_[0].setZero();
-    for (int b = model_.freeBase ? 0 : 1; b <= n; ++b) {
-        const Eigen::Matrix3d Ic = R_[b] * bodyInertia(b) * R_[b].transpose() + addedRot_[b] * Eigen::Matrix3d::Identity();
-        momentum_[b] = spatial::inertia(bodyMass(b) + addedMass_[b], com_[b] - p_[b], Ic) * v_[b];
+    for (int b = model_.freeBase ? 0 : 1; b <= n; ++b) {  // at the body's point: [Ic w + c x L; L], L = m v_com
+        const Eigen::Vector3d w = v_[b].head<3>(), c = com_[b] - p_[b];
+        const Eigen::Vector3d L = (bodyMass(b) + addedMass_[b]) * (v_[b].tail<3>() + w.cross(c));
+        momentum_[b].head<3>() = R_[b] * (bodyInertia(b) * (R_[b].transpose() * w)) + addedRot_[b] * w + c.cross(L);
+        momentum_[b].tail<3>() = L;
     }
     lockTau_ = armature_.cwiseProduct(qdot);
     // Then the hybrid body at rest takes them: no velocity or gravity terms.

@@ -85,6 +85,9 @@ Mat6 shiftMotionRows(const Mat6& M, const Eigen::Vector3d& d);
 Mat6 shiftForceCols(const Mat6& M, const Eigen::Vector3d& d);
 /// Force f acting at p + d as the equivalent force at p (X^T f = [n + d x F; F]).
 Vec6 shiftForce(const Vec6& f, const Eigen::Vector3d& d);
+/// Inverse of a symmetric positive definite 6x6 matrix (Cholesky, then the inverse factor's
+/// product; exactly symmetric). Only the lower triangle of A is read.
+Mat6 inverseSpd(const Mat6& A);
 /// X M X^T and X v for X = blockdiag(R, R): a spatial matrix or vector (at a point, on some axes)
 /// turned onto axes rotated by R (the point unchanged).
 Mat6 rotated(const Mat6& M, const Eigen::Matrix3d& R);

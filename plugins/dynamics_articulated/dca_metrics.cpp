@@ -59,7 +59,7 @@ void Dca::artJoint(int node, const Eigen::VectorXd& tau) {
     if (serial_) {
         C.k = 2;
         const Mat6 W = A.P[4] + B.P[0];
-        const Mat6 Wi = Eigen::LLT<Mat6>(W).solve(Mat6::Identity());
+        const Mat6 Wi = spatial::inverseSpd(W);
         C.beta = B.b[0] - A.b[1] - c_[j];
         C.WiS = Wi * S;
         C.Dinv = 1.0 / (S.dot(C.WiS) + armature_[j]);

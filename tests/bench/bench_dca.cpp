@@ -49,6 +49,13 @@ struct Stepper {
     // simulates the same stretch of time.
     bool localized = false;
     int period = 200;
+    // every: steps between re-selections (the selection kept in between, as the provider's
+    // reprioritize_every); lock: leaving joints stopped by Dca::lockedRates (the provider's way)
+    // instead of their rates just zeroed.
+    int every = 1;
+    bool lock = false;
+    AdaptiveDynamics::Selection sel;
+    Eigen::VectorXd locked;
     Eigen::VectorXd q0;
     Stepper(int n, int pct, bool local = false) : s(n), ad(s.model), full(s.model), fext(n + 1, spatial::Vec6::Zero()), localized(local) {
         s.qd.setZero();
@@ -76,16 +83,22 @@ struct Stepper {
             ++steps;
             return;
         }
-        AdaptiveDynamics::Selection sel;
-        if (variant == 1) {
-            ad.computeMetrics(s.q, s.qd, s.tau, &fext);
-            sel = ad.select(o);
-        } else {
-            sel = ad.selectByForces(s.q, s.qd, s.tau, o, &fext);
-            touched += ad.dca().metricNodesRecomputed() + ad.dca().metricNodesEvaluated();
+        if (sel.active.empty() || steps % every == 0) {
+            const bool first = sel.active.empty();
+            if (variant == 1) {
+                ad.computeMetrics(s.q, s.qd, s.tau, &fext);
+                sel = ad.select(o);
+            } else {
+                sel = ad.selectByForces(s.q, s.qd, s.tau, o, &fext);
+                touched += ad.dca().metricNodesRecomputed() + ad.dca().metricNodesEvaluated();
+            }
+            if (lock && !first) {  // the provider's inelastic lock of the leaving joints
+                ad.dca().lockedRates(s.q, s.qd, sel.rigid, locked);
+                s.qd = locked;
+            }
+            for (int i = 0; i < n; ++i)
+                if (!sel.active[i]) s.qd[i] = 0;
         }
-        for (int i = 0; i < n; ++i)
-            if (!sel.active[i]) s.qd[i] = 0;
         ad.reducedAccelerations(s.q, s.qd, s.tau, sel, qdd, &fext);
         for (int i = 0; i < n; ++i) {
             if (!sel.active[i]) continue;
@@ -97,8 +110,10 @@ struct Stepper {
     }
 };
 
-void stepBenchmark(benchmark::State& st, int variant, bool localized = false) {
+void stepBenchmark(benchmark::State& st, int variant, bool localized = false, int every = 1, bool lock = false) {
     Stepper t(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)), localized);
+    t.every = every;
+    t.lock = lock;
     for (int i = 0; i < 3; ++i) t.step(variant);  // warm-up: the caches filled
     t.active = t.touched = 0;
     t.steps = 0;
@@ -114,6 +129,9 @@ void stepBenchmark(benchmark::State& st, int variant, bool localized = false) {
 void BM_StepFullDca(benchmark::State& st) { stepBenchmark(st, 0); }
 void BM_StepAdaptiveExact(benchmark::State& st) { stepBenchmark(st, 1); }
 void BM_StepAdaptiveForces(benchmark::State& st) { stepBenchmark(st, 2); }
+// As the provider runs the chain studies: re-selected every 10 steps, the leaving joints locked.
+void BM_StepEvery10AdaptiveExact(benchmark::State& st) { stepBenchmark(st, 1, false, 10, true); }
+void BM_StepEvery10AdaptiveForces(benchmark::State& st) { stepBenchmark(st, 2, false, 10, true); }
 // The same with the motion local (Stepper::localized): a chain at rest in zero gravity pushed at
 // its tip, reset every 200 steps. The active joints gather near the tip instead of spreading
 // over the chain as under gravity.
@@ -170,6 +188,8 @@ BENCHMARK(BM_DcaFull)->Arg(300)->Arg(1000)->Arg(2500)->Unit(benchmark::kMicrosec
 BENCHMARK(BM_StepFullDca)->ArgsProduct({{300, 600, 1000, 2500}, {10}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepAdaptiveExact)->STEP_ARGS;
 BENCHMARK(BM_StepAdaptiveForces)->STEP_ARGS;
+BENCHMARK(BM_StepEvery10AdaptiveExact)->ArgsProduct({{300, 2500}, {5, 10, 15}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepEvery10AdaptiveForces)->ArgsProduct({{300, 2500}, {5, 10, 15}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepLocalFullDca)->ArgsProduct({{300, 2500}, {10}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepLocalAdaptiveExact)->ArgsProduct({{300, 2500}, {10, 15}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepLocalAdaptiveForces)->ArgsProduct({{300, 2500}, {10, 15}})->Unit(benchmark::kMicrosecond);

@@ -1688,7 +1688,9 @@ TEST(ArticulatedLock, LockedRatesAreTheMomentumProjection) {
             EXPECT_LT(err, 1e-9) << mc.name << " trial " << trial;
             worst = std::max(worst, err);
             for (int j = 0; j < n; ++j) {
-                if (!sel.active[j]) EXPECT_EQ(got[j], 0.0) << mc.name << " joint " << j;
+                if (!sel.active[j]) {
+                    EXPECT_EQ(got[j], 0.0) << mc.name << " joint " << j;
+                }
             }
             EXPECT_LE(all.dot(M * all), u.dot(p) * (1 + 1e-12)) << mc.name;
             if (m.freeBase) {
