@@ -182,6 +182,7 @@ double Dca::freeCompliance(int body, const Eigen::Vector3d& p, const Eigen::Vect
 }
 
 void Dca::setAddedInertia(const std::vector<double>& mass, const std::vector<double>& rotational) {
+    phiValid_ = false;
     const std::size_t n = std::size_t(model_.dof()) + 1;
     if (mass.size() != n || rotational.size() != n)
         throw std::invalid_argument("Dca: added inertia needs one mass and one rotational inertia per body (links + 1)");
@@ -195,6 +196,7 @@ void Dca::setAddedInertia(const std::vector<double>& mass, const std::vector<dou
 }
 
 void Dca::setArmature(const Eigen::VectorXd& armature) {
+    phiValid_ = false;
     if (armature.size() != model_.dof() || (armature.array() < 0).any())
         throw std::invalid_argument("Dca: armature needs one value >= 0 per joint");
     armature_ = armature;
@@ -328,6 +330,7 @@ void Dca::kinematics(const Eigen::Isometry3d& basePose, const Vec6& baseTwist, c
     // b-1's frame. All vectors are world-aligned, at that point. Only what every body needs is
     // computed here (O(n), no 6x6 work); spatial inertias are formed when a leaf is visited.
     const int n = model_.dof();
+    phiValid_ = false;
     // Body 0 (the base) sits at the base frame's origin J(-1); identity and at rest when fixed.
     v_[0] = baseTwist;
     p_[0] = basePose.translation();
@@ -403,10 +406,11 @@ void Dca::buildCache(int node, const Eigen::VectorXd& q) {
 }
 
 
-void Dca::rigidBody(int node) {
+void Dca::rigidBody(int node, bool biasOnly) {
     const Node& nd = nodes_[node];
     Data& d = data_[node];
     if (nd.top == 0 && !model_.freeBase) {  // contains the fixed base: immovable
+        if (biasOnly) return;  // all zero already
         d.P11.setZero();
         d.P12.setZero();
         d.P21.setZero();
@@ -423,7 +427,24 @@ void Dca::rigidBody(int node) {
         return;
     }
     Eigen::Vector3d lever = Eigen::Vector3d::Zero();  // chain: from handle 1 to handle 2
-    if (nd.leaf()) {
+    if (biasOnly) {  // impulse pass (no velocity, no gravity): b1 = Phi f, f the forces moved to the top body's point
+        Vec6 f = Vec6::Zero();
+        if (nd.leaf()) {
+            if (fext_) f += (*fext_)[nd.top];
+            lever = d_[nd.hi];
+        } else {
+            const Eigen::Vector3d& p1 = p_[nd.top];
+            if (fext_)
+                for (int pos = nd.lo; pos <= nd.hi; ++pos) {
+                    const int b = order_[pos];
+                    const Vec6& fb = (*fext_)[b];
+                    f.head<3>() += fb.head<3>() + (p_[b] - p1).cross(fb.tail<3>());
+                    f.tail<3>() += fb.tail<3>();
+                }
+            if (serial_) lever = R_[nd.top] * cache_[node].lever;
+        }
+        d.b1 = d.P11 * f;
+    } else if (nd.leaf()) {
         const int b = nd.top;  // a link, or a free base (the leaf's only body)
         const double mass = bodyMass(b);
         const Eigen::Vector3d c = com_[b] - p_[b];
@@ -479,33 +500,42 @@ void Dca::rigidBody(int node) {
         Eigen::Vector3d arm[3];
         for (int i = 0; i < hs.k; ++i) {
             arm[i] = p_[hs.h[i]] - p_[nd.top];
-            rows[i] = hs.h[i] == nd.top ? d.P11 : spatial::shiftMotionRows(d.P11, arm[i]);
             t.b[i] = hs.h[i] == nd.top ? d.b1 : spatial::shiftMotion(d.b1, arm[i]);
+            if (!biasOnly) rows[i] = hs.h[i] == nd.top ? d.P11 : spatial::shiftMotionRows(d.P11, arm[i]);
         }
+        if (biasOnly) return;
         for (int i = 0; i < hs.k; ++i)
             for (int l = 0; l < hs.k; ++l)
                 t.P[3 * i + l] = hs.h[l] == nd.top ? rows[i] : spatial::shiftForceCols(rows[i], arm[l]);
         return;
     }
     // Second handle at J(hi): lever from J(lo-1).
+    d.b2 = spatial::shiftMotion(d.b1, lever);
+    if (biasOnly) return;
     d.P12 = spatial::shiftForceCols(d.P11, lever);
     d.P21 = spatial::shiftMotionRows(d.P11, lever);
     d.P22 = spatial::shiftMotionRows(d.P12, lever);
-    d.b2 = spatial::shiftMotion(d.b1, lever);
 }
 
-void Dca::up(int node, const Eigen::VectorXd& tau, const std::vector<char>& rigid) {
+void Dca::up(int node, const Eigen::VectorXd& tau, const std::vector<char>& rigid, bool biasOnly) {
     const Node& nd = nodes_[node];
     if (nd.leaf() || (!rigid.empty() && rigid[node])) {
-        rigidBody(node);
+        rigidBody(node, biasOnly);
         return;
     }
-    up(nd.left, tau, rigid);
-    up(nd.right, tau, rigid);
+    up(nd.left, tau, rigid, biasOnly);
+    up(nd.right, tau, rigid, biasOnly);
     const Data& A = data_[nd.left];
     const Data& B = data_[nd.right];
     Data& d = data_[node];
     const int j = nd.joint;
+    if (biasOnly) {  // as below, with K, W^-1 S, D^-1 and the children's Phi kept
+        d.beta = B.b1 - A.b2 - c_[j];
+        d.g = d.WiS * (d.Dinv * tau[j]) - d.K * d.beta;
+        d.b1 = A.b1 - A.P12 * d.g;
+        d.b2 = B.b2 + B.P21 * d.g;
+        return;
+    }
     const Vec6& S = S_[j];
     // Everything at J(j): A's handle 2 and B's handle 1 share that point.
     // Joint force f on B (and -f on A) with S^T f = tau and a_B1 - a_A2 = S qddot + c:
@@ -542,7 +572,7 @@ void Dca::down(int node, const Vec6& f1, const Vec6& f2, const Eigen::VectorXd& 
     down(nd.right, f, f2, tau, rigid, qddot);
 }
 
-void Dca::upTree(const Eigen::VectorXd& tau, const std::vector<char>& rigid) {
+void Dca::upTree(const Eigen::VectorXd& tau, const std::vector<char>& rigid, bool biasOnly) {
     // The visited nodes breadth first (parents first), then bottom-up.
     visit_.assign(1, root_);
     for (std::size_t i = 0; i < visit_.size(); ++i)
@@ -553,7 +583,7 @@ void Dca::upTree(const Eigen::VectorXd& tau, const std::vector<char>& rigid) {
     for (auto it = visit_.rbegin(); it != visit_.rend(); ++it) {
         const int node = *it;
         if (stops(node, rigid)) {
-            rigidBody(node);
+            rigidBody(node, biasOnly);
             continue;
         }
         const Node& nd = nodes_[node];
@@ -561,12 +591,25 @@ void Dca::upTree(const Eigen::VectorXd& tau, const std::vector<char>& rigid) {
         const Blocks& B = blocks_[nd.right];
         Blocks& C = blocks_[node];
         Data& d = data_[node];
-        joinTreeJoint(node, tau, A.P, A.b, B.P, B.b, d.K, d.WiS, d.g, d.beta, d.Dinv, C.P, C.b);
+        if (!biasOnly) {
+            joinTreeJoint(node, tau, A.P, A.b, B.P, B.b, d.K, d.WiS, d.g, d.beta, d.Dinv, C.P, C.b, C.Q);
+            continue;
+        }
+        // As joinTreeJoint's bias terms, with K, W^-1 S, D^-1 and the couplings Q kept.
+        const Handles& hs = handles_[node];
+        const int j = nd.joint;
+        d.beta = B.b[hs.iw] - spatial::shiftMotion(A.b[hs.iu], d_[j]) - c_[j];
+        d.g = d.WiS * (d.Dinv * tau[j]) - d.K * d.beta;
+        for (int i = 0; i < hs.k; ++i) {
+            const int src = hs.src[i];
+            C.b[i] = src >= 0 ? Vec6(A.b[src] - C.Q[i] * d.g) : Vec6(B.b[-1 - src] + C.Q[i] * d.g);
+        }
     }
 }
 
 void Dca::joinTreeJoint(int node, const Eigen::VectorXd& tau, const Mat6* PA, const Vec6* bA, const Mat6* PB,
-                        const Vec6* bB, Mat6& K, Vec6& WiS, Vec6& g, Vec6& beta, double& Dinv, Mat6* PC, Vec6* bC) const {
+                        const Vec6* bB, Mat6& K, Vec6& WiS, Vec6& g, Vec6& beta, double& Dinv, Mat6* PC, Vec6* bC,
+                        Mat6* Qout) const {
     const Handles& hs = handles_[node];
     const int j = nodes_[node].joint, iu = hs.iu, iw = hs.iw;
     const Vec6& S = S_[j];
@@ -606,6 +649,7 @@ void Dca::joinTreeJoint(int node, const Eigen::VectorXd& tau, const Mat6* PA, co
             if (l != i) PC[3 * l + i] = M.transpose();
         }
         bC[i] = (onA[i] ? bA : bB)[from[i]] + si * (Q[i] * g);
+        if (Qout) Qout[i] = Q[i];
     }
 }
 
@@ -645,14 +689,18 @@ void Dca::downTree(const Eigen::VectorXd& tau, const std::vector<char>& rigid, E
     }
 }
 
-void Dca::solve(const Eigen::VectorXd& tau, const std::vector<char>& rigid, Eigen::VectorXd& qddot) {
+void Dca::solve(const Eigen::VectorXd& tau, const std::vector<char>& rigid, Eigen::VectorXd& qddot, bool biasOnly) {
     if (serial_) {
-        up(root_, tau, rigid);
+        up(root_, tau, rigid, biasOnly);
         down(root_, Vec6::Zero(), Vec6::Zero(), tau, rigid, qddot);
     } else {
         baseAcc_.setZero();
-        upTree(tau, rigid);
+        upTree(tau, rigid, biasOnly);
         downTree(tau, rigid, qddot);
+    }
+    if (!biasOnly) {
+        phiValid_ = true;
+        phiRigid_ = rigid;
     }
 }
 
@@ -734,7 +782,9 @@ void Dca::impulsePass(const Eigen::Isometry3d& basePose, const Eigen::VectorXd& 
     } else {
         kinematics(basePose, Vec6::Zero(), q, zeros_);
     }
-    solve(zeros_, rigid, dqdot);
+    // At the configuration and rigid flags of the last full solve only the bias terms change
+    // (the contact sweeps: one impulse pass each at the step's q).
+    solve(zeros_, rigid, dqdot, same && phiValid_ && phiRigid_ == rigid);
     fext_ = nullptr;
     ag_ = ag;
 }

@@ -161,7 +161,10 @@ public:
     /// Joint-velocity change caused by spatial impulses `impulses` (laid out like `fext`) on the
     /// chain at configuration q: dqdot = M^-1 J^T impulses, solved by the same recursion with no
     /// velocity or gravity terms (joints inside rigid nodes stay locked: the hybrid body). At the
-    /// q of the previous call the kinematics are reused.
+    /// q of the previous call the kinematics are reused, and when that call solved with the same
+    /// `rigid` flags (and no set*() call came between) so are its articulated inertias: only the
+    /// bias terms are formed, matrix-vector work (the contact sweeps of a step: one forward pass,
+    /// then impulse passes at its q). The result is the same to the last bit either way.
     void impulseResponse(const Eigen::VectorXd& q, const std::vector<spatial::Vec6>& impulses,
                          const std::vector<char>& rigid, Eigen::VectorXd& dqdot);
     /// Free base: the same with the base frame at basePose, also returning the change of the
@@ -243,19 +246,26 @@ private:
         spatial::Mat6 P[9];
         spatial::Vec6 b[3];
         spatial::Vec6 f[3];
+        spatial::Mat6 Q[3];  // handle i's coupling to the joint (joint nodes), for biasOnly passes
     };
     int build(int lo, int hi, int parent);
     void buildTree();
-    void upTree(const Eigen::VectorXd& tau, const std::vector<char>& rigid);
+    void upTree(const Eigen::VectorXd& tau, const std::vector<char>& rigid, bool biasOnly = false);
     /// A tree node's joint (general path): from its children's Phi blocks and bias accelerations
     /// at their handles (PA, bA; PB, bB), the joint's solve (K, W^-1 S, g, beta, D^-1) and the
     /// joined subassembly's blocks (PC, bC). Shared by the forward pass (upTree) and the metric
     /// cache (artJoint).
     void joinTreeJoint(int node, const Eigen::VectorXd& tau, const spatial::Mat6* PA, const spatial::Vec6* bA,
                        const spatial::Mat6* PB, const spatial::Vec6* bB, spatial::Mat6& K, spatial::Vec6& WiS,
-                       spatial::Vec6& g, spatial::Vec6& beta, double& Dinv, spatial::Mat6* PC, spatial::Vec6* bC) const;
+                       spatial::Vec6& g, spatial::Vec6& beta, double& Dinv, spatial::Mat6* PC, spatial::Vec6* bC,
+                       spatial::Mat6* Q = nullptr) const;
     void downTree(const Eigen::VectorXd& tau, const std::vector<char>& rigid, Eigen::VectorXd& qddot);
-    void solve(const Eigen::VectorXd& tau, const std::vector<char>& rigid, Eigen::VectorXd& qddot);
+    void solve(const Eigen::VectorXd& tau, const std::vector<char>& rigid, Eigen::VectorXd& qddot, bool biasOnly = false);
+    // The articulated inertias in data_/blocks_ are those of the last kinematics() with these rigid
+    // flags (a full solve since; kinematics(), the metric cache and the set* calls clear it), so
+    // an impulse pass at that configuration reuses them (biasOnly).
+    bool phiValid_ = false;
+    std::vector<char> phiRigid_;
     bool stops(int node, const std::vector<char>& rigid) const {
         return nodes_[node].leaf() || (!rigid.empty() && rigid[node]);
     }
@@ -277,10 +287,13 @@ private:
     const Eigen::Vector3d& bodyCom(int b) const { return b == 0 ? model_.baseCom : model_.links[b - 1].com; }
     const Eigen::Matrix3d& bodyInertia(int b) const { return b == 0 ? model_.baseInertia : model_.links[b - 1].inertia; }
     void requireBase(bool free) const;
-    void rigidBody(int node);
+    // biasOnly: the node's Phi (and a joint's K, W^-1 S, D^-1, couplings) are kept from the last
+    // full pass at this configuration, only the bias terms are formed from the forces (an impulse
+    // pass: no velocity or gravity terms). Same arithmetic for those terms as a full pass.
+    void rigidBody(int node, bool biasOnly = false);
     bool cacheValid(int node, const Eigen::VectorXd& q) const;
     void buildCache(int node, const Eigen::VectorXd& q);
-    void up(int node, const Eigen::VectorXd& tau, const std::vector<char>& rigid);
+    void up(int node, const Eigen::VectorXd& tau, const std::vector<char>& rigid, bool biasOnly = false);
     void down(int node, const spatial::Vec6& f1, const spatial::Vec6& f2, const Eigen::VectorXd& tau,
               const std::vector<char>& rigid, Eigen::VectorXd& qddot);
 

@@ -271,6 +271,7 @@ double Dca::velocityMetric(int node) const {
 
 void Dca::prepareMetrics(const BaseState* base, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                          const Eigen::VectorXd& tau, const std::vector<Vec6>* fext, MetricRefresh refresh) {
+    phiValid_ = false;  // artLeaf writes the leaves' data_
     requireBase(base != nullptr);
     const int n = model_.dof();
     if (fext && fext->size() != std::size_t(n + 1))

@@ -1787,3 +1787,71 @@ TEST(ArticulatedLock, AddedInertiaIsInTheProjectionsMetric) {
     }
     std::printf("[ inelastic lock vs impulse method, added inertia ] n=%d  max rel err %.2e\n", n, worst);
 }
+
+// Impulse passes at the configuration of the last full solve reuse its articulated inertias (only
+// the bias terms are formed: the contact sweeps' case). Same arithmetic, so the responses equal a
+// fresh Dca's exactly, over several passes in a row (as sweeps), after the rigid flags change,
+// after q changes and after setAddedInertia; chains and trees, fixed and free base.
+TEST(ArticulatedDca, RepeatedImpulsePassesEqualFreshOnesExactly) {
+    std::mt19937 rng(313);
+    const int n = 40;
+    for (auto& mc : metricCases(n, rng)) {
+        const ChainModel& m = mc.model;
+        AdaptiveDynamics ad(m);
+        Dca& dca = ad.dca();
+        const VectorXd arm = randomVec(n, rng, 0.05).cwiseAbs();
+        dca.setArmature(arm);
+        std::vector<double> mass(n + 1), rot(n + 1);
+        for (int b = 0; b <= n; ++b) mass[b] = std::abs(randomVec(1, rng, 2)[0]), rot[b] = std::abs(randomVec(1, rng, 0.1)[0]);
+        dca.setAddedInertia(mass, rot);
+        BaseState base = randomBase(rng);
+        VectorXd q = randomVec(n, rng, 2), qd = randomVec(n, rng, 1), tau = randomVec(n, rng, 1);
+        ad.computeMetrics(q, qd, tau, nullptr, m.freeBase ? &base : nullptr);
+        AdaptiveDynamics::Options o;
+        o.k = n / 3;
+        std::vector<char> rigid = ad.select(o).rigid;
+        const std::vector<Vec6> f = randomForcesWithBase(n, rng);
+        auto run = [&](Dca& d, const std::vector<Vec6>& impulse, VectorXd& out, Vec6& twist) {
+            if (m.freeBase)
+                d.impulseResponse(base.pose, q, impulse, rigid, out, twist);
+            else
+                d.impulseResponse(q, impulse, rigid, out);
+        };
+        auto forward = [&](Dca& d) {
+            VectorXd qdd;
+            Vec6 acc;
+            VectorXd qz = qd;
+            for (int j = 0; j < n; ++j)
+                if (!ad.select(o).active[j]) qz[j] = 0;
+            if (m.freeBase)
+                d.forwardDynamics(base, q, qz, tau, rigid, f, qdd, acc);
+            else
+                d.forwardDynamics(q, qz, tau, rigid, f, qdd);
+        };
+        int checked = 0;
+        for (int round = 0; round < 4; ++round) {
+            if (round == 1) rigid.assign(rigid.size(), 0);  // other flags at the same q
+            if (round == 2) q[n / 2] += 0.3;                 // another configuration
+            if (round == 3) {
+                mass[n / 3] += 1;
+                dca.setAddedInertia(mass, rot);
+            }
+            forward(dca);
+            for (int sweep = 0; sweep < 3; ++sweep) {
+                const std::vector<Vec6> impulse = randomForcesWithBase(n, rng);
+                Dca fresh(m);
+                fresh.setArmature(arm);
+                fresh.setAddedInertia(mass, rot);
+                VectorXd a, b;
+                Vec6 ta = Vec6::Zero(), tb = Vec6::Zero();
+                run(dca, impulse, a, ta);
+                run(fresh, impulse, b, tb);
+                ASSERT_EQ(a.size(), b.size());
+                for (int j = 0; j < n; ++j) EXPECT_EQ(a[j], b[j]) << mc.name << " round " << round << " sweep " << sweep << " joint " << j;
+                for (int i = 0; i < 6; ++i) EXPECT_EQ(ta[i], tb[i]) << mc.name << " round " << round;
+                ++checked;
+            }
+        }
+        EXPECT_EQ(checked, 12);
+    }
+}
