@@ -406,6 +406,22 @@ void Dca::buildCache(int node, const Eigen::VectorXd& q) {
 }
 
 
+void Dca::addPieceForces(int node, Vec6& f) const {
+    if (!fext_) return;
+    const Node& nd = nodes_[node];
+    if (nd.leaf()) {
+        f += (*fext_)[nd.top];
+        return;
+    }
+    const Eigen::Vector3d& p1 = p_[nd.top];
+    for (int pos = nd.lo; pos <= nd.hi; ++pos) {  // each body's force moved to p1
+        const int b = order_[pos];
+        const Vec6& fb = (*fext_)[b];
+        f.head<3>() += fb.head<3>() + (p_[b] - p1).cross(fb.tail<3>());
+        f.tail<3>() += fb.tail<3>();
+    }
+}
+
 void Dca::rigidBody(int node, bool biasOnly) {
     const Node& nd = nodes_[node];
     Data& d = data_[node];
@@ -426,23 +442,9 @@ void Dca::rigidBody(int node, bool biasOnly) {
         }
         return;
     }
-    Eigen::Vector3d lever = Eigen::Vector3d::Zero();  // chain: from handle 1 to handle 2
     if (biasOnly) {  // impulse pass (no velocity, no gravity): b1 = Phi f, f the forces moved to the top body's point
         Vec6 f = Vec6::Zero();
-        if (nd.leaf()) {
-            if (fext_) f += (*fext_)[nd.top];
-            lever = d_[nd.hi];
-        } else {
-            const Eigen::Vector3d& p1 = p_[nd.top];
-            if (fext_)
-                for (int pos = nd.lo; pos <= nd.hi; ++pos) {
-                    const int b = order_[pos];
-                    const Vec6& fb = (*fext_)[b];
-                    f.head<3>() += fb.head<3>() + (p_[b] - p1).cross(fb.tail<3>());
-                    f.tail<3>() += fb.tail<3>();
-                }
-            if (serial_) lever = R_[nd.top] * cache_[node].lever;
-        }
+        addPieceForces(node, f);
         d.b1 = d.P11 * f;
     } else if (nd.leaf()) {
         const int b = nd.top;  // a link, or a free base (the leaf's only body)
@@ -451,7 +453,7 @@ void Dca::rigidBody(int node, bool biasOnly) {
         const Eigen::Matrix3d Ic = R_[b] * bodyInertia(b) * R_[b].transpose();
         const Mat6 I = spatial::inertia(mass, c, Ic);
         Vec6 f = -(spatial::crf(v_[b]) * (I * v_[b]));
-        if (fext_) f += (*fext_)[b];
+        addPieceForces(node, f);
         if (addedMass_[b] > 0 || addedRot_[b] > 0) {  // implicit damping: the body weighs more
             d.P11 = spatial::inverseInertia(mass + addedMass_[b], c, Ic + addedRot_[b] * Eigen::Matrix3d::Identity());
             d.b1 = d.P11 * (f + I * ag_);
@@ -459,7 +461,6 @@ void Dca::rigidBody(int node, bool biasOnly) {
             d.P11 = spatial::inverseInertia(mass, c, Ic);
             d.b1 = ag_ + d.P11 * f;
         }
-        lever = d_[nd.hi];
     } else {  // rigidified subassembly: composite body moving with v of its top body, at its point
         if (!cacheValid(node, *q_)) buildCache(node, *q_);
         const Cache& k = cache_[node];
@@ -467,15 +468,8 @@ void Dca::rigidBody(int node, bool biasOnly) {
         const Mat6 Ic = spatial::rotated(k.I, R);
         const Vec6& v = v_[nd.top];
         Vec6 f = -(spatial::crf(v) * (Ic * v));
+        addPieceForces(node, f);
         const Eigen::Vector3d& p1 = p_[nd.top];
-        if (fext_) {
-            for (int pos = nd.lo; pos <= nd.hi; ++pos) {  // each body's force moved to p1
-                const int b = order_[pos];
-                const Vec6& fb = (*fext_)[b];
-                f.head<3>() += fb.head<3>() + (p_[b] - p1).cross(fb.tail<3>());
-                f.tail<3>() += fb.tail<3>();
-            }
-        }
         Mat6 added = Mat6::Zero();
         bool anyAdded = false;
         if (anyAdded_)
@@ -491,7 +485,6 @@ void Dca::rigidBody(int node, bool biasOnly) {
             d.P11 = spatial::rotated(k.Iinv, R);
             d.b1 = ag_ + d.P11 * f;
         }
-        if (serial_) lever = R * k.lever;
     }
     if (!serial_) {  // each handle at its body's point: P11, b1 moved from the top body's point
         const Handles& hs = handles_[node];
@@ -509,7 +502,8 @@ void Dca::rigidBody(int node, bool biasOnly) {
                 t.P[3 * i + l] = hs.h[l] == nd.top ? rows[i] : spatial::shiftForceCols(rows[i], arm[l]);
         return;
     }
-    // Second handle at J(hi): lever from J(lo-1).
+    // Second handle at J(hi): lever from J(lo-1) (a rigid piece's, cached in its top body's frame).
+    const Eigen::Vector3d lever = nd.leaf() ? d_[nd.hi] : Eigen::Vector3d(R_[nd.top] * cache_[node].lever);
     d.b2 = spatial::shiftMotion(d.b1, lever);
     if (biasOnly) return;
     d.P12 = spatial::shiftForceCols(d.P11, lever);
@@ -529,31 +523,28 @@ void Dca::up(int node, const Eigen::VectorXd& tau, const std::vector<char>& rigi
     const Data& B = data_[nd.right];
     Data& d = data_[node];
     const int j = nd.joint;
-    if (biasOnly) {  // as below, with K, W^-1 S, D^-1 and the children's Phi kept
-        d.beta = B.b1 - A.b2 - c_[j];
-        d.g = d.WiS * (d.Dinv * tau[j]) - d.K * d.beta;
-        d.b1 = A.b1 - A.P12 * d.g;
-        d.b2 = B.b2 + B.P21 * d.g;
-        return;
-    }
-    const Vec6& S = S_[j];
     // Everything at J(j): A's handle 2 and B's handle 1 share that point.
     // Joint force f on B (and -f on A) with S^T f = tau and a_B1 - a_A2 = S qddot + c:
     // W f + r = S qddot, r = Phi^B_12 f2 - Phi^A_21 f1 + beta, so with D = S^T W^-1 S
     // qddot = D^-1 (tau + S^T W^-1 r), f = W^-1 S D^-1 tau - K r.
-    const Mat6 W = A.P22 + B.P11;
-    const Mat6 Wi = spatial::inverseSpd(W);
+    // biasOnly: K, W^-1 S, D^-1 and the Phi blocks are kept from the last full pass.
+    if (!biasOnly) {
+        const Vec6& S = S_[j];
+        const Mat6 Wi = spatial::inverseSpd(A.P22 + B.P11);
+        d.WiS = Wi * S;
+        d.Dinv = 1.0 / (S.dot(d.WiS) + armature_[j]);
+        d.K = Wi - d.Dinv * d.WiS * d.WiS.transpose();  // = T (T^T W T)^-1 T^T, T spanning S's complement
+    }
     d.beta = B.b1 - A.b2 - c_[j];
-    d.WiS = Wi * S;
-    d.Dinv = 1.0 / (S.dot(d.WiS) + armature_[j]);
-    d.K = Wi - d.Dinv * d.WiS * d.WiS.transpose();  // = T (T^T W T)^-1 T^T, T spanning S's complement
     // f = K Phi^A_21 f1 - K Phi^B_12 f2 + g
     d.g = d.WiS * (d.Dinv * tau[j]) - d.K * d.beta;
-    const Mat6 KA = d.K * A.P21, KB = d.K * B.P12;
-    d.P11 = A.P11 - A.P12 * KA;
-    d.P12 = A.P12 * KB;
-    d.P21 = B.P21 * KA;
-    d.P22 = B.P22 - B.P21 * KB;
+    if (!biasOnly) {
+        const Mat6 KA = d.K * A.P21, KB = d.K * B.P12;
+        d.P11 = A.P11 - A.P12 * KA;
+        d.P12 = A.P12 * KB;
+        d.P21 = B.P21 * KA;
+        d.P22 = B.P22 - B.P21 * KB;
+    }
     d.b1 = A.b1 - A.P12 * d.g;
     d.b2 = B.b2 + B.P21 * d.g;
 }
@@ -591,37 +582,27 @@ void Dca::upTree(const Eigen::VectorXd& tau, const std::vector<char>& rigid, boo
         const Blocks& B = blocks_[nd.right];
         Blocks& C = blocks_[node];
         Data& d = data_[node];
-        if (!biasOnly) {
-            joinTreeJoint(node, tau, A.P, A.b, B.P, B.b, d.K, d.WiS, d.g, d.beta, d.Dinv, C.P, C.b, C.Q);
-            continue;
-        }
-        // As joinTreeJoint's bias terms, with K, W^-1 S, D^-1 and the couplings Q kept.
-        const Handles& hs = handles_[node];
-        const int j = nd.joint;
-        d.beta = B.b[hs.iw] - spatial::shiftMotion(A.b[hs.iu], d_[j]) - c_[j];
-        d.g = d.WiS * (d.Dinv * tau[j]) - d.K * d.beta;
-        for (int i = 0; i < hs.k; ++i) {
-            const int src = hs.src[i];
-            C.b[i] = src >= 0 ? Vec6(A.b[src] - C.Q[i] * d.g) : Vec6(B.b[-1 - src] + C.Q[i] * d.g);
-        }
+        joinTreeJoint(node, tau, A.P, A.b, B.P, B.b, d.K, d.WiS, d.g, d.beta, d.Dinv, C.P, C.b, C.Q, biasOnly);
     }
 }
 
 void Dca::joinTreeJoint(int node, const Eigen::VectorXd& tau, const Mat6* PA, const Vec6* bA, const Mat6* PB,
                         const Vec6* bB, Mat6& K, Vec6& WiS, Vec6& g, Vec6& beta, double& Dinv, Mat6* PC, Vec6* bC,
-                        Mat6* Qout) const {
+                        Mat6* Qkept, bool biasOnly) const {
     const Handles& hs = handles_[node];
     const int j = nodes_[node].joint, iu = hs.iu, iw = hs.iw;
     const Vec6& S = S_[j];
     const Eigen::Vector3d& L = d_[j];  // from u's point to J(j) = w's point
     // At J(j), as on a chain (up()): joint force f on B at w, -f on A at J(j) (moved to u).
     // W f + r = S qddot with r = sum_B Phi^B_wy f_y - X_L sum_A Phi^A_ux f_x + beta.
-    const Mat6 W = PB[3 * iw + iw] + spatial::shiftMotionRows(spatial::shiftForceCols(PA[3 * iu + iu], L), L);
-    const Mat6 Wi = spatial::inverseSpd(W);
+    if (!biasOnly) {
+        const Mat6 W = PB[3 * iw + iw] + spatial::shiftMotionRows(spatial::shiftForceCols(PA[3 * iu + iu], L), L);
+        const Mat6 Wi = spatial::inverseSpd(W);
+        WiS = Wi * S;
+        Dinv = 1.0 / (S.dot(WiS) + armature_[j]);
+        K = Wi - Dinv * WiS * WiS.transpose();
+    }
     beta = bB[iw] - spatial::shiftMotion(bA[iu], L) - c_[j];
-    WiS = Wi * S;
-    Dinv = 1.0 / (S.dot(WiS) + armature_[j]);
-    K = Wi - Dinv * WiS * WiS.transpose();
     g = WiS * (Dinv * tau[j]) - K * beta;
     // Handle i's coupling Q_i to the joint (its acceleration takes s_i Q_i f, and f takes
     // -s_i K Q_i^T f_i): s = -1, Q = Phi^A_iu X_L^T on A's side; s = +1, Q = Phi^B_iw on B's.
@@ -630,17 +611,19 @@ void Dca::joinTreeJoint(int node, const Eigen::VectorXd& tau, const Mat6* PA, co
     bool onA[3];
     for (int i = 0; i < hs.k; ++i) {
         const int src = hs.src[i];
-        if (src >= 0) {
-            Q[i] = spatial::shiftForceCols(PA[3 * src + iu], L);
-            from[i] = src, onA[i] = true;
-        } else {
-            Q[i] = PB[3 * (-1 - src) + iw];
-            from[i] = -1 - src, onA[i] = false;
+        onA[i] = src >= 0;
+        from[i] = onA[i] ? src : -1 - src;
+        if (biasOnly) {
+            Q[i] = Qkept[i];
+            continue;
         }
+        Q[i] = onA[i] ? spatial::shiftForceCols(PA[3 * src + iu], L) : PB[3 * from[i] + iw];
         KQt[i] = K * Q[i].transpose();
     }
     for (int i = 0; i < hs.k; ++i) {
         const double si = onA[i] ? -1.0 : 1.0;
+        bC[i] = (onA[i] ? bA : bB)[from[i]] + si * (Q[i] * g);
+        if (biasOnly) continue;
         const Mat6* P = onA[i] ? PA : PB;
         for (int l = i; l < hs.k; ++l) {
             Mat6 M = Q[i] * KQt[l];  // enters with the sign -s_i s_l
@@ -648,8 +631,7 @@ void Dca::joinTreeJoint(int node, const Eigen::VectorXd& tau, const Mat6* PA, co
             PC[3 * i + l] = M;
             if (l != i) PC[3 * l + i] = M.transpose();
         }
-        bC[i] = (onA[i] ? bA : bB)[from[i]] + si * (Q[i] * g);
-        if (Qout) Qout[i] = Q[i];
+        if (Qkept) Qkept[i] = Q[i];
     }
 }
 

@@ -254,11 +254,12 @@ private:
     /// A tree node's joint (general path): from its children's Phi blocks and bias accelerations
     /// at their handles (PA, bA; PB, bB), the joint's solve (K, W^-1 S, g, beta, D^-1) and the
     /// joined subassembly's blocks (PC, bC). Shared by the forward pass (upTree) and the metric
-    /// cache (artJoint).
+    /// cache (artJoint). Q (optional): receives the handles' couplings to the joint; with
+    /// biasOnly it holds them, K, W^-1 S and D^-1 are inputs, and only g, beta, bC are formed.
     void joinTreeJoint(int node, const Eigen::VectorXd& tau, const spatial::Mat6* PA, const spatial::Vec6* bA,
                        const spatial::Mat6* PB, const spatial::Vec6* bB, spatial::Mat6& K, spatial::Vec6& WiS,
                        spatial::Vec6& g, spatial::Vec6& beta, double& Dinv, spatial::Mat6* PC, spatial::Vec6* bC,
-                       spatial::Mat6* Q = nullptr) const;
+                       spatial::Mat6* Q = nullptr, bool biasOnly = false) const;
     void downTree(const Eigen::VectorXd& tau, const std::vector<char>& rigid, Eigen::VectorXd& qddot);
     void solve(const Eigen::VectorXd& tau, const std::vector<char>& rigid, Eigen::VectorXd& qddot, bool biasOnly = false);
     // The articulated inertias in data_/blocks_ are those of the last kinematics() with these rigid
@@ -291,6 +292,8 @@ private:
     // full pass at this configuration, only the bias terms are formed from the forces (an impulse
     // pass: no velocity or gravity terms). Same arithmetic for those terms as a full pass.
     void rigidBody(int node, bool biasOnly = false);
+    /// f += the external forces (fext_) on the node's bodies, moved to its top body's point.
+    void addPieceForces(int node, spatial::Vec6& f) const;
     bool cacheValid(int node, const Eigen::VectorXd& q) const;
     void buildCache(int node, const Eigen::VectorXd& q);
     void up(int node, const Eigen::VectorXd& tau, const std::vector<char>& rigid, bool biasOnly = false);

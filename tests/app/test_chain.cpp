@@ -516,7 +516,9 @@ TEST_F(Chain, GoalAttractionPullsTheWholeBodySomeLinksOrTheTip) {
     auto bad = load(freeChain(3), {{"name", "articulated"}},
                     nlohmann::json::array({{{"type", "goal_attraction"}, {"robot", "snake"}, {"links", {"snake/link_0", "snake/link_7"}}}}));
     sdk::Diagnostics diag;
-    if (bad.ok()) EXPECT_FALSE(app::createComponents(*bad.model, *registry_, diag));
+    if (bad.ok()) {
+        EXPECT_FALSE(app::createComponents(*bad.model, *registry_, diag));
+    }
     const std::string text = bad.ok() ? diag.format() : bad.diagnostics.format();
     EXPECT_NE(text.find("/constraints/0/links/1"), std::string::npos) << text;
     EXPECT_NE(text.find("snake/link_2"), std::string::npos) << text;

@@ -139,16 +139,21 @@ void BM_StepLocalFullDca(benchmark::State& st) { stepBenchmark(st, 0, true); }
 void BM_StepLocalAdaptiveExact(benchmark::State& st) { stepBenchmark(st, 1, true); }
 void BM_StepLocalAdaptiveForces(benchmark::State& st) { stepBenchmark(st, 2, true); }
 
+// The count-mode selection of pct % of the joints for the state (metrics from the full pass).
+AdaptiveDynamics::Selection selectPercent(const Setup& s, AdaptiveDynamics& ad, int pct) {
+    AdaptiveDynamics::Options o;
+    o.k = s.model.dof() * pct / 100;
+    ad.computeMetrics(s.q, s.qd, s.tau);
+    return ad.select(o);
+}
+
 // The reduced pass alone (selection frozen, as between re-selections): k = range(1) % of the
 // joints active, the rest rigidified with cached composite inertias.
 void BM_AdaptiveReduced(benchmark::State& st) {
     const int n = static_cast<int>(st.range(0));
     Setup s(n);
     AdaptiveDynamics ad(s.model);
-    AdaptiveDynamics::Options o;
-    o.k = n * static_cast<int>(st.range(1)) / 100;
-    ad.computeMetrics(s.q, s.qd, s.tau);
-    const auto sel = ad.select(o);
+    const auto sel = selectPercent(s, ad, static_cast<int>(st.range(1)));
     Eigen::VectorXd qd = s.qd, qdd;
     for (int i = 0; i < n; ++i)
         if (!sel.active[i]) qd[i] = 0;
@@ -166,10 +171,7 @@ void BM_LockedRates(benchmark::State& st) {
     const int n = static_cast<int>(st.range(0));
     Setup s(n);
     AdaptiveDynamics ad(s.model);
-    AdaptiveDynamics::Options o;
-    o.k = n * static_cast<int>(st.range(1)) / 100;
-    ad.computeMetrics(s.q, s.qd, s.tau);
-    const auto sel = ad.select(o);
+    const auto sel = selectPercent(s, ad, static_cast<int>(st.range(1)));
     Eigen::VectorXd out;
     for (auto _ : st) {
         ad.dca().lockedRates(s.q, s.qd, sel.rigid, out);

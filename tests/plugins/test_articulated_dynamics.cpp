@@ -1630,6 +1630,27 @@ TEST(ArticulatedForceMetrics, RigidRefreshDeviationOnASwingingChain) {
     }
 }
 
+namespace {
+
+// Random added inertia per body (the provider's implicit damping), set on dca; returns it.
+std::pair<std::vector<double>, std::vector<double>> setRandomAddedInertia(Dca& dca, int n, std::mt19937& rng) {
+    std::vector<double> mass(n + 1), rot(n + 1);
+    for (int b = 0; b <= n; ++b) mass[b] = std::abs(randomVec(1, rng, 2)[0]), rot[b] = std::abs(randomVec(1, rng, 0.1)[0]);
+    dca.setAddedInertia(mass, rot);
+    return {mass, rot};
+}
+
+// The count-mode selection of a third of the joints for the state, metrics from the full pass.
+AdaptiveDynamics::Selection selectThird(AdaptiveDynamics& ad, const ChainModel& m, const VectorXd& q, const VectorXd& qd,
+                                        const VectorXd& tau, const BaseState& base) {
+    ad.computeMetrics(q, qd, tau, nullptr, m.freeBase ? &base : nullptr);
+    AdaptiveDynamics::Options o;
+    o.k = m.dof() / 3;
+    return ad.select(o);
+}
+
+}  // namespace
+
 // The inelastic lock (Dca::lockedRates): the joints of rigid nodes stopped by impulses on them
 // alone, the free ones keeping their generalized momentum. Against the dense projection
 // x_A = Mbar_AA^-1 (Mbar u)_A, Mbar = M + armature (free base: u = [w; v_o; qdot], the base always
@@ -1651,10 +1672,7 @@ TEST(ArticulatedLock, LockedRatesAreTheMomentumProjection) {
             dca.setArmature(armature);
             const BaseState base = randomBase(rng);
             const VectorXd q = randomVec(n, rng, 2), qd = randomVec(n, rng, 1), tau = VectorXd::Zero(n);
-            ad.computeMetrics(q, qd, tau, nullptr, m.freeBase ? &base : nullptr);
-            AdaptiveDynamics::Options o;
-            o.k = n / 3;
-            const auto sel = ad.select(o);
+            const auto sel = selectThird(ad, m, q, qd, tau, base);
             VectorXd got;
             Vec6 twist = Vec6::Zero();
             if (m.freeBase)
@@ -1715,18 +1733,13 @@ TEST(ArticulatedLock, AddedInertiaIsInTheProjectionsMetric) {
         AdaptiveDynamics ad(m);
         Dca& dca = ad.dca();
         dca.setArmature(randomVec(n, rng, 0.05).cwiseAbs());
-        std::vector<double> mass(n + 1), rot(n + 1);
-        for (int b = 0; b <= n; ++b) mass[b] = std::abs(randomVec(1, rng, 2)[0]), rot[b] = std::abs(randomVec(1, rng, 0.1)[0]);
-        dca.setAddedInertia(mass, rot);
+        setRandomAddedInertia(dca, n, rng);
         const BaseState base = randomBase(rng);
         const VectorXd q = randomVec(n, rng, 2), qd = randomVec(n, rng, 1), tau = VectorXd::Zero(n);
         const std::vector<char> none(dca.nodes().size(), 0);
         VectorXd same, got, col;
         Vec6 twistSame = Vec6::Zero(), twist = Vec6::Zero(), dTwist = Vec6::Zero();
-        ad.computeMetrics(q, qd, tau, nullptr, m.freeBase ? &base : nullptr);
-        AdaptiveDynamics::Options o;
-        o.k = n / 3;
-        const auto sel = ad.select(o);
+        const auto sel = selectThird(ad, m, q, qd, tau, base);
         if (m.freeBase) {
             dca.lockedRates(base, q, qd, none, same, twistSame);
             dca.lockedRates(base, q, qd, sel.rigid, got, twist);
@@ -1801,15 +1814,11 @@ TEST(ArticulatedDca, RepeatedImpulsePassesEqualFreshOnesExactly) {
         Dca& dca = ad.dca();
         const VectorXd arm = randomVec(n, rng, 0.05).cwiseAbs();
         dca.setArmature(arm);
-        std::vector<double> mass(n + 1), rot(n + 1);
-        for (int b = 0; b <= n; ++b) mass[b] = std::abs(randomVec(1, rng, 2)[0]), rot[b] = std::abs(randomVec(1, rng, 0.1)[0]);
-        dca.setAddedInertia(mass, rot);
+        auto [mass, rot] = setRandomAddedInertia(dca, n, rng);
         BaseState base = randomBase(rng);
         VectorXd q = randomVec(n, rng, 2), qd = randomVec(n, rng, 1), tau = randomVec(n, rng, 1);
-        ad.computeMetrics(q, qd, tau, nullptr, m.freeBase ? &base : nullptr);
-        AdaptiveDynamics::Options o;
-        o.k = n / 3;
-        std::vector<char> rigid = ad.select(o).rigid;
+        const AdaptiveDynamics::Selection sel = selectThird(ad, m, q, qd, tau, base);
+        std::vector<char> rigid = sel.rigid;
         const std::vector<Vec6> f = randomForcesWithBase(n, rng);
         auto run = [&](Dca& d, const std::vector<Vec6>& impulse, VectorXd& out, Vec6& twist) {
             if (m.freeBase)
@@ -1822,7 +1831,7 @@ TEST(ArticulatedDca, RepeatedImpulsePassesEqualFreshOnesExactly) {
             Vec6 acc;
             VectorXd qz = qd;
             for (int j = 0; j < n; ++j)
-                if (!ad.select(o).active[j]) qz[j] = 0;
+                if (!sel.active[j]) qz[j] = 0;
             if (m.freeBase)
                 d.forwardDynamics(base, q, qz, tau, rigid, f, qdd, acc);
             else
