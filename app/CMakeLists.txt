@@ -51,15 +51,21 @@ add_library(protoplan_host STATIC
   cli/cmd_run.cpp
   cli/cmd_validate.cpp
   cli/cmd_verify.cpp
+  cli/run_outputs.cpp
   cli/options.cpp
   cli/saved_run.cpp
   engine/components.cpp
   engine/engine.cpp
   engine/force_field.cpp
+  engine/goal_tracker.cpp
+  engine/guide_planner.cpp
+  engine/run_metrics.cpp
+  engine/start_check.cpp
   engine/route_quality.cpp
   engine/sampler_comparison.cpp
   plugins/plugin_registry.cpp
   report/html_report.cpp
+  report/report_sections.cpp
   report/metrics.cpp
   report/coverage.cpp
   report/provenance.cpp
@@ -69,13 +75,19 @@ add_library(protoplan_host STATIC
   report/trajectory.cpp
   render/pictures.cpp
   render/render_module.cpp
-  study/articulated.cpp
+  study/collision_pairs.cpp
+  study/components_section.cpp
+  study/imports.cpp
+  study/obstacles.cpp
+  study/robots.cpp
+  study/scene_section.cpp
+  study/settings_section.cpp
   study/study_compiler.cpp
   study/study_document.cpp
   verify/verifier.cpp)
 target_include_directories(protoplan_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                  ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(protoplan_host PUBLIC protoplan::sdk Qt6::Core)
+target_link_libraries(protoplan_host PUBLIC protoplan::sdk_qt)
 target_compile_definitions(protoplan_host PRIVATE PROTOPLAN_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 
 add_executable(protoplan main.cpp)

@@ -9,6 +9,7 @@ set(PROTOPLAN_TEST_DEFINES
   PROTOPLAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PROTOPLAN_PLUGIN_DIR="${PROTOPLAN_PLUGIN_OUTPUT_DIR}"
   PROTOPLAN_BROKEN_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/broken_plugins"
+  PROTOPLAN_ROBOT_KIND_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/robot_kind_plugin"
   PROTOPLAN_EXECUTABLE="$<TARGET_FILE:protoplan>")
 
 add_library(protoplan_sdk_testing INTERFACE)
@@ -85,10 +86,11 @@ add_executable(test_integration
   integration/cli_runner.cpp
   integration/test_cli.cpp
   integration/test_bad_input.cpp
-  integration/test_scenes.cpp)
+  integration/test_scenes.cpp
+  integration/test_robot_kind.cpp)
 target_compile_definitions(test_integration PRIVATE ${PROTOPLAN_TEST_DEFINES} PROTOPLAN_CHROMIUM="${PROTOPLAN_CHROMIUM}")
 target_link_libraries(test_integration PRIVATE Qt6::Core nlohmann_json::nlohmann_json GTest::gtest_main opencv_core opencv_imgcodecs)
-add_dependencies(test_integration protoplan protoplan_plugins_all broken_plugins_all)
+add_dependencies(test_integration protoplan protoplan_plugins_all broken_plugins_all test_robot_kind)
 gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_executable(test_render render/test_render.cpp)
@@ -102,6 +104,7 @@ target_link_libraries(test_render_none PRIVATE protoplan_render protoplan_render
 gtest_discover_tests(test_render_none DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(plugins_broken)
+add_subdirectory(plugins_robot_kind)
 
 # Install the SDK into a temporary prefix, build sdk/examples/constant_force against it with
 # find_package(protoplan_sdk), load it with --plugin-dir and use it in a study.

@@ -34,7 +34,7 @@ int cmdRender(const QStringList& args) {
     if (!loadSavedRun(o.positional(0), o.positional(1), o.pluginDirs(), saved)) return kExitBadInput;
     const auto& study = saved.study;
     const auto& trajectory = saved.trajectory;
-    PictureOutputs pictures = pictureOutputs(study.model->outputs);
+    PictureOutputs pictures = pictureOutputs(study.outputs);
     if (every) pictures.frames = true;
     std::optional<std::string> view;
     if (o.isSet("view")) view = o.value("view").toStdString();

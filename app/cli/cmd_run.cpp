@@ -1,11 +1,12 @@
 #include "cli/cli.h"
 #include "cli/options.h"
+#include "cli/run_outputs.h"
 
 #include "engine/components.h"
 #include "engine/engine.h"
 #include "engine/sampler_comparison.h"
 #include "plugins/plugin_registry.h"
-#include "protoplan/io.h"
+#include "protoplan/util/io.h"
 #include "render/render_module.h"
 #include "report/html_report.h"
 #include "report/coverage.h"
@@ -124,6 +125,8 @@ int cmdRun(const QStringList& args) {
     gStop.store(false);
     ro.stop = &gStop;
     ro.maxBacktracks = study.engine.maxBacktracks;
+    ro.clearanceEvery = study.engine.clearanceEvery;
+    ro.route = study.engine.route;
     installSignalHandlers();
     Engine engine(model, *components, ro);
     std::vector<std::string> prepLog;
@@ -169,60 +172,8 @@ int cmdRun(const QStringList& args) {
     log.line("engine: " + std::to_string(result.steps) + " steps, " + std::to_string(result.simTime) +
              " s simulated, " + std::to_string(result.wallSeconds) + " s wall");
 
-    namespace fs = std::filesystem;
-    std::string err;
-    auto write = [&](const std::string& name, const std::string& content) {
-        if (!err.empty()) return;
-        err = sdk::writeFileAtomically((fs::path(out) / name).string(), content);
-    };
-    write("trajectory.json", trajectoryJson(result.trajectory));
-    if (model.outputs.value("trajectory_csv", true)) write("trajectory.csv", trajectoryCsv(result.trajectory));
-    write("series.json", seriesJson(result).dump() + "\n");
-    // Pictures after planning, from the recorded trajectory (never from the physics state).
-    const PictureOutputs pictures = pictureOutputs(model.outputs);
-    nlohmann::json metrics = metricsJson(model, result, prov, startup);
-    if (!study.engine.compareSamplers.empty() && result.status != "interrupted") {
-        if (!quiet) std::fprintf(stderr, "comparing samplers (%zu more)...\n", study.engine.compareSamplers.size());
-        std::vector<std::string> lines;
-        metrics["sampler_comparison"] = compareSamplers(model, study.engine, registry, ro, result, lines);
-        log.lines(lines);
-    }
-    if (const auto cov = coverageSpec(model)) {
-        metrics["coverage"] = sprayCoverage(model, result.trajectory, *cov);
-        log.line("report: coverage of " + cov->region + ": " + std::to_string(metrics["coverage"]["fraction"].get<double>()));
-    }
-    if (err.empty() && (pictures.frames || pictures.video)) {
-        if (!quiet) std::fprintf(stderr, "rendering frames and video...\n");
-        const PictureResult pr = renderPicturesInModule({model, result.trajectory, pictures, out, std::nullopt, std::nullopt});
-        metrics["outputs"] = pictureJson(pr);
-        log.line("render: " + std::to_string(pr.rendered) + " images in " + std::to_string(pr.renderSeconds) + " s, encoding " +
-                 std::to_string(pr.encodeSeconds) + " s" + (pr.video.empty() ? "" : ", video " + pr.video + " (" + pr.codec + ")"));
-        if (!pr.error.empty()) {
-            std::fprintf(stderr, "protoplan: %s\n", pr.error.c_str());
-            log.line("render: " + pr.error);
-        }
-    }
-    write("metrics.json", metrics.dump(2) + "\n");
-    if (err.empty() && model.outputs.value("report", false)) {
-        if (const std::string e = writeReport(out); !e.empty()) {
-            std::fprintf(stderr, "protoplan: report: %s\n", e.c_str());
-            log.line("report: " + e);
-        } else {
-            log.line("report: wrote report.html");
-        }
-    }
-    if (!err.empty()) {
-        std::fprintf(stderr, "protoplan: %s\n", err.c_str());
-        log.line("report: " + err);
-        log.write(logPath);
-        return kExitInternal;
-    }
-    log.line("report: wrote trajectory.json" + std::string(model.outputs.value("trajectory_csv", true) ? ", trajectory.csv" : "") +
-             ", series.json, metrics.json to " + out);
-    if (const std::string e = log.write(logPath); !e.empty()) {
-        std::fprintf(stderr, "protoplan: %s\n", e.c_str());
-        return kExitInternal;
-    }
+    const int written = writeRunOutputs({model, study, registry, ro, prov, startup, out, logPath, quiet, log}, result);
+    if (written != kExitOk) return written;
     if (!quiet || result.status != "reached_goal")
         std::fprintf(stderr, "%s: %s (%lld steps, %.3f s simulated, %.2f s wall)\n", result.status.c_str(),
                      result.reason.c_str(), (long long)result.steps, result.simTime, result.wallSeconds);

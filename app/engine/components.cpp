@@ -74,6 +74,7 @@ std::unique_ptr<RunComponents> createComponents(const sdk::SceneModel& model,
     }
     if (diag.errorCount() != before || !rc->dynamics || !rc->collision || !rc->solver || !rc->sampler)
         return nullptr;
+    rc->dynamics->setCollisionWorld(rc->collision.get());
     return rc;
 }
 

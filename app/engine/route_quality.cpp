@@ -1,6 +1,6 @@
 #include "engine/route_quality.h"
 
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/mesh_query.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,8 +15,8 @@ std::vector<RouteQuality> measureRoutes(const sdk::SceneModel& model, const std:
     std::map<int, std::unique_ptr<sdk::MeshDistance>> queries;  // per obstacle body, built once
     for (std::size_t r = 0; r < model.robots.size(); ++r) {
         const sdk::Robot& robot = model.robots[r];
-        if (robot.type != "chain" || !robot.options.contains("link_length") || !robot.options.contains("radius")) continue;
-        const double L = robot.options["link_length"].get<double>(), radius = robot.options["radius"].get<double>();
+        if (!robot.properties.routeMetrics) continue;
+        const double L = robot.properties.linkLength, radius = robot.properties.linkRadius;
         std::vector<int> obstacles;
         for (int link : robot.bodies)
             for (const auto& [a, b] : model.pairsOf(link)) {

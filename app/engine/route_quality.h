@@ -8,16 +8,12 @@
 // obstacles the chain's links form collision pairs with, at the given poses.
 
 #include "protoplan/scene_model.h"
+#include "study/study_loader.h"
 
 #include <string>
 #include <vector>
 
 namespace protoplan::app {
-
-struct RouteQualityOptions {
-    double supportDistance = 0.01;  ///< m: a cable surface point this close to an obstacle is supported
-    double spanThreshold = 0.25;    ///< m: unsupported spans longer than this are counted
-};
 
 struct RouteQuality {
     std::string robot;
@@ -31,7 +27,7 @@ struct RouteQuality {
     RouteQualityOptions options;
 };
 
-/// One entry per chain robot (type "chain", whose options give link_length and radius), in the
+/// One entry per robot whose kind declares route metrics (RobotProperties: link length, radius), in the
 /// order of SceneModel::robots; none for other robots.
 std::vector<RouteQuality> measureRoutes(const sdk::SceneModel& model, const std::vector<sdk::Pose>& poses,
                                         const RouteQualityOptions& options);

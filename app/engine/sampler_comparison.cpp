@@ -1,6 +1,6 @@
 #include "engine/sampler_comparison.h"
 
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/mesh_query.h"
 
 #include <algorithm>
 #include <cmath>

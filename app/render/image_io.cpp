@@ -1,6 +1,6 @@
 #include "render/image_io.h"
 
-#include "protoplan/io.h"
+#include "protoplan/util/io.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

@@ -2,8 +2,9 @@
 // lights, lines and round point markers, multisampled into a framebuffer object and resolved.
 #include "render/renderer.h"
 
+#include "protoplan/util/gl_functions.h"
+
 #include <GL/osmesa.h>
-#include <GL/glcorearb.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,23 +14,8 @@
 namespace protoplan::app {
 namespace {
 
-// Every GL function this file calls, resolved through OSMesa.
-struct Gl {
-#define PP_GL(ret, name, args) ret(APIENTRY* name) args = nullptr;
-#include "render/gl_functions.inc"
-#undef PP_GL
-    bool load(std::string& missing) {
-#define PP_GL(ret, name, args)                                                          \
-    name = reinterpret_cast<ret(APIENTRY*) args>(OSMesaGetProcAddress("gl" #name));      \
-    if (!name) {                                                                         \
-        missing = "gl" #name;                                                            \
-        return false;                                                                    \
-    }
-#include "render/gl_functions.inc"
-#undef PP_GL
-        return true;
-    }
-};
+// Every GL function this file calls, resolved through OSMesa (the SDK's one GL table).
+using Gl = sdk::GlFunctions;
 
 using Mat4 = Eigen::Matrix4f;
 
@@ -137,7 +123,7 @@ public:
         }
         OSMesaPixelStore(OSMESA_Y_UP, 0);  // rows top to bottom
         std::string missing;
-        if (!gl_.load(missing)) {
+        if (!gl_.load([](const char* name) { return OSMesaGetProcAddress(name); }, missing)) {
             error = "OpenGL function " + missing + " is not available through OSMesa";
             return false;
         }

@@ -5,9 +5,9 @@
 
 namespace protoplan::app {
 
-std::optional<CoverageSpec> coverageSpec(const sdk::SceneModel& model) {
-    if (!model.outputs.contains("coverage") || !model.outputs["coverage"].is_object()) return std::nullopt;
-    const auto& c = model.outputs["coverage"];
+std::optional<CoverageSpec> coverageSpec(const nlohmann::json& outputs, const sdk::SceneModel& model) {
+    if (!outputs.contains("coverage") || !outputs["coverage"].is_object()) return std::nullopt;
+    const auto& c = outputs["coverage"];
     CoverageSpec s;
     s.robot = model.findRobot(c.at("robot").get<std::string>());
     s.target = model.findBody(c.at("target").get<std::string>());

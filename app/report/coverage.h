@@ -24,7 +24,7 @@ struct CoverageSpec {
 };
 
 /// Reads outputs.coverage of a compiled study; nothing when the study asks for none.
-std::optional<CoverageSpec> coverageSpec(const sdk::SceneModel& model);
+std::optional<CoverageSpec> coverageSpec(const nlohmann::json& outputs, const sdk::SceneModel& model);
 
 /// {region, target, robot, area_m2, covered_area_m2, fraction, samples, ...} for metrics.json.
 nlohmann::json sprayCoverage(const sdk::SceneModel& model, const Trajectory& trajectory, const CoverageSpec& spec);

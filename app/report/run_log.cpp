@@ -1,6 +1,6 @@
 #include "report/run_log.h"
 
-#include "protoplan/io.h"
+#include "protoplan/util/io.h"
 
 namespace protoplan::app {
 

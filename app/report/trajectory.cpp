@@ -1,6 +1,6 @@
 #include "report/trajectory.h"
 
-#include "protoplan/json_locator.h"
+#include "protoplan/util/json_locator.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,6 +1,6 @@
 #include "study/study_document.h"
 
-#include "protoplan/hash.h"
+#include "protoplan/util/hash.h"
 
 #include <filesystem>
 #include <fstream>

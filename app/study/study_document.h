@@ -4,7 +4,7 @@
 // line:column. Reading never throws for bad input: problems become diagnostics.
 
 #include "protoplan/diagnostics.h"
-#include "protoplan/json_locator.h"
+#include "protoplan/util/json_locator.h"
 
 #include <nlohmann/json.hpp>
 

@@ -10,15 +10,27 @@
 #include "protoplan/diagnostics.h"
 #include "protoplan/scene_model.h"
 
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace protoplan::app {
 
+/// How a chain robot (a cable) lies at the end of a run is measured against these
+/// (outputs.route).
+struct RouteQualityOptions {
+    double supportDistance = 0.01;  ///< m: a cable surface point this close to an obstacle is supported
+    double spanThreshold = 0.25;    ///< m: unsupported spans longer than this are counted
+};
+
 /// Settings of the host's planning loop that plugins never see (so not in the SceneModel).
 struct EngineSettings {
     int maxBacktracks = 0;  ///< simulation.max_backtracks
+    std::int64_t clearanceEvery = 1;  ///< outputs.clearance_every: steps between clearance measurements, 0 never
+    RouteQualityOptions route;        ///< outputs.route
     /// outputs.sampler_comparison: samplers planned (and, with compareSimulate, run) after the
     /// study's own, for the report's comparison (SPEC 2's contact-space vs random sampling).
     std::vector<sdk::ComponentSpec> compareSamplers;
@@ -29,6 +41,9 @@ struct EngineSettings {
 struct LoadedStudy {
     std::unique_ptr<sdk::SceneModel> model;  ///< null when there were errors
     EngineSettings engine;
+    /// The study's "outputs", validated, defaults filled in: what the run writes (trajectory CSV,
+    /// frames, video, report, coverage, ...), read by the host only.
+    nlohmann::json outputs = nlohmann::json::object();
     sdk::Diagnostics diagnostics;            ///< errors and warnings, located
     bool ok() const { return model && !diagnostics.hasErrors(); }
 };

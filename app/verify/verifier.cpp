@@ -62,7 +62,7 @@ struct ChainInterpolation {
 
     ChainInterpolation(const sdk::SceneModel& model, const Trajectory& t) {
         for (const auto& r : model.robots) {
-            if (r.type != "chain" || r.bodies.empty()) continue;
+            if (!r.properties.reducedCoordinates || r.bodies.empty()) continue;
             if (r.joints.size() != r.bodies.size()) continue;  // a free base (or no chain of ours): links move rigidly
             Chain c;
             for (std::size_t k = 0; k < r.joints.size(); ++k) {

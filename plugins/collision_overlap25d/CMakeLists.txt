@@ -8,7 +8,7 @@ endif()
 
 protoplan_add_plugin(collision_overlap25d
   SOURCES overlap25d_provider.h overlap25d_provider.cpp overlap25d_world.h overlap25d_world.cpp
-          gpu_overlap.h gpu_overlap.cpp gl_context.h egl_context.cpp gl_functions.inc
+          gpu_overlap.h gpu_overlap.cpp gl_context.h egl_context.cpp
           tri_tri.h tri_tri_sap.inl tri_tri.cpp
   PROVIDERS collision:overlap25d
   PROVIDER_CLASSES protoplan::plugins::collision_overlap25d::Overlap25dCollisionProvider

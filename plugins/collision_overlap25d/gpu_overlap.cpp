@@ -3,7 +3,7 @@
 #include "gl_context.h"
 
 #include <GL/osmesa.h>
-#include <GL/glcorearb.h>
+#include "protoplan/util/gl_functions.h"
 
 #include <algorithm>
 #include <array>
@@ -51,23 +51,8 @@ bool isSoftwareRenderer(const std::string& renderer) {
 namespace {
 
 // Every GL function this file calls, resolved through the context (OSMesaGetProcAddress or
-// eglGetProcAddress; never through libGL).
-struct Gl {
-#define PP_GL(ret, name, args) ret(APIENTRY* name) args = nullptr;
-#include "gl_functions.inc"
-#undef PP_GL
-    bool load(GlContext& ctx, std::string& missing) {
-#define PP_GL(ret, name, args)                                                          \
-    name = reinterpret_cast<ret(APIENTRY*) args>(ctx.procAddress("gl" #name));           \
-    if (!name) {                                                                         \
-        missing = "gl" #name;                                                            \
-        return false;                                                                    \
-    }
-#include "gl_functions.inc"
-#undef PP_GL
-        return true;
-    }
-};
+// eglGetProcAddress; never through libGL): the SDK's one GL table.
+using Gl = sdk::GlFunctions;
 
 const char* kVs = R"(#version 330 core
 layout(location = 0) in vec3 position;
@@ -106,7 +91,7 @@ public:
             return false;
         }
         std::string missing;
-        if (!gl_.load(*ctx_, missing)) {
+        if (!gl_.load([this](const char* name) { return ctx_->procAddress(name); }, missing)) {
             error = "OpenGL function " + missing + " is not available through " + api + "GetProcAddress";
             if (!ctx_->info.platform.empty()) error += " (" + ctx_->info.platform + ")";
             return false;

@@ -21,8 +21,7 @@ sdk::Vec3 rotationBetween(const sdk::Vec3& u, const sdk::Vec3& w) {
 }  // namespace
 
 Aim::Aim(const sdk::SceneModel& model, double priority, const AimOptions& o)
-    : sdk::SoftConstraint(priority), model_(model), o_(o),
-      surface_(std::make_unique<sdk::MeshDistance>(*model.bodies[o.target].mesh)) {}
+    : sdk::SoftConstraint(priority), model_(model), o_(o) {}
 
 std::string Aim::describe() const {
     return "aim(" + model_.robots[o_.robot].name + " at " + model_.bodies[o_.target].name + ")";
@@ -34,9 +33,10 @@ void Aim::computeForces(const sdk::ForceContext& ctx, std::span<sdk::Wrench> wre
     const auto& s = ctx.state.bodies[b];
     const sdk::Pose tool = robot.reference(s.pose);
     const sdk::Pose& targetPose = ctx.state.bodies[o_.target].pose;
-    const auto near = surface_->closest(targetPose.inverseTransformPoint(tool.position), o_.range);
+    sdk::PointResult near;
+    ctx.collision.closestPoint({o_.target, targetPose, tool.position, o_.range}, near);
     if (!std::isfinite(near.distance) || near.distance < 1e-9) return;
-    const sdk::Vec3 wanted = (targetPose.transformPoint(near.point) - tool.position).normalized();
+    const sdk::Vec3 wanted = (near.point - tool.position).normalized();
     const sdk::Vec3 axis = tool.orientation * o_.axis;
     const sdk::Vec3 rot = rotationBetween(axis, wanted);
     const auto& body = model_.bodies[b];

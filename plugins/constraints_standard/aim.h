@@ -9,7 +9,7 @@
 // goal_attraction scales its pull.
 
 #include "protoplan/constraint.h"
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/mesh_query.h"
 
 #include <limits>
 #include <memory>
@@ -38,7 +38,6 @@ protected:
 private:
     const sdk::SceneModel& model_;
     AimOptions o_;
-    std::unique_ptr<sdk::MeshDistance> surface_;  ///< the target's mesh, its frame
 };
 
 class AimProvider final : public sdk::ConstraintProvider {

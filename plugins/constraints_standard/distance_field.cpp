@@ -1,7 +1,7 @@
 #include "distance_field.h"
 
-#include "protoplan/hash.h"
-#include "protoplan/io.h"
+#include "protoplan/util/hash.h"
+#include "protoplan/util/io.h"
 
 #include <algorithm>
 #include <cmath>

@@ -31,9 +31,7 @@ SurfaceRepulsion::SurfaceRepulsion(const sdk::SceneModel& model, double priority
         Obstacle ob;
         ob.body = b;
         const auto& body = model.bodies[b];
-        if (o.exact) {
-            ob.exact = std::make_unique<sdk::MeshDistance>(*body.mesh);
-        } else {
+        if (!o.exact) {
             // Cells of r/4, coarsened so that the grid holds at most about 8 million nodes.
             const sdk::Vec3 e = body.localBounds.extents().array() + 2 * o.threshold;
             double cell = o.fieldCell > 0 ? o.fieldCell : o.threshold / 4;
@@ -111,8 +109,10 @@ void SurfaceRepulsion::repel(const Part& part, const sdk::ForceContext& ctx, std
                     d = s->distance;
                     dir = s->gradient.normalized();
                 } else {
-                    const auto c = ob.exact->closest(q, o_.threshold);
-                    if (c.triangle < 0 || c.distance <= 0) continue;
+                    // In the obstacle's own frame (identity pose): the same numbers as the field's.
+                    sdk::PointResult c;
+                    ctx.collision.closestPoint({ob.body, sdk::Pose{}, q, o_.threshold}, c);
+                    if (!c.found() || c.distance <= 0) continue;
                     d = c.distance;
                     dir = (q - c.point) / c.distance;
                 }

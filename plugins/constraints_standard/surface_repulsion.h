@@ -13,7 +13,7 @@
 
 #include "distance_field.h"
 #include "protoplan/constraint.h"
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/mesh_query.h"
 
 #include <memory>
 
@@ -48,8 +48,7 @@ protected:
 private:
     struct Obstacle {
         int body;
-        std::unique_ptr<DistanceField> field;
-        std::unique_ptr<sdk::MeshDistance> exact;
+        std::unique_ptr<DistanceField> field;  ///< null with method "exact": the collision world's point queries
         bool fromCache = false;
     };
     struct Part {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <stdexcept>
 #include <string>
 
 namespace protoplan::plugins::dynamics_articulated {
@@ -22,6 +23,13 @@ Eigen::Isometry3d toIso(const sdk::Pose& p) {
 sdk::Pose toPose(const Eigen::Isometry3d& t) { return {t.translation(), sdk::Quat(t.linear()).normalized()}; }
 
 }  // namespace
+
+sdk::CollisionWorld& ChainDynamics::world() const {
+    if (!collisionWorld())
+        throw std::logic_error("dynamics \"articulated\": no collision world to ask for the obstacles' surfaces "
+                               "(the host sets it with Dynamics::setCollisionWorld before the run)");
+    return *collisionWorld();
+}
 
 std::vector<ChainRobot> ChainDynamics::buildChains(const sdk::SceneModel& model, sdk::Diagnostics& diag) {
     std::vector<ChainRobot> out;
@@ -118,7 +126,7 @@ std::vector<ChainRobot> ChainDynamics::buildChains(const sdk::SceneModel& model,
 
 ChainDynamics::ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOptions& options,
                              std::vector<ChainRobot> chains)
-    : model_(model), o_(options), chains_(std::move(chains)) {
+    : sdk::Dynamics(model), model_(model), o_(options), chains_(std::move(chains)) {
     wrenches_.resize(model.bodies.size());
     probeWrenches_.resize(model.bodies.size());
     std::vector<int> index(model.bodies.size(), -1);
@@ -150,7 +158,7 @@ ChainDynamics::ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOp
             if (model.bodies[obstacle].role != sdk::BodyRole::Obstacle || !model.bodies[obstacle].mesh) continue;
             if (index[obstacle] < 0) {
                 index[obstacle] = int(obstacles_.size());
-                obstacles_.push_back({obstacle, std::make_unique<sdk::MeshDistance>(*model.bodies[obstacle].mesh)});
+                obstacles_.push_back({obstacle});
             }
             c.obstacles[link].push_back(index[obstacle]);
         }
@@ -212,13 +220,13 @@ void ChainDynamics::nearLinks(ChainRobot& c, const sdk::RunState& state, const s
     std::vector<int> stack;
     for (int o : c.touchable) {
         const Obstacle& ob = obstacles_[o];
-        const sdk::Pose inverse = state.bodies[ob.body].pose.inverse();
+        const sdk::Pose& pose = state.bodies[ob.body].pose;
         stack.assign(1, dca.root());
         while (!stack.empty()) {
             const int k = stack.back();
             stack.pop_back();
             const sdk::Aabb& box = c.nodeBox[std::size_t(k)];
-            if (box.empty() || !ob.distance->overlapsAny(box.transformed(inverse))) continue;
+            if (box.empty() || !world().surfaceMayMeet(ob.body, pose, box)) continue;
             // A subassembly of a few links that meets the obstacle is handed to the point tests
             // whole: finer boxes would cost more box tests than the point tests they save.
             if (!nodes[k].leaf() && nodes[k].hi - nodes[k].lo >= kGroup) {
@@ -234,7 +242,7 @@ void ChainDynamics::nearLinks(ChainRobot& c, const sdk::RunState& state, const s
     }
 }
 
-void ChainDynamics::initialize(sdk::RunState& state) {
+void ChainDynamics::doInitialize(sdk::RunState& state) {
     for (auto& c : chains_) {
         c.q.setZero(), c.qd.setZero();
         c.baseState = BaseState{};  // the head at the model frame (its starting pose), at rest
@@ -360,10 +368,10 @@ void ChainDynamics::findContacts(ChainRobot& c, const sdk::RunState& state, doub
             for (int s = 0; s < c.samples[i]; ++s) {
                 const double t = c.samples[i] == 1 ? 0.0 : double(s) / double(c.samples[i] - 1);
                 const sdk::Vec3 p = a + t * (b - a);
-                const sdk::Vec3 local = os.pose.inverseTransformPoint(p);
-                const auto cl = ob.distance->closest(local, reach);
+                sdk::PointResult cl;
+                world().closestPoint({ob.body, os.pose, p, reach}, cl);
                 if (!std::isfinite(cl.distance) || cl.distance < 1e-12) continue;
-                const sdk::Vec3 surface = os.pose.transformPoint(cl.point);
+                const sdk::Vec3& surface = cl.point;
                 ContactPoint cp;
                 cp.link = i;
                 cp.obstacle = ob.body;
@@ -605,7 +613,7 @@ std::vector<std::pair<std::string, double>> ChainDynamics::phaseSeconds() const 
             {"contact_response", tSolve_}, {"integration", tIntegrate_}};
 }
 
-void ChainDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, double h) {
+void ChainDynamics::doStep(sdk::RunState& state, const sdk::ForceField& forces, double h) {
     using Clock = std::chrono::steady_clock;
     auto mark = Clock::now();
     auto lap = [&](double& total) {

@@ -24,7 +24,7 @@
 //     tested against the obstacles' surfaces — broad phase: the boxes of the assembly tree's
 //     nodes (each holding its links' spheres grown by the search distance) from the root down
 //     against each obstacle's BVH, a node meeting no triangle box skipped with all its links;
-//     then each remaining link's points along its axis against the triangles (MeshDistance,
+//     then each remaining link's points along its axis against the triangles (the collision world's point queries,
 //     through its BVH) —; each contact with gap g (m) and normal velocity
 //     v_n asks v_n >= -g/h (approach no further than the gap; beta g/h out when g < 0).
 //     Impulses along the normals are found by projected Jacobi sweeps, each applied to the
@@ -63,7 +63,7 @@
 
 #include "protoplan/dynamics.h"
 #include "protoplan/phase_timing.h"
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/mesh_query.h"
 
 #include <memory>
 #include <vector>
@@ -150,9 +150,11 @@ public:
     /// (positions, kinematics, run state).
     std::vector<std::pair<std::string, double>> phaseSeconds() const override;
     ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOptions& options, std::vector<ChainRobot> chains);
-    void initialize(sdk::RunState& state) override;
-    void step(sdk::RunState& state, const sdk::ForceField& forces, double h) override;
+protected:
+    void doInitialize(sdk::RunState& state) override;
+    void doStep(sdk::RunState& state, const sdk::ForceField& forces, double h) override;
 
+public:
     /// Active joints of each chain at the last step (for tests and benchmarks).
     int activeJoints(std::size_t chain) const { return chains_[chain].selection.numActive; }
     const ChainRobot& chain(std::size_t i) const { return chains_[i]; }
@@ -165,9 +167,10 @@ public:
 
 private:
     struct Obstacle {
-        int body;
-        std::unique_ptr<sdk::MeshDistance> distance;
+        int body;  ///< its surface is queried through the run's collision world
     };
+    /// The run's collision world (its point queries); a logic error when the host set none.
+    sdk::CollisionWorld& world() const;
     struct ContactPoint {
         int link, obstacle;  ///< link index, obstacle body
         int piece = -1;      ///< assembly node of its rigid piece of the hybrid body
@@ -184,7 +187,7 @@ private:
     /// Contacts within the margin (plus `extra` m, for the penalty band) of every link's shell.
     /// Three stages: the assembly tree's AABB hierarchy against each obstacle's BVH (a
     /// subassembly whose box meets no triangle box is skipped whole; nearLinks), then each
-    /// remaining link's sample points against the triangles through the BVH (MeshDistance).
+    /// remaining link's sample points against the triangles through the BVH (the world's point queries).
     void findContacts(ChainRobot& c, const sdk::RunState& state, double h, double extra = 0);
     void nearLinks(ChainRobot& c, const sdk::RunState& state, const std::vector<double>& reach);
     /// SPEC 2's penalty contacts: k (band - gap) - c v_n >= 0 along each normal, into c.fext.

@@ -15,7 +15,7 @@
 
 #include "mass_spring_model.h"
 
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/mesh_query.h"
 
 #include <cstdint>
 #include <limits>

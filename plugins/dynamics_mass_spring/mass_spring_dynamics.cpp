@@ -36,7 +36,7 @@ std::vector<MassSpringDynamics::Robot> MassSpringDynamics::buildRobots(const sdk
 
 MassSpringDynamics::MassSpringDynamics(const sdk::SceneModel& model, std::vector<Robot> robots,
                                        const MassSpringSettings& settings)
-    : model_(model), robots_(std::move(robots)), settings_(settings) {
+    : sdk::Dynamics(model), model_(model), robots_(std::move(robots)), settings_(settings) {
     wrenches_.resize(model.bodies.size());
 }
 
@@ -64,14 +64,14 @@ void MassSpringDynamics::store(sdk::RunState& state, const Robot& r) const {
     storeRobotState(r.sim.model(), ps.x, ps.v, state.robots.at(r.robot), state.bodies.at(r.body));
 }
 
-void MassSpringDynamics::initialize(sdk::RunState& state) {
+void MassSpringDynamics::doInitialize(sdk::RunState& state) {
     for (auto& r : robots_) {
         r.sim.place(model_.bodies[r.body].initialPose);
         store(state, r);
     }
 }
 
-void MassSpringDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, double h) {
+void MassSpringDynamics::doStep(sdk::RunState& state, const sdk::ForceField& forces, double h) {
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
     // The points are the state: the bodies' poses are made consistent with them before the soft

@@ -55,8 +55,11 @@ public:
     };
 
     MassSpringDynamics(const sdk::SceneModel& model, std::vector<Robot> robots, const MassSpringSettings& settings);
-    void initialize(sdk::RunState& state) override;
-    void step(sdk::RunState& state, const sdk::ForceField& forces, double h) override;
+protected:
+    void doInitialize(sdk::RunState& state) override;
+    void doStep(sdk::RunState& state, const sdk::ForceField& forces, double h) override;
+
+public:
     std::vector<std::pair<std::string, double>> phaseSeconds() const override { return {{"integration", integration_}}; }
     std::vector<sdk::StepValue> stepValues(const sdk::RunState& state) const override;
 

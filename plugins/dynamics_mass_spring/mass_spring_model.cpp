@@ -1,6 +1,6 @@
 #include "mass_spring_model.h"
 
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/mesh_query.h"
 
 #include <algorithm>
 #include <cmath>

@@ -2,14 +2,14 @@
 
 namespace protoplan::plugins::dynamics_rigid {
 RigidDynamics::RigidDynamics(const sdk::SceneModel& model, const RigidOptions& options)
-    : model_(model), options_(options) {
+    : sdk::Dynamics(model), model_(model), options_(options) {
     for (const auto& r : model.robots)
         for (int b : r.bodies) bodies_.push_back(b);
     wrenches_.resize(model.bodies.size());
     deriv_.resize(model.bodies.size());
 }
 
-void RigidDynamics::initialize(sdk::RunState& state) {
+void RigidDynamics::doInitialize(sdk::RunState& state) {
     for (int b : bodies_) {
         auto& s = state.bodies[b];
         s.pose = model_.bodies[b].initialPose;
@@ -60,7 +60,7 @@ void RigidDynamics::clamp(sdk::BodyState& b) const {
         b.angularVelocity *= options_.maxAngularSpeed / b.angularVelocity.norm();
 }
 
-void RigidDynamics::step(sdk::RunState& state, const sdk::ForceField& forces, double h) {
+void RigidDynamics::doStep(sdk::RunState& state, const sdk::ForceField& forces, double h) {
     // Explicit midpoint: y_mid = y0 + h/2 f(y0); y1 = y0 + h f(y_mid).
     derivatives(state, forces);
     mid_ = state;

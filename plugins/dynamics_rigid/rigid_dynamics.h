@@ -19,8 +19,9 @@ struct RigidOptions {
 class RigidDynamics final : public sdk::Dynamics {
 public:
     RigidDynamics(const sdk::SceneModel& model, const RigidOptions& options);
-    void initialize(sdk::RunState& state) override;
-    void step(sdk::RunState& state, const sdk::ForceField& forces, double h) override;
+protected:
+    void doInitialize(sdk::RunState& state) override;
+    void doStep(sdk::RunState& state, const sdk::ForceField& forces, double h) override;
 
 private:
     struct Derivative {

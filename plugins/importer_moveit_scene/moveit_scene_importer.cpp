@@ -1,6 +1,6 @@
 #include "moveit_scene_importer.h"
 
-#include "protoplan/io.h"
+#include "protoplan/util/io.h"
 
 #include <algorithm>
 #include <cctype>

@@ -2,9 +2,9 @@
 
 #include "shapes.h"
 
-#include "protoplan/io.h"
-#include "protoplan/json_locator.h"
-#include "protoplan/pose_params.h"
+#include "protoplan/util/io.h"
+#include "protoplan/util/json_locator.h"
+#include "protoplan/util/pose_params.h"
 
 #include <filesystem>
 #include <map>

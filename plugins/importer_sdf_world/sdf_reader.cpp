@@ -1,7 +1,7 @@
 #include "sdf_reader.h"
 
-#include "protoplan/io.h"
-#include "protoplan/pose_params.h"
+#include "protoplan/util/io.h"
+#include "protoplan/util/pose_params.h"
 
 #include <tinyxml2.h>
 

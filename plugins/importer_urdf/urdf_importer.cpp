@@ -3,7 +3,7 @@
 #include "package_resolver.h"
 #include "urdf_model.h"
 
-#include "protoplan/io.h"
+#include "protoplan/util/io.h"
 
 #include <algorithm>
 #include <cctype>

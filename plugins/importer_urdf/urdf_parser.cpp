@@ -1,6 +1,6 @@
 #include "urdf_model.h"
 
-#include "protoplan/pose_params.h"
+#include "protoplan/util/pose_params.h"
 
 #include <tinyxml2.h>
 

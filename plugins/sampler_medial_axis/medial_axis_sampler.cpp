@@ -51,17 +51,14 @@ std::vector<int> obstaclesOf(const sdk::SceneModel& model, const sdk::Robot& rob
 
 }  // namespace
 
-sdk::SamplerResult MedialAxisSampler::plan(sdk::SamplerQuery& q) {
+sdk::SamplerResult MedialAxisSampler::doPlan(sdk::SamplerQuery& q) {
     run_ = {};
     sdk::SamplerResult result;
     const auto& robot = model_.robots[std::size_t(q.robot)];
     const sdk::Vec3 start = q.start.position, goal = robot.goal.position;
     const std::vector<int> bodies = obstaclesOf(model_, robot);
     ObstacleSet obstacles;
-    for (int i : bodies) {
-        const auto& b = model_.bodies[std::size_t(i)];
-        obstacles.add(*b.mesh, b.initialPose, b.closed, b.name);
-    }
+    for (int i : bodies) obstacles.add(q.collision, i, model_.bodies[std::size_t(i)].initialPose);
 
     // The box and the voxel size.
     sdk::Aabb box = o_.bounds;

@@ -43,7 +43,10 @@ struct MedialAxisRun {
 class MedialAxisSampler final : public sdk::Sampler {
 public:
     MedialAxisSampler(const sdk::SceneModel& model, const MedialAxisOptions& o) : model_(model), o_(o) {}
-    sdk::SamplerResult plan(sdk::SamplerQuery& query) override;
+protected:
+    sdk::SamplerResult doPlan(sdk::SamplerQuery& query) override;
+
+public:
     const MedialAxisRun& lastRun() const { return run_; }
 
 private:

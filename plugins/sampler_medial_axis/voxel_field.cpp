@@ -5,14 +5,16 @@
 
 namespace protoplan::plugins::sampler_medial_axis {
 
-void ObstacleSet::add(const sdk::Mesh& mesh, const sdk::Pose& pose, bool closed, std::string name) {
+void ObstacleSet::add(sdk::CollisionWorld& world, int body, const sdk::Pose& pose) {
+    const sdk::Body& b = world.model().bodies[std::size_t(body)];
     Item it;
-    it.query = std::make_unique<sdk::MeshDistance>(mesh);
-    it.mesh = &mesh;
+    it.world = &world;
+    it.body = body;
+    it.mesh = b.mesh.get();
     it.pose = pose;
-    it.worldBox = sdk::worldBounds(mesh, pose);
-    it.closed = closed;
-    it.name = std::move(name);
+    it.worldBox = sdk::worldBounds(*b.mesh, pose);
+    it.closed = b.closed;
+    it.name = b.name;
     items_.push_back(std::move(it));
 }
 
@@ -60,6 +62,16 @@ ObstacleSet::Nearest ObstacleSet::nearest(const sdk::Vec3& p) const {
         const Item& it = items_[i];
         // The world box bounds the mesh from below: skip an obstacle that cannot be nearer.
         if (it.worldBox.distance({p, p}) >= best.distance) continue;
+        if (it.world) {
+            sdk::PointResult c;
+            it.world->closestPoint({it.body, it.pose, p, best.distance}, c);
+            if (c.found() && c.distance < best.distance) {
+                best.distance = c.distance;
+                best.point = c.point;
+                best.obstacle = int(i);
+            }
+            continue;
+        }
         const auto c = it.query->closest(it.pose.inverseTransformPoint(p), best.distance);
         if (c.triangle >= 0 && c.distance < best.distance) {
             best.distance = c.distance;

@@ -8,7 +8,8 @@
 // differ by more than θ and it is at least as deep as that neighbour. Everything is computed
 // lazily, voxel by voxel, as the path search reaches it.
 
-#include "protoplan/mesh_query.h"
+#include "protoplan/collision.h"
+#include "protoplan/util/mesh_query.h"
 #include "protoplan/termination.h"
 
 #include <array>
@@ -21,11 +22,13 @@
 
 namespace protoplan::plugins::sampler_medial_axis {
 
-/// The obstacles at fixed world poses, for point queries.
+/// The obstacles at fixed world poses, for point queries: bodies of the model through the
+/// run's collision world (its one hierarchy per mesh), cross-sections through their own.
 class ObstacleSet {
 public:
-    /// An obstacle: `mesh` (which must outlive the set) at `pose`.
-    void add(const sdk::Mesh& mesh, const sdk::Pose& pose, bool closed, std::string name);
+    /// The body `body` of the world's model at `pose`; its point queries go to `world`, which
+    /// must outlive the set.
+    void add(sdk::CollisionWorld& world, int body, const sdk::Pose& pose);
     /// The cross-section of `mesh` at `pose` with the plane x[axis] = value, for planar grids:
     /// each cut segment becomes a strip standing on the plane (extruded by `height` along +axis),
     /// whose distance from a point of the plane is the point's distance to the segment. Nothing
@@ -49,7 +52,9 @@ public:
 
 private:
     struct Item {
-        std::unique_ptr<sdk::MeshDistance> query;
+        sdk::CollisionWorld* world = nullptr;   ///< a body's: the world answers, for `body`
+        int body = -1;
+        std::unique_ptr<sdk::MeshDistance> query;  ///< a cross-section's own
         std::shared_ptr<const sdk::Mesh> owned;  ///< cross-sections
         const sdk::Mesh* mesh;
         sdk::Pose pose;

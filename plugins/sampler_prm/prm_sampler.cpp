@@ -2,9 +2,9 @@
 
 #include "roadmap.h"
 
-#include "protoplan/hash.h"
-#include "protoplan/io.h"
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/hash.h"
+#include "protoplan/util/io.h"
+#include "protoplan/util/mesh_query.h"
 
 #include <nlohmann/json.hpp>
 
@@ -22,7 +22,7 @@ std::string num(double x) {
 
 }  // namespace
 
-sdk::SamplerResult PrmSampler::plan(sdk::SamplerQuery& q) {
+sdk::SamplerResult PrmSampler::doPlan(sdk::SamplerQuery& q) {
     const auto& robot = model_.robots[q.robot];
     const int body = robot.referenceBody;
     const sdk::Body& rb = model_.bodies[body];

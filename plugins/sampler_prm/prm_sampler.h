@@ -25,7 +25,8 @@ struct PrmOptions {
 class PrmSampler final : public sdk::Sampler {
 public:
     PrmSampler(const sdk::SceneModel& model, const PrmOptions& o) : model_(model), o_(o) {}
-    sdk::SamplerResult plan(sdk::SamplerQuery& query) override;
+protected:
+    sdk::SamplerResult doPlan(sdk::SamplerQuery& query) override;
 
 private:
     const sdk::SceneModel& model_;

@@ -1,7 +1,5 @@
 #include "roadmap.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <limits>
 
@@ -30,22 +28,12 @@ std::vector<int> nearest(const Roadmap& map, const sdk::Vec3& p, const RoadmapOp
     return out;
 }
 
-void link(Roadmap& map, int a, int b) {
-    for (const auto& [n, l] : map.edges[a])
-        if (n == b) return;
-    const double len = (map.nodes[a] - map.nodes[b]).norm();
-    map.edges[a].emplace_back(b, len);
-    map.edges[b].emplace_back(a, len);
-}
-
 }  // namespace
 
 int connect(Roadmap& map, const sdk::Vec3& p, const RoadmapOptions& o, const PointValid& valid) {
-    map.nodes.push_back(p);
-    map.edges.emplace_back();
-    const int self = int(map.nodes.size()) - 1;
+    const int self = map.addNode(p);
     for (int n : nearest(map, p, o, self))
-        if (segmentValid(p, map.nodes[n], o.resolution, valid)) link(map, self, n);
+        if (segmentValid(p, map.nodes[n], o.resolution, valid)) map.addEdge(self, n);
     return self;
 }
 
@@ -72,37 +60,6 @@ std::vector<sdk::Vec3> shortcut(const std::vector<sdk::Vec3>& path, double resol
         i = j;
     }
     return out;
-}
-
-std::string Roadmap::serialize() const {
-    nlohmann::json j;
-    j["format"] = "protoplan-roadmap";
-    j["version"] = 1;
-    auto& nodesJ = j["nodes"] = nlohmann::json::array();
-    for (const auto& p : nodes) nodesJ.push_back({p.x(), p.y(), p.z()});
-    auto& edgesJ = j["edges"] = nlohmann::json::array();
-    for (std::size_t a = 0; a < edges.size(); ++a)
-        for (const auto& [b, len] : edges[a])
-            if (int(a) < b) edgesJ.push_back({a, b});
-    return j.dump() + "\n";
-}
-
-std::optional<Roadmap> Roadmap::deserialize(const std::string& text) {
-    try {
-        const auto j = nlohmann::json::parse(text);
-        if (j.value("format", "") != "protoplan-roadmap" || j.value("version", 0) != 1) return std::nullopt;
-        Roadmap m;
-        for (const auto& p : j.at("nodes")) m.nodes.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
-        m.edges.resize(m.nodes.size());
-        for (const auto& e : j.at("edges")) {
-            const int a = e[0].get<int>(), b = e[1].get<int>();
-            if (a < 0 || b < 0 || a >= int(m.nodes.size()) || b >= int(m.nodes.size())) return std::nullopt;
-            link(m, a, b);
-        }
-        return m;
-    } catch (const nlohmann::json::exception&) {
-        return std::nullopt;
-    }
 }
 
 }  // namespace protoplan::plugins::sampler_prm

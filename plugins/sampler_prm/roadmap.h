@@ -5,7 +5,7 @@
 // segments the robot can travel, searched with Dijkstra. Validity is a callback, so the same
 // roadmap serves a bounding-sphere check and a check of the actual geometry.
 
-#include "protoplan/graph.h"
+#include "protoplan/util/graph.h"
 #include "protoplan/geometry.h"
 #include "protoplan/rng.h"
 #include "protoplan/termination.h"
@@ -24,12 +24,8 @@ struct RoadmapOptions {
     double resolution = 0.01;  ///< segment check spacing, m
 };
 
-struct Roadmap {
-    std::vector<sdk::Vec3> nodes;
-    std::vector<std::vector<std::pair<int, double>>> edges;  ///< per node: (neighbour, length)
-    std::string serialize() const;
-    static std::optional<Roadmap> deserialize(const std::string& text);
-};
+/// The SDK's one roadmap (protoplan/util/graph.h), which prm_contact and prm_random share.
+using Roadmap = sdk::Roadmap;
 
 using PointValid = std::function<bool(const sdk::Vec3&)>;
 
@@ -44,7 +40,7 @@ bool segmentValid(const sdk::Vec3& a, const sdk::Vec3& b, double resolution, con
 int connect(Roadmap& map, const sdk::Vec3& p, const RoadmapOptions& o, const PointValid& valid);
 
 /// Shortest path of node indices from `from` to `to` (Dijkstra); empty when none.
-inline std::vector<int> shortestPath(const Roadmap& map, int from, int to) { return sdk::shortestPath(map.edges, from, to); }
+inline std::vector<int> shortestPath(const Roadmap& map, int from, int to) { return map.shortestPath(from, to); }
 
 /// Drops milestones while the straight segment that skips them stays valid.
 std::vector<sdk::Vec3> shortcut(const std::vector<sdk::Vec3>& path, double resolution, const PointValid& valid);

@@ -292,12 +292,6 @@ std::vector<sdk::Vec3> latticeDirections() {
 
 // ---- roadmap ------------------------------------------------------------------------------
 
-std::size_t Roadmap::edgeCount() const {
-    std::size_t n = 0;
-    for (const auto& e : edges) n += e.size();
-    return n / 2;
-}
-
 int Roadmap::count(MilestoneKind k) const { return int(std::count(kinds.begin(), kinds.end(), k)); }
 
 bool LocalPlanner::milestoneFree(const sdk::Vec3& p) const {
@@ -321,16 +315,13 @@ bool LocalPlanner::segmentFree(const sdk::Vec3& a, const sdk::Vec3& b) const {
 }
 
 int LocalPlanner::add(Roadmap& map, const sdk::Vec3& p, MilestoneKind kind) const {
-    const int self = int(map.nodes.size());
-    map.nodes.push_back(p);
+    const int self = map.addNode(p);
     map.kinds.push_back(kind);
-    map.edges.emplace_back();
     for (int i = 0; i < self; ++i) {
         const double d = (map.nodes[i] - p).norm();
         if (d > o_.radius) continue;
         if (!segmentFree(map.nodes[i], p)) continue;
-        map.edges[self].emplace_back(i, d);
-        map.edges[i].emplace_back(self, d);
+        map.addEdge(self, i);
     }
     return self;
 }

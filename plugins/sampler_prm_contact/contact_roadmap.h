@@ -8,10 +8,10 @@
 // ("prm_random") shares the roadmap and the local planner. Everything here is Qt-free and
 // deterministic: the only randomness is the Rng passed in.
 
-#include "protoplan/graph.h"
+#include "protoplan/util/graph.h"
 #include "protoplan/geometry.h"
 #include "protoplan/mesh.h"
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/mesh_query.h"
 #include "protoplan/rng.h"
 #include "protoplan/termination.h"
 
@@ -110,11 +110,9 @@ bool shootRay(const PlaneSet& planes, const sdk::Vec3& origin, const sdk::Vec3& 
 
 // ---- roadmap ------------------------------------------------------------------------------
 
-struct Roadmap {
-    std::vector<sdk::Vec3> nodes;
-    std::vector<MilestoneKind> kinds;
-    std::vector<std::vector<std::pair<int, double>>> edges;  ///< per node: (neighbour, length)
-    std::size_t edgeCount() const;
+/// The SDK's roadmap (the one prm shares) with each milestone's kind.
+struct Roadmap : sdk::Roadmap {
+    std::vector<MilestoneKind> kinds;  ///< one per node
     int count(MilestoneKind k) const;
 };
 
@@ -147,7 +145,7 @@ private:
 };
 
 /// Shortest path of node indices from `from` to `to` (Dijkstra, edge weight = length); empty when none.
-inline std::vector<int> shortestPath(const Roadmap& map, int from, int to) { return sdk::shortestPath(map.edges, from, to); }
+inline std::vector<int> shortestPath(const Roadmap& map, int from, int to) { return map.shortestPath(from, to); }
 bool joined(const Roadmap& map, int a, int b);
 
 // ---- whole plans --------------------------------------------------------------------------

@@ -53,7 +53,7 @@ bool readLocal(const sdk::ParamValues& params, const std::string& who, SamplerSe
 
 }  // namespace
 
-sdk::SamplerResult PrmContactSampler::plan(sdk::SamplerQuery& q) {
+sdk::SamplerResult PrmContactSampler::doPlan(sdk::SamplerQuery& q) {
     figures_.clear();
     sdk::SamplerResult result;
     const std::string who = s_.contact ? "prm_contact" : "prm_random";

@@ -24,7 +24,10 @@ struct SamplerSettings {
 class PrmContactSampler final : public sdk::Sampler, public sdk::PlanFigures {
 public:
     PrmContactSampler(const sdk::SceneModel& model, const SamplerSettings& s) : model_(model), s_(s) {}
-    sdk::SamplerResult plan(sdk::SamplerQuery& query) override;
+protected:
+    sdk::SamplerResult doPlan(sdk::SamplerQuery& query) override;
+
+public:
     /// The last plan's roadmap: milestones (all and by kind), edges, planes, path milestones, seconds.
     std::vector<sdk::StepValue> planFigures() const override { return figures_; }
 

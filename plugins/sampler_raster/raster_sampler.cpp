@@ -21,7 +21,7 @@ RasterLayout RasterSampler::layout(const sdk::Termination& stop) const {
     return layRasterStrokes(surfaceOf(model_.bodies[std::size_t(target_)], region_), options_, stop);
 }
 
-sdk::SamplerResult RasterSampler::plan(sdk::SamplerQuery& query) {
+sdk::SamplerResult RasterSampler::doPlan(sdk::SamplerQuery& query) {
     sdk::SamplerResult result;
     const sdk::Body& body = model_.bodies[std::size_t(target_)];
     if (!body.motion.isStatic()) {

@@ -18,8 +18,10 @@ class RasterSampler final : public sdk::Sampler {
 public:
     RasterSampler(const sdk::SceneModel& model, int target, sdk::SurfaceRegion region, const RasterOptions& options)
         : model_(model), target_(target), region_(std::move(region)), options_(options) {}
-    sdk::SamplerResult plan(sdk::SamplerQuery& query) override;
+protected:
+    sdk::SamplerResult doPlan(sdk::SamplerQuery& query) override;
 
+public:
     /// The strokes over the target as planned (plan() returns their milestones).
     RasterLayout layout(const sdk::Termination& stop) const;
 

@@ -4,7 +4,7 @@
 
 namespace protoplan::plugins::sampler_waypoints {
 
-sdk::SamplerResult WaypointSampler::plan(sdk::SamplerQuery& query) {
+sdk::SamplerResult WaypointSampler::doPlan(sdk::SamplerQuery& query) {
     const auto& robot = query.model.robots[query.robot];
     std::vector<sdk::Vec3> points = robot.waypoints;
     points.push_back(robot.goal.position);

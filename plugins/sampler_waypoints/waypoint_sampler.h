@@ -11,7 +11,8 @@ namespace protoplan::plugins::sampler_waypoints {
 class WaypointSampler final : public sdk::Sampler {
 public:
     explicit WaypointSampler(double maxSegment) : maxSegment_(maxSegment) {}
-    sdk::SamplerResult plan(sdk::SamplerQuery& query) override;
+protected:
+    sdk::SamplerResult doPlan(sdk::SamplerQuery& query) override;
 
 private:
     double maxSegment_;

@@ -11,7 +11,7 @@ double sumResidual(const std::vector<sdk::HardConstraint*>& cs, sdk::ConstraintC
 
 }  // namespace
 
-sdk::SolverResult GaussSeidel::relax(sdk::SolverContext& ctx) {
+sdk::SolverResult GaussSeidel::doRelax(sdk::SolverContext& ctx) {
     point_.clear();
     body_.clear();
     for (auto* c : ctx.hard)

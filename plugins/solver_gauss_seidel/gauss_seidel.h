@@ -21,7 +21,8 @@ struct GaussSeidelOptions {
 class GaussSeidel final : public sdk::Solver {
 public:
     explicit GaussSeidel(const GaussSeidelOptions& o) : o_(o) {}
-    sdk::SolverResult relax(sdk::SolverContext& ctx) override;
+protected:
+    sdk::SolverResult doRelax(sdk::SolverContext& ctx) override;
 
 private:
     GaussSeidelOptions o_;

@@ -2,7 +2,7 @@
 #
 #   protoplan_add_plugin(<name>
 #       SOURCES <files...>                     # Qt-free algorithm code
-#       PROVIDERS <kind>:<provider> ...         # e.g. collision:fcl constraint:goal_attraction
+#       PROVIDERS <kind>:<provider> ...         # e.g. collision:fcl constraint:goal_attraction robot:chain
 #       PROVIDER_CLASSES <C++ classes...>       # the sdk::*Provider subclasses, in any order
 #       PROVIDER_HEADERS <headers...>           # where those classes are declared
 #       [VERSION <x.y.z>]                       # library version (default: PROJECT_VERSION)
@@ -101,7 +101,7 @@ function(protoplan_add_plugin name)
     endif()
     list(GET parts 0 kind)
     list(GET parts 1 pname)
-    if(NOT kind MATCHES "^(importer|collision|dynamics|solver|constraint|sampler)$")
+    if(NOT kind MATCHES "^(importer|collision|dynamics|solver|constraint|sampler|robot)$")
       message(FATAL_ERROR "protoplan_add_plugin(${name}): unknown provider kind '${kind}'")
     endif()
     if(providers_json)
@@ -159,7 +159,7 @@ ${providers_json}
   if(core_sources)
     target_link_libraries(${name} PRIVATE ${name}_core)
   endif()
-  target_link_libraries(${name} PRIVATE protoplan::sdk Qt6::Core ${arg_LIBRARIES})
+  target_link_libraries(${name} PRIVATE protoplan::sdk_qt ${arg_LIBRARIES})
   if(NOT arg_TESTING_NO_DEFS)
     target_link_options(${name} PRIVATE "LINKER:-z,defs")
   endif()

@@ -59,7 +59,45 @@ void CollisionWorld::updateVertices(int body, std::span<const Vec3> vertices) {
         throw std::logic_error("this collision backend does not support deforming bodies");
     ScopedTimer t(stats_.seconds);
     ++stats_.updateCalls;
+    if (deformed_.empty()) {
+        surfaces_.resize(model_->bodies.size());
+        deformed_.resize(model_->bodies.size(), 0);
+    }
+    deformed_[std::size_t(body)] = 1;
     doUpdateVertices(body, vertices);
+}
+
+const MeshDistance& CollisionWorld::surface(int body) {
+    if (body < 0 || body >= int(model_->bodies.size()))
+        throw std::invalid_argument("collision point query: no body " + std::to_string(body));
+    if (surfaces_.empty()) {
+        surfaces_.resize(model_->bodies.size());
+        deformed_.resize(model_->bodies.size(), 0);
+    }
+    if (deformed_[std::size_t(body)])
+        throw std::logic_error("collision point query: body \"" + model_->bodies[body].name +
+                               "\" deforms; point queries answer rigid bodies only");
+    auto& s = surfaces_[std::size_t(body)];
+    if (!s) {
+        const Mesh* mesh = model_->bodies[body].mesh.get();
+        if (!mesh) throw std::invalid_argument("collision point query: body \"" + model_->bodies[body].name + "\" has no mesh");
+        for (std::size_t i = 0; i < surfaces_.size() && !s; ++i)  // a mesh shared by bodies is indexed once
+            if (surfaces_[i] && model_->bodies[i].mesh.get() == mesh && !deformed_[i]) s = surfaces_[i];
+        if (!s) s = std::make_shared<const MeshDistance>(*mesh);
+    }
+    return *s;
+}
+
+void CollisionWorld::closestPoint(const PointQuery& q, PointResult& result) {
+    const MeshDistance& m = surface(q.body);
+    const MeshDistance::Closest c = m.closest(q.pose.inverseTransformPoint(q.point), q.maxDistance);
+    result.distance = c.distance;
+    result.triangle = c.triangle < 0 ? -1 : m.originalTriangle(c.triangle);
+    result.point = c.triangle < 0 ? Vec3::Zero() : q.pose.transformPoint(c.point);
+}
+
+bool CollisionWorld::surfaceMayMeet(int body, const Pose& pose, const Aabb& box) {
+    return surface(body).overlapsAny(box.transformed(pose.inverse()));
 }
 
 void CollisionWorld::doUpdateVertices(int, std::span<const Vec3>) {

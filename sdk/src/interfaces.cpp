@@ -34,13 +34,15 @@ const char* kindName(ProviderKind kind) {
         case ProviderKind::Solver: return "solver";
         case ProviderKind::Constraint: return "constraint";
         case ProviderKind::Sampler: return "sampler";
+        case ProviderKind::RobotBuilder: return "robot";
     }
     return "?";
 }
 
 bool kindFromName(const std::string& name, ProviderKind& kind) {
     for (ProviderKind k : {ProviderKind::Importer, ProviderKind::Collision, ProviderKind::Dynamics,
-                           ProviderKind::Solver, ProviderKind::Constraint, ProviderKind::Sampler})
+                           ProviderKind::Solver, ProviderKind::Constraint, ProviderKind::Sampler,
+                           ProviderKind::RobotBuilder})
         if (name == kindName(k)) {
             kind = k;
             return true;

@@ -1,6 +1,6 @@
 #include "protoplan/mesh.h"
 
-#include "protoplan/hash.h"
+#include "protoplan/util/hash.h"
 
 #include <algorithm>
 #include <cmath>

@@ -68,14 +68,11 @@ std::size_t SceneModel::triangleCount() const {
     return n;
 }
 
-double SceneModel::pullScale(int robot) const {
-    const Robot& r = robots[robot];
-    return r.type == "articulated" ? double(r.bodies.size()) : 1.0;
-}
+double SceneModel::pullScale(int robot) const { return robots[robot].properties.pullScale; }
 
 double SceneModel::pullMass(int robot) const {
     const Robot& r = robots[robot];
-    if (r.type != "articulated") {
+    if (r.properties.pullScale == 1) {
         double m = 0;
         for (int b : r.bodies) m += bodies[b].mass;
         return m;

@@ -29,6 +29,11 @@ inline app::RunResult runStudy(const sdk::SceneModel& model, const app::PluginRe
     return engine.run([](const app::Progress&) {});
 }
 
+/// The same with the run options the study asks for (backtracks, clearance interval, route).
+inline app::RunResult runStudy(const app::LoadedStudy& study, const app::PluginRegistry& registry) {
+    return runStudy(*study.model, registry, app::runOptionsOf(study.engine));
+}
+
 /// A fixture for tests that compile and run studies: the first-party plugins loaded once per
 /// suite (registry_), and a fresh temporary directory per test (dir_, removed after it), named
 /// protoplan_<prefix>_<pid>.

@@ -111,7 +111,7 @@ TEST_F(RouteQuality, BendsBeyondTheLimitAreCounted) {
 TEST_F(RouteQuality, ARunWritesItIntoMetricsAndBadOptionsAreLocated) {
     auto s = load({{"route", {{"support_distance", 0.005}}}});
     ASSERT_TRUE(s.ok()) << s.diagnostics.format();
-    const auto r = testing_support::runStudy(*s.model, *registry_);
+    const auto r = testing_support::runStudy(s, *registry_);
     ASSERT_EQ(r.routes.size(), 1u);
     EXPECT_EQ(r.routes[0].options.supportDistance, 0.005);
     EXPECT_EQ(r.routes[0].options.spanThreshold, 0.25);  // the default

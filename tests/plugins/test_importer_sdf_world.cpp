@@ -9,7 +9,7 @@
 #include "urdf_importer.h"
 
 #include "protoplan/mesh.h"
-#include "protoplan/pose_params.h"
+#include "protoplan/util/pose_params.h"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 #include "shapes.h"
 
 #include "protoplan/mesh.h"
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/mesh_query.h"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 #include "prm_contact_sampler.h"
 
 #include "protoplan/testing/null_world.h"
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/mesh_query.h"
 #include "protoplan/testing/scene_builders.h"
 
 #include <gtest/gtest.h>

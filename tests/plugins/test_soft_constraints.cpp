@@ -6,7 +6,7 @@
 #include "sim_harness.h"
 #include "surface_repulsion.h"
 
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/mesh_query.h"
 
 #include <gtest/gtest.h>
 

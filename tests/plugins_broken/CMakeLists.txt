@@ -13,7 +13,7 @@ function(broken_plugin name provider)
 endfunction()
 
 broken_plugin(broken_wrong_iid wrong_iid DEFINES PROTOPLAN_FACTORY_IID="org.example.NotProtoplan/1")
-broken_plugin(broken_sdk_major sdk_major OPTIONS TESTING_SDK_MAJOR 1)
+broken_plugin(broken_sdk_major sdk_major OPTIONS TESTING_SDK_MAJOR 2)
 broken_plugin(broken_newer_minor newer_minor OPTIONS TESTING_SDK_MINOR 99)
 broken_plugin(broken_abi_tag abi_tag OPTIONS TESTING_ABI_TAG "msvc19-msvcrt-debug-eigen32")
 broken_plugin(broken_duplicate waypoints)

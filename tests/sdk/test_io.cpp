@@ -1,4 +1,4 @@
-#include "protoplan/io.h"
+#include "protoplan/util/io.h"
 
 #include <gtest/gtest.h>
 

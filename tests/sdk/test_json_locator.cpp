@@ -1,4 +1,4 @@
-#include "protoplan/json_locator.h"
+#include "protoplan/util/json_locator.h"
 
 #include <gtest/gtest.h>
 

@@ -11,7 +11,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(protoplan_sdk 2.0 REQUIRED)
+find_package(protoplan_sdk 3.0 REQUIRED)
 
 protoplan_add_plugin(example_constant_force
   SOURCES constant_force.h constant_force.cpp

@@ -16,8 +16,10 @@
 #include "protoplan/plugin.h"
 #include "protoplan/run_state.h"
 #include "protoplan/scene_model.h"
+#include "protoplan/util/mesh_query.h"
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <utility>
@@ -81,6 +83,27 @@ struct DistanceResult {
     }
 };
 
+/// A point query against one body's surface (SDK 3.0): which surface point of `body`, placed at
+/// `pose` (its mesh-frame pose in the world), is nearest `point` (world), looking no farther
+/// than `maxDistance`. The caller says where the body is, so a dynamics or a constraint can ask
+/// at the state it works on, whatever the world's last update() was.
+struct PointQuery {
+    int body = -1;
+    Pose pose;
+    Vec3 point = Vec3::Zero();
+    double maxDistance = std::numeric_limits<double>::infinity();  ///< m
+};
+
+struct PointResult {
+    /// Distance to the nearest surface point, m; infinity when none lies within maxDistance.
+    double distance = std::numeric_limits<double>::infinity();
+    Vec3 point = Vec3::Zero();  ///< that surface point, world frame
+    /// The nearest triangle, as an index into the body's mesh (Body::mesh->triangles); -1 when
+    /// none lies within maxDistance.
+    int triangle = -1;
+    bool found() const { return triangle >= 0; }
+};
+
 /// How far a backend's "separate" answers can be trusted.
 enum class CollisionAccuracy {
     Exact,         ///< contacts iff the geometry intersects (up to floating point)
@@ -125,6 +148,18 @@ public:
     /// std::logic_error unless capabilities().distance.
     void distance(const DistanceRequest& request, DistanceResult& result);
 
+    /// The nearest point of one body's surface (exact, unsigned: a point inside a closed body is
+    /// at its distance from the surface too). Answered by the SDK for every backend, through one
+    /// bounding-volume hierarchy per mesh of the model, built on the first query of a body and
+    /// shared by every caller of the run (constraints, samplers, dynamics). Throws
+    /// std::logic_error for a body whose vertices were replaced (updateVertices()).
+    void closestPoint(const PointQuery& query, PointResult& result);
+    /// A broad phase for sets of point queries: false when no triangle of `body` at `pose`
+    /// (mesh-frame pose in the world) can come within the world box `box` (its bounding boxes,
+    /// in the body's frame, miss the box's), so no point of the box is nearer the surface than
+    /// its distance to the box's boundary. Conservative: true may still mean no triangle meets it.
+    bool surfaceMayMeet(int body, const Pose& pose, const Aabb& box);
+
     virtual CollisionCapabilities capabilities() const = 0;
     const CollisionStats& stats() const { return stats_; }
     const SceneModel& model() const { return *model_; }
@@ -138,8 +173,12 @@ protected:
 
 private:
     void checkPairs(const std::vector<BodyPair>& pairs) const;
+    /// The hierarchy over `body`'s mesh, built on first use and shared by bodies of one mesh.
+    const MeshDistance& surface(int body);
     const SceneModel* model_;
     CollisionStats stats_;
+    std::vector<std::shared_ptr<const MeshDistance>> surfaces_;  ///< per body; null until used
+    std::vector<char> deformed_;                                 ///< per body: updateVertices() was called
 };
 
 class CollisionProvider : public Provider {

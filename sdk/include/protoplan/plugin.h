@@ -21,10 +21,10 @@
 
 namespace protoplan::sdk {
 
-/// The six plugin kinds of SDK v1.
-enum class ProviderKind { Importer, Collision, Dynamics, Solver, Constraint, Sampler };
+/// The plugin kinds: the six of SDK 1 and, since SDK 3.0, robot builders (robot kinds).
+enum class ProviderKind { Importer, Collision, Dynamics, Solver, Constraint, Sampler, RobotBuilder };
 
-/// "importer", "collision", "dynamics", "solver", "constraint", "sampler".
+/// "importer", "collision", "dynamics", "solver", "constraint", "sampler", "robot".
 const char* kindName(ProviderKind kind);
 /// Inverse of kindName(); false for an unknown name.
 bool kindFromName(const std::string& name, ProviderKind& kind);

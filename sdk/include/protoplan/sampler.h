@@ -18,33 +18,52 @@
 
 namespace protoplan::sdk {
 
+/// Found: `path` holds the milestones. NotFound: the sampler looked and found none (`message`
+/// says why and what might help). Interrupted: the termination condition stopped it first.
 enum class SamplerStatus { Found, NotFound, Interrupted };
 
+/// One planning query: a guiding path for robot `robot` from `start` to its goal.
 struct SamplerQuery {
     const SceneModel& model;
     int robot;                 ///< index into model.robots
-    Pose start;                ///< reference body pose to plan from
-    CollisionWorld& collision;  ///< poses unspecified on entry
-    Rng& rng;
+    /// The reference frame's pose to plan from (Robot::reference of the reference body's pose;
+    /// world frame): the robot's start, or the last valid milestone when the host backtracks.
+    Pose start;
+    /// The run's collision world, for validity checks; its poses are unspecified on entry and
+    /// the sampler may move the robot's bodies in it (the host places every body afterwards).
+    CollisionWorld& collision;
+    Rng& rng;  ///< the run's only source of randomness: same seed, same path
+    /// Polled by long work; when it fires the sampler returns Interrupted (or a path it has).
     const Termination& termination;
 };
 
 struct SamplerResult {
     SamplerStatus status = SamplerStatus::NotFound;
-    GuidingPath path;     ///< when Found: milestones, the last one the goal position
-    std::string message;  ///< why not found
+    /// When Found: milestones of the reference frame, world frame, at least one, the last one
+    /// the goal position (or, for an end_of_path goal, where the path ends).
+    GuidingPath path;
+    std::string message;  ///< why not found; a note on a path found (may be empty)
 };
 
-/// Per-run sampler. Not thread-safe.
+/// Per-run sampler. Not thread-safe; one per run, called by the host.
+///
+/// plan() is non-virtual: it checks the query (a robot of the model, a finite start), calls
+/// doPlan(), and checks the result (a Found path has milestones, every one finite), reporting
+/// a broken contract as std::logic_error naming the sampler.
 class Sampler {
 public:
     virtual ~Sampler();
-    virtual SamplerResult plan(SamplerQuery& query) = 0;
+    SamplerResult plan(SamplerQuery& query);
+
+protected:
+    virtual SamplerResult doPlan(SamplerQuery& query) = 0;
 };
 
 class SamplerProvider : public Provider {
 public:
     ProviderKind kind() const final { return ProviderKind::Sampler; }
+    /// Creates the sampler for `model` (which must outlive it) with validated `params`;
+    /// problems (a parameter naming a body the model lacks) go to `diag`, null then.
     virtual std::unique_ptr<Sampler> create(const SceneModel& model, const ParamValues& params,
                                             Diagnostics& diag) const = 0;
 };

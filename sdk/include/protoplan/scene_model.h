@@ -157,10 +157,43 @@ struct Frame {
     Pose pose;  ///< in the body's frame
 };
 
+/// What the robot's kind declares about it (its RobotBuilderProvider sets these): what the
+/// host's loop, metrics and `verify` need to know, so that they never compare kind names.
+struct RobotProperties {
+    /// The dynamics keeps the robot's joints as its own coordinates — RobotState::q holds one
+    /// position per entry of Robot::joints, from each joint's initialPosition — and resolves the
+    /// robot's contacts and joint limits itself: no `joints` / `joint_limits` constraint holds
+    /// them, the limit metric reads q, and `verify` moves its links between recorded states
+    /// through the interpolated joint positions (a chain).
+    bool reducedCoordinates = false;
+    /// The first body is free (no joint to the world; Robot::joints has one entry fewer than
+    /// Robot::bodies): `verify` moves each link rigidly between recorded states (a cable).
+    bool freeBase = false;
+    /// The robot is one body whose mesh is its rest shape and whose vertices the dynamics
+    /// simulates as the first points of RobotState::points (world frame). The host writes them
+    /// into the collision world after every step, records them with every state and `verify`
+    /// re-checks them.
+    bool deformable = false;
+    /// How a chain lies at the end of a run (support, unsupported spans, bends: SPEC §2's path
+    /// quality) is measured: each body is a link whose axis runs along its mesh frame's x axis
+    /// from 0 to `linkLength`, a cylinder of `linkRadius`.
+    bool routeMetrics = false;
+    double linkLength = 0;  ///< m
+    double linkRadius = 0;  ///< m
+    /// The point-system relaxation (SPEC §1) shares a displacement of the reference body among
+    /// this many bodies, since their points weigh alike: soft constraints scale pulls on the
+    /// reference body by it (SceneModel::pullMass, pullScale). 1 for robots whose dynamics
+    /// moves their bodies itself; an arm of point-constraint joints sets its body count.
+    double pullScale = 1;
+};
+
 /// A robot: the bodies it is made of, its start and goal, and the user's waypoints.
 struct Robot {
     std::string name;
-    std::string type;  ///< "rigid" in SDK 1.0; dynamics providers declare what they support
+    /// The kind of dynamics it needs ("rigid", "articulated", "chain", "deformable"): the
+    /// study's dynamics provider must list it in DynamicsProvider::robotTypes().
+    std::string type;
+    RobotProperties properties;
     std::vector<int> bodies;
     int referenceBody = -1;  ///< body whose frame the goal and waypoints refer to
     /// The reference frame in the reference body's frame (an end effector on its link);
@@ -183,7 +216,9 @@ struct Robot {
     Pose start;
     Goal goal;
     std::vector<Vec3> waypoints;  ///< user waypoints for the reference body, world frame
-    nlohmann::json options = nlohmann::json::object();  ///< type-specific settings
+    /// Settings of its kind for its dynamics, as its builder writes them (a chain's link count
+    /// and free base, a deformable robot's model and material); read by the dynamics provider.
+    nlohmann::json options = nlohmann::json::object();
 };
 
 /// A component the study names: provider kind, name and validated parameters.
@@ -233,7 +268,6 @@ struct SceneModel {
     std::vector<ConstraintSpec> constraints;
     ComponentSpec dynamics, collision, solver, sampler;
     SimulationSettings simulation;
-    nlohmann::json outputs = nlohmann::json::object();
 
     /// Index of the body / robot of that name, -1 if none.
     int findBody(const std::string& name) const;
@@ -245,11 +279,11 @@ struct SceneModel {
     /// Total triangle count of all bodies.
     std::size_t triangleCount() const;
     /// The mass soft constraints scale a pull on a robot's reference body by, so that the body
-    /// takes about the acceleration asked for: a rigid robot's mass; for an articulated robot the
-    /// reference body's mass times the robot's number of bodies, since the relaxation shares a
-    /// displacement of one link among all the links it drags (its points weigh alike), kg.
+    /// takes about the acceleration asked for, kg: the robot's total mass, or, when its
+    /// RobotProperties::pullScale is not 1, the reference body's mass times that scale (an arm
+    /// whose relaxation shares a displacement of one link among all the links it drags).
     double pullMass(int robot) const;
-    /// pullMass() / the reference body's mass: what torques on the reference body are scaled by.
+    /// RobotProperties::pullScale: what torques on the reference body are scaled by.
     double pullScale(int robot) const;
     /// The angle of a revolute or continuous joint in `poses` (one per body): the child's turn
     /// about the joint axis relative to the parent since t = 0, in (-pi, pi], rad.

@@ -36,16 +36,28 @@ struct SolverContext {
     std::span<HardConstraint* const> hard;       ///< the run's hard constraints
 };
 
-/// Per-run solver. Not thread-safe.
+/// Per-run solver. Not thread-safe; one per run, called by the host's loop only.
+///
+/// relax() is non-virtual: it checks the context against the model (states sized to it, a
+/// positive time step, a point system), calls doRelax(), and checks the result (a finite,
+/// non-negative residual; a reason for Infeasible), reporting a broken contract as
+/// std::logic_error.
 class Solver {
 public:
     virtual ~Solver();
-    virtual SolverResult relax(SolverContext& ctx) = 0;
+    /// Relaxes the hard constraints of `ctx.constraints.state` (the tentative state after the
+    /// dynamics step) so that they hold at the end of the step, within the solver's budget.
+    SolverResult relax(SolverContext& ctx);
+
+protected:
+    virtual SolverResult doRelax(SolverContext& ctx) = 0;
 };
 
 class SolverProvider : public Provider {
 public:
     ProviderKind kind() const final { return ProviderKind::Solver; }
+    /// Creates the solver for `model` (which must outlive it) with validated `params`;
+    /// problems go to `diag`, null then.
     virtual std::unique_ptr<Solver> create(const SceneModel& model, const ParamValues& params,
                                            Diagnostics& diag) const = 0;
 };

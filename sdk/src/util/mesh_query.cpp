@@ -1,4 +1,4 @@
-#include "protoplan/mesh_query.h"
+#include "protoplan/util/mesh_query.h"
 
 #include <algorithm>
 #include <numeric>
@@ -16,7 +16,7 @@ MeshDistance::MeshDistance(const Mesh& mesh) {
     tris_.reserve(mesh.triangles.size());
     std::vector<Vec3> centroids;
     for (const auto& t : mesh.triangles) {
-        tris_.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+        tris_.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]], int(tris_.size())});
         centroids.push_back((tris_.back().a + tris_.back().b + tris_.back().c) / 3.0);
     }
     nodes_.reserve(2 * tris_.size() + 1);

@@ -1,4 +1,4 @@
-#include "study/articulated.h"
+#include "articulated.h"
 
 #include "protoplan/mesh.h"
 
@@ -6,7 +6,7 @@
 #include <functional>
 #include <set>
 
-namespace protoplan::app {
+namespace protoplan::plugins::robot_urdf {
 namespace {
 
 // Mass properties about a common frame: parallel-axis theorem for each part.
@@ -192,4 +192,4 @@ std::vector<sdk::Pose> articulatedPoses(const ArticulatedRobot& robot, const std
     return poses;
 }
 
-}  // namespace protoplan::app
+}  // namespace protoplan::plugins::robot_urdf

@@ -32,6 +32,8 @@ public:
     /// assembly-tree boxes, SPEC §2), O(log n) when the box is far from most triangles.
     bool overlapsAny(const Aabb& box) const;
 
+    /// The mesh's index of the hierarchy's triangle `i` (Closest::triangle).
+    int originalTriangle(int i) const { return tris_[std::size_t(i)].index; }
     const Aabb& bounds() const { return nodes_.front().box; }
     std::size_t triangleCount() const { return tris_.size(); }
 
@@ -43,6 +45,7 @@ private:
     };
     struct Tri {
         Vec3 a, b, c;
+        int index;  ///< in the mesh's triangle list
     };
     int build(int first, int count, std::vector<Vec3>& centroids);
     void query(int node, const Vec3& p, Closest& best, double& best2) const;

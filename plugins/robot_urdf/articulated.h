@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace protoplan::app {
+namespace protoplan::plugins::robot_urdf {
 
 struct ArticulatedSpec {
     std::string robot;      ///< the robot's name: bodies are "<robot>/<link>", joints "<robot>/<joint>"
@@ -45,4 +45,4 @@ ArticulatedRobot buildArticulated(const sdk::SceneDescription& description, cons
 /// start) and its base where the spec puts it at t = 0.
 std::vector<sdk::Pose> articulatedPoses(const ArticulatedRobot& robot, const std::map<std::string, double>& q);
 
-}  // namespace protoplan::app
+}  // namespace protoplan::plugins::robot_urdf

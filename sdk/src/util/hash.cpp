@@ -1,4 +1,4 @@
-#include "protoplan/hash.h"
+#include "protoplan/util/hash.h"
 
 #include <cstring>
 

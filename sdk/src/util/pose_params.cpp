@@ -1,4 +1,4 @@
-#include "protoplan/pose_params.h"
+#include "protoplan/util/pose_params.h"
 
 #include <cmath>
 

@@ -1,0 +1,76 @@
+#include "cli/run_outputs.h"
+
+#include "cli/cli.h"
+#include "engine/sampler_comparison.h"
+#include "protoplan/util/io.h"
+#include "render/render_module.h"
+#include "report/coverage.h"
+#include "report/html_report.h"
+#include "report/metrics.h"
+#include "report/series.h"
+#include "report/trajectory.h"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace protoplan::app::cli {
+
+int writeRunOutputs(const RunWrite& w, const RunResult& result) {
+    namespace fs = std::filesystem;
+    std::string err;
+    auto write = [&](const std::string& name, const std::string& content) {
+        if (!err.empty()) return;
+        err = sdk::writeFileAtomically((fs::path(w.out) / name).string(), content);
+    };
+    write("trajectory.json", trajectoryJson(result.trajectory));
+    if (w.study.outputs.value("trajectory_csv", true)) write("trajectory.csv", trajectoryCsv(result.trajectory));
+    write("series.json", seriesJson(result).dump() + "\n");
+    // Pictures after planning, from the recorded trajectory (never from the physics state).
+    const PictureOutputs pictures = pictureOutputs(w.study.outputs);
+    nlohmann::json metrics = metricsJson(w.model, result, w.provenance, w.startup);
+    if (!w.study.engine.compareSamplers.empty() && result.status != "interrupted") {
+        if (!w.quiet) std::fprintf(stderr, "comparing samplers (%zu more)...\n", w.study.engine.compareSamplers.size());
+        std::vector<std::string> lines;
+        metrics["sampler_comparison"] = compareSamplers(w.model, w.study.engine, w.registry, w.options, result, lines);
+        w.log.lines(lines);
+    }
+    if (const auto cov = coverageSpec(w.study.outputs, w.model)) {
+        metrics["coverage"] = sprayCoverage(w.model, result.trajectory, *cov);
+        w.log.line("report: coverage of " + cov->region + ": " + std::to_string(metrics["coverage"]["fraction"].get<double>()));
+    }
+    if (err.empty() && (pictures.frames || pictures.video)) {
+        if (!w.quiet) std::fprintf(stderr, "rendering frames and video...\n");
+        const PictureResult pr = renderPicturesInModule({w.model, result.trajectory, pictures, w.out, std::nullopt, std::nullopt});
+        metrics["outputs"] = pictureJson(pr);
+        w.log.line("render: " + std::to_string(pr.rendered) + " images in " + std::to_string(pr.renderSeconds) + " s, encoding " +
+                 std::to_string(pr.encodeSeconds) + " s" + (pr.video.empty() ? "" : ", video " + pr.video + " (" + pr.codec + ")"));
+        if (!pr.error.empty()) {
+            std::fprintf(stderr, "protoplan: %s\n", pr.error.c_str());
+            w.log.line("render: " + pr.error);
+        }
+    }
+    write("metrics.json", metrics.dump(2) + "\n");
+    if (err.empty() && w.study.outputs.value("report", false)) {
+        if (const std::string e = writeReport(w.out); !e.empty()) {
+            std::fprintf(stderr, "protoplan: report: %s\n", e.c_str());
+            w.log.line("report: " + e);
+        } else {
+            w.log.line("report: wrote report.html");
+        }
+    }
+    if (!err.empty()) {
+        std::fprintf(stderr, "protoplan: %s\n", err.c_str());
+        w.log.line("report: " + err);
+        w.log.write(w.logPath);
+        return kExitInternal;
+    }
+    w.log.line("report: wrote trajectory.json" + std::string(w.study.outputs.value("trajectory_csv", true) ? ", trajectory.csv" : "") +
+             ", series.json, metrics.json to " + w.out);
+    if (const std::string e = w.log.write(w.logPath); !e.empty()) {
+        std::fprintf(stderr, "protoplan: %s\n", e.c_str());
+        return kExitInternal;
+    }
+    return kExitOk;
+}
+
+}  // namespace protoplan::app::cli

@@ -1,0 +1,36 @@
+#pragma once
+
+// What `protoplan run` writes after planning, in this order: trajectory.json (and .csv),
+// series.json, the sampler comparison and coverage (into metrics), the pictures (from the
+// recorded trajectory, never from the physics state), metrics.json, report.html, run.log.
+// Each file is written atomically; the first failure stops the writes that follow.
+
+#include "engine/engine.h"
+#include "plugins/plugin_registry.h"
+#include "report/run_log.h"
+#include "study/study_loader.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace protoplan::app::cli {
+
+struct RunWrite {
+    const sdk::SceneModel& model;
+    const LoadedStudy& study;
+    const PluginRegistry& registry;
+    const RunOptions& options;
+    const nlohmann::json& provenance;
+    const nlohmann::json& startup;
+    const std::string& out;      ///< the run folder
+    const std::string& logPath;  ///< run.log in it
+    bool quiet;
+    RunLog& log;
+};
+
+/// Writes the run's outputs; kExitOk, or kExitInternal when a file could not be written (said
+/// on stderr and in run.log).
+int writeRunOutputs(const RunWrite& w, const RunResult& result);
+
+}  // namespace protoplan::app::cli

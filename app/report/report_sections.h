@@ -1,0 +1,25 @@
+#pragma once
+
+// The sections of report.html, each from the run's metrics.json (and series.json), appended to
+// the page in the order writeReport() calls them: the title and outcome, the numbers and robots,
+// how chains lie (routes), the sampler comparison, where a step goes, backtracks, key frames and
+// video, charts over time, provenance.
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace protoplan::app::report {
+
+void addHeader(std::string& html, const nlohmann::json& metrics);
+void addNumbers(std::string& html, const nlohmann::json& metrics);
+void addRoutes(std::string& html, const nlohmann::json& metrics);
+void addSamplerComparison(std::string& html, const nlohmann::json& metrics);
+void addTiming(std::string& html, const nlohmann::json& metrics);
+void addBacktracks(std::string& html, const nlohmann::json& metrics);
+/// Key frames (embedded) and the video beside the report; an error when a key frame is missing.
+std::string addPictures(std::string& html, const nlohmann::json& metrics, const std::string& runDir);
+void addPlots(std::string& html, const nlohmann::json& series);
+void addProvenance(std::string& html, const nlohmann::json& metrics);
+
+}  // namespace protoplan::app::report
