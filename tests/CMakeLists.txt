@@ -29,9 +29,8 @@ gtest_discover_tests(test_sdk DISCOVERY_TIMEOUT 60)
 add_executable(test_plugins
   plugins/test_collision_fcl.cpp
   plugins/test_importer_assimp.cpp
-  plugins/test_importer_urdf.cpp
   plugins/test_importer_moveit_scene.cpp
-  plugins/test_importer_sdf_world.cpp
+  plugins/importer_sdf_world/test_sdf_claims.cpp
   plugins/test_dynamics_rigid.cpp
   plugins/test_constraints.cpp
   plugins/test_solver.cpp
@@ -50,6 +49,22 @@ target_link_libraries(test_plugins PRIVATE collision_fcl_core importer_assimp_co
   constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core sampler_prm_core sampler_raster_core sampler_medial_axis_core sampler_prm_contact_core importer_procedural_core dynamics_articulated_core dynamics_mass_spring_core
   importer_urdf_core importer_moveit_scene_core importer_sdf_world_core protoplan_sdk_testing GTest::gtest_main)
 gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60)
+
+# The URDF and SDF importers, each alone with the assimp importer that reads their meshes, and
+# the programs that time them and dump what they read (docs/importers_libraries.md).
+add_executable(test_importer_urdf plugins/importer_urdf/test_importer_urdf.cpp)
+target_compile_definitions(test_importer_urdf PRIVATE ${PROTOPLAN_TEST_DEFINES})
+target_link_libraries(test_importer_urdf PRIVATE importer_urdf_core importer_assimp_core protoplan_sdk_testing GTest::gtest_main)
+gtest_discover_tests(test_importer_urdf DISCOVERY_TIMEOUT 60)
+add_executable(test_importer_sdf_world plugins/importer_sdf_world/test_importer_sdf_world.cpp)
+target_compile_definitions(test_importer_sdf_world PRIVATE ${PROTOPLAN_TEST_DEFINES})
+target_link_libraries(test_importer_sdf_world PRIVATE importer_sdf_world_core importer_assimp_core protoplan_sdk_testing
+  GTest::gtest_main)
+gtest_discover_tests(test_importer_sdf_world DISCOVERY_TIMEOUT 60)
+add_executable(time_importer_urdf plugins/importer_urdf/time_importer_urdf.cpp)
+target_link_libraries(time_importer_urdf PRIVATE importer_urdf_core importer_assimp_core)
+add_executable(time_importer_sdf_world plugins/importer_sdf_world/time_importer_sdf_world.cpp)
+target_link_libraries(time_importer_sdf_world PRIVATE importer_sdf_world_core importer_assimp_core)
 
 # The "overlap25d" backend (OSMesa occlusion queries) against the "fcl" backend.
 add_executable(test_overlap25d plugins/test_overlap25d.cpp)

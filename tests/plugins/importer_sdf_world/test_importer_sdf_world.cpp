@@ -3,10 +3,7 @@
 // include resolution, pose composition (include, model, link, collision, frames), primitives,
 // mesh scale, and located errors and warnings.
 #include "assimp_importer.h"
-#include "moveit_scene_importer.h"
-#include "procedural_importer.h"
 #include "sdf_world_importer.h"
-#include "urdf_importer.h"
 
 #include "protoplan/mesh.h"
 #include "protoplan/pose_params.h"
@@ -64,17 +61,15 @@ fs::path smallHouse() {
     return (fs::path(PROTOPLAN_SOURCE_DIR) / "resources/worlds/small_house/worlds/small_house.world").lexically_normal();
 }
 
+// That no other importer claims these files is checked in test_sdf_claims.cpp (test_plugins,
+// which links every importer); this executable links importer_sdf_world and assimp only.
 TEST(SdfWorldImporter, ClaimsWorldAndSdfFilesOnly) {
     const plugins::importer_sdf_world::SdfWorldImporter sdf;
     sdk::ImportRequest req;
     for (const char* f : {"a.world", "b.SDF", "c.sdf"}) {
         req.file = f;
         EXPECT_TRUE(sdf.canImport(req)) << f;
-        // No other importer claims them, so the host picks this one by extension.
         EXPECT_FALSE(plugins::importer_assimp::AssimpImporter().canImport(req)) << f;
-        EXPECT_FALSE(plugins::importer_urdf::UrdfImporter().canImport(req)) << f;
-        EXPECT_FALSE(plugins::importer_moveit_scene::MoveitSceneImporter().canImport(req)) << f;
-        EXPECT_FALSE(plugins::importer_procedural::ProceduralImporter().canImport(req)) << f;
     }
     for (const char* f : {"a.urdf", "b.dae", "c.yaml", "world"}) {
         req.file = f;
