@@ -1,7 +1,8 @@
 #pragma once
 
-// A URDF file as read: links with their inertial, visual and collision elements, joints, and
-// the named materials, each with the line it was declared on. No meshes are loaded here.
+// A URDF file as read (by urdfdom, urdf_parser.cpp): links with their inertial, visual and
+// collision elements, and joints, each with the line it was declared on (from tinyxml2, which
+// urdfdom does not give). No meshes are loaded here.
 
 #include "protoplan/diagnostics.h"
 #include "protoplan/geometry.h"
@@ -41,6 +42,13 @@ struct UrdfLink {
     int line = 0;
 };
 
+/// A joint that follows another: its position is `multiplier` * the other's + `offset`. Kept
+/// as read; the importer does not couple the joints (sdk::Joint has no such constraint).
+struct UrdfMimic {
+    std::string joint;
+    double multiplier = 1, offset = 0;
+};
+
 struct UrdfJoint {
     std::string name, type;  ///< revolute, continuous, prismatic, fixed (others are rejected)
     std::string parent, child;
@@ -48,6 +56,7 @@ struct UrdfJoint {
     sdk::Vec3 axis = sdk::Vec3::UnitX();
     bool hasLimits = false;
     double lower = 0, upper = 0;
+    std::optional<UrdfMimic> mimic;
     int line = 0;
 };
 
@@ -58,8 +67,9 @@ struct UrdfModel {
     int root = -1;  ///< index of the link no joint has as child
 };
 
-/// Parses URDF text. Problems go to `diag` as errors with `file` and the line; the model is
-/// returned only when there were none. `file` names the file in diagnostics.
+/// Parses URDF text with urdfdom. Problems go to `diag` as errors with `file` and the line
+/// (located through tinyxml2 when urdfdom rejects the text or a check of ours fails); the model
+/// is returned only when there were none. `file` names the file in diagnostics.
 std::optional<UrdfModel> parseUrdf(const std::string& text, const std::string& file, sdk::Diagnostics& diag);
 
 /// The link pairs an SRDF's <disable_collisions link1 link2/> elements name.

@@ -1,13 +1,14 @@
 #include "urdf_model.h"
 
-#include "protoplan/pose_params.h"
-
+#include <console_bridge/console.h>
 #include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
 #include <map>
+#include <mutex>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -24,212 +25,111 @@ std::string xmlError(const tinyxml2::XMLDocument& doc) {
     return n;
 }
 
-class Reader {
+class Reporter {
 public:
-    Reader(const std::string& file, sdk::Diagnostics& diag) : file_(file), diag_(diag) {}
+    Reporter(const std::string& file, sdk::Diagnostics& diag) : file_(file), diag_(diag) {}
 
-    void error(int line, const std::string& message) {
+    void error(int line, const std::string& message) { add(line, message, sdk::Severity::Error); }
+    void warning(int line, const std::string& message) { add(line, message, sdk::Severity::Warning); }
+
+private:
+    void add(int line, const std::string& message, sdk::Severity severity) {
         sdk::Diagnostic d;
+        d.severity = severity;
         d.file = file_;
         d.line = line;
         d.message = message;
         diag_.add(std::move(d));
     }
 
-    // "x y z" (n numbers) in attribute `name` of `e`; `fallback` when the attribute is absent.
-    std::optional<std::vector<double>> numbers(const XMLElement* e, const char* name, std::size_t n,
-                                               std::optional<std::vector<double>> fallback = std::nullopt) {
-        const char* text = e->Attribute(name);
-        if (!text) {
-            if (!fallback) error(e->GetLineNum(), std::string("<") + e->Name() + "> needs attribute \"" + name + "\"");
-            return fallback;
-        }
-        std::istringstream in(text);
-        std::vector<double> out;
-        double x;
-        while (in >> x) out.push_back(x);
-        if (!in.eof() || out.size() != n || std::any_of(out.begin(), out.end(), [](double v) { return !std::isfinite(v); })) {
-            error(e->GetLineNum(), std::string("<") + e->Name() + " " + name + "=\"" + text + "\"> must be " + std::to_string(n) +
-                                       " finite number" + (n > 1 ? "s" : ""));
-            return std::nullopt;
-        }
-        return out;
-    }
-
-    std::optional<double> number(const XMLElement* e, const char* name, std::optional<double> fallback = std::nullopt) {
-        auto v = numbers(e, name, 1, fallback ? std::optional<std::vector<double>>(std::vector<double>{*fallback}) : std::nullopt);
-        if (!v) return std::nullopt;
-        return (*v)[0];
-    }
-
-    sdk::Pose origin(const XMLElement* parent) {
-        sdk::Pose p;
-        const XMLElement* o = parent->FirstChildElement("origin");
-        if (!o) return p;
-        if (auto xyz = numbers(o, "xyz", 3, std::vector<double>{0, 0, 0})) p.position = sdk::Vec3((*xyz)[0], (*xyz)[1], (*xyz)[2]);
-        if (auto rpy = numbers(o, "rpy", 3, std::vector<double>{0, 0, 0}))
-            p.orientation = sdk::quatFromRpy(sdk::Vec3((*rpy)[0], (*rpy)[1], (*rpy)[2]));
-        return p;
-    }
-
-    std::optional<std::array<float, 4>> rgba(const XMLElement* material) {
-        const XMLElement* c = material->FirstChildElement("color");
-        if (!c) return std::nullopt;
-        auto v = numbers(c, "rgba", 4);
-        if (!v) return std::nullopt;
-        for (double x : *v)
-            if (x < 0 || x > 1) {
-                error(c->GetLineNum(), "<color rgba> components must be in [0, 1]");
-                return std::nullopt;
-            }
-        return std::array<float, 4>{float((*v)[0]), float((*v)[1]), float((*v)[2]), float((*v)[3])};
-    }
-
-    std::optional<UrdfShape> shape(const XMLElement* e, const std::map<std::string, std::array<float, 4>>& materials) {
-        UrdfShape s;
-        s.line = e->GetLineNum();
-        s.origin = origin(e);
-        const XMLElement* g = e->FirstChildElement("geometry");
-        const XMLElement* k = g ? g->FirstChildElement() : nullptr;
-        if (!k) {
-            error(e->GetLineNum(), std::string("<") + e->Name() + "> needs a <geometry> with <mesh>, <box>, <cylinder> or <sphere>");
-            return std::nullopt;
-        }
-        const std::string kind = k->Name();
-        auto& geo = s.geometry;
-        if (kind == "mesh") {
-            geo.kind = UrdfGeometry::Kind::Mesh;
-            const char* f = k->Attribute("filename");
-            if (!f || !*f) {
-                error(k->GetLineNum(), "<mesh> needs attribute \"filename\"");
-                return std::nullopt;
-            }
-            geo.filename = f;
-            if (auto sc = numbers(k, "scale", 3, std::vector<double>{1, 1, 1})) geo.scale = sdk::Vec3((*sc)[0], (*sc)[1], (*sc)[2]);
-        } else if (kind == "box") {
-            geo.kind = UrdfGeometry::Kind::Box;
-            auto sz = numbers(k, "size", 3);
-            if (!sz) return std::nullopt;
-            geo.size = sdk::Vec3((*sz)[0], (*sz)[1], (*sz)[2]);
-        } else if (kind == "cylinder") {
-            geo.kind = UrdfGeometry::Kind::Cylinder;
-            auto r = number(k, "radius"), l = number(k, "length");
-            if (!r || !l) return std::nullopt;
-            geo.radius = *r;
-            geo.length = *l;
-        } else if (kind == "sphere") {
-            geo.kind = UrdfGeometry::Kind::Sphere;
-            auto r = number(k, "radius");
-            if (!r) return std::nullopt;
-            geo.radius = *r;
-        } else {
-            error(k->GetLineNum(), "unknown geometry <" + kind + ">; valid: mesh, box, cylinder, sphere");
-            return std::nullopt;
-        }
-        if (geo.kind != UrdfGeometry::Kind::Mesh && (geo.radius < 0 || geo.length < 0 || (geo.size.array() < 0).any())) {
-            error(k->GetLineNum(), "<" + kind + "> dimensions must not be negative");
-            return std::nullopt;
-        }
-        if (const XMLElement* m = e->FirstChildElement("material")) {
-            if (auto c = rgba(m)) {
-                s.color = c;
-            } else if (const char* n = m->Attribute("name"); n && materials.count(n)) {
-                s.color = materials.at(n);
-            }
-        }
-        return s;
-    }
-
-    std::optional<UrdfInertial> inertial(const XMLElement* e) {
-        UrdfInertial in;
-        in.origin = origin(e);
-        const XMLElement* m = e->FirstChildElement("mass");
-        const XMLElement* i = e->FirstChildElement("inertia");
-        if (!m || !i) {
-            error(e->GetLineNum(), "<inertial> needs <mass value> and <inertia ixx ixy ixz iyy iyz izz>");
-            return std::nullopt;
-        }
-        auto mass = number(m, "value");
-        if (!mass) return std::nullopt;
-        if (*mass < 0) {
-            error(m->GetLineNum(), "<mass value> must not be negative");
-            return std::nullopt;
-        }
-        in.mass = *mass;
-        double v[6];
-        const char* names[6] = {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"};
-        for (int k = 0; k < 6; ++k) {
-            auto x = number(i, names[k], 0.0);
-            if (!x) return std::nullopt;
-            v[k] = *x;
-        }
-        in.inertia << v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5];
-        return in;
-    }
-
-    std::optional<UrdfJoint> joint(const XMLElement* e) {
-        UrdfJoint j;
-        j.line = e->GetLineNum();
-        const char* n = e->Attribute("name");
-        const char* t = e->Attribute("type");
-        if (!n || !t) {
-            error(j.line, "<joint> needs attributes \"name\" and \"type\"");
-            return std::nullopt;
-        }
-        j.name = n;
-        j.type = t;
-        static const std::set<std::string> known = {"revolute", "continuous", "prismatic", "fixed"};
-        if (!known.count(j.type)) {
-            error(j.line, "joint \"" + j.name + "\" has type \"" + j.type + "\"; supported: continuous, fixed, prismatic, revolute" +
-                              (j.type == "floating" || j.type == "planar" ? " (floating and planar joints are not)" : ""));
-            return std::nullopt;
-        }
-        const XMLElement* p = e->FirstChildElement("parent");
-        const XMLElement* c = e->FirstChildElement("child");
-        if (!p || !p->Attribute("link") || !c || !c->Attribute("link")) {
-            error(j.line, "joint \"" + j.name + "\" needs <parent link=\"...\"/> and <child link=\"...\"/>");
-            return std::nullopt;
-        }
-        j.parent = p->Attribute("link");
-        j.child = c->Attribute("link");
-        j.origin = origin(e);
-        if (const XMLElement* a = e->FirstChildElement("axis")) {
-            auto xyz = numbers(a, "xyz", 3);
-            if (!xyz) return std::nullopt;
-            j.axis = sdk::Vec3((*xyz)[0], (*xyz)[1], (*xyz)[2]);
-            if (j.axis.norm() < 1e-12 && j.type != "fixed") {
-                error(a->GetLineNum(), "joint \"" + j.name + "\": <axis xyz> must not be zero");
-                return std::nullopt;
-            }
-            if (j.axis.norm() > 0) j.axis.normalize();
-        }
-        const XMLElement* l = e->FirstChildElement("limit");
-        if (j.type == "revolute" || j.type == "prismatic") {
-            if (!l) {
-                error(j.line, "joint \"" + j.name + "\" is " + j.type + " and needs <limit lower=\"...\" upper=\"...\"/>");
-                return std::nullopt;
-            }
-            auto lo = number(l, "lower", 0.0), hi = number(l, "upper", 0.0);
-            if (!lo || !hi) return std::nullopt;
-            if (*lo > *hi) {
-                error(l->GetLineNum(), "joint \"" + j.name + "\": lower limit " + std::to_string(*lo) + " exceeds upper " + std::to_string(*hi));
-                return std::nullopt;
-            }
-            j.hasLimits = true;
-            j.lower = *lo;
-            j.upper = *hi;
-        }
-        return j;
-    }
-
-private:
     std::string file_;
     sdk::Diagnostics& diag_;
 };
 
+struct LogMessage {
+    bool error = false;  ///< else a warning
+    std::string text;
+};
+
+// urdfdom's messages of one parse, taken from console_bridge instead of going to stderr: they
+// are what the diagnostics say when urdfdom rejects a file. console_bridge's handler and level
+// are process-wide, so parses through it are serialised.
+class UrdfdomLog final : public console_bridge::OutputHandler {
+public:
+    UrdfdomLog() : lock_(mutex()), level_(console_bridge::getLogLevel()) {
+        console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_WARN);
+        console_bridge::useOutputHandler(this);
+    }
+    ~UrdfdomLog() override {
+        console_bridge::restorePreviousOutputHandler();
+        console_bridge::setLogLevel(level_);
+    }
+    UrdfdomLog(const UrdfdomLog&) = delete;
+    UrdfdomLog& operator=(const UrdfdomLog&) = delete;
+
+    void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+        if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages.push_back({level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR, text});
+    }
+
+    std::vector<LogMessage> messages;
+
+private:
+    static std::mutex& mutex() {
+        static std::mutex m;
+        return m;
+    }
+
+    std::lock_guard<std::mutex> lock_;
+    console_bridge::LogLevel level_;
+};
+
+// The elements of the text by tag and name attribute, for the lines urdfdom does not keep.
+class Locator {
+public:
+    explicit Locator(const XMLElement* robot) : robot_(robot) {
+        for (const XMLElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+            const char* n = e->Attribute("name");
+            byName_[{e->Name(), n ? n : ""}].push_back(e);
+        }
+    }
+
+    const XMLElement* robot() const { return robot_; }
+
+    /// The `n`th (from 0) <tag name="name"> under <robot>; null when there is none.
+    const XMLElement* named(const std::string& tag, const std::string& name, std::size_t n = 0) const {
+        const auto it = byName_.find({tag, name});
+        return it != byName_.end() && n < it->second.size() ? it->second[n] : nullptr;
+    }
+
+    int line(const XMLElement* e) const { return e ? e->GetLineNum() : robot_->GetLineNum(); }
+
+    /// The first link, joint or material a urdfdom message names ("joint [j]", "link 'a'",
+    /// "Material [m]"), in the order it names them; null when it names none of the text's.
+    const XMLElement* elementOf(const std::string& message) const {
+        static const std::regex named(R"((link|joint|material)\s*(?:\[([^\]]*)\]|'([^']*)'))", std::regex::icase);
+        for (std::sregex_iterator it(message.begin(), message.end(), named), end; it != end; ++it) {
+            std::string tag = (*it)[1];
+            for (auto& c : tag) c = char(std::tolower(static_cast<unsigned char>(c)));
+            if (const XMLElement* e = this->named(tag, (*it)[2].matched ? (*it)[2] : (*it)[3])) return e;
+        }
+        return nullptr;
+    }
+
+    /// The children of `e` called `tag`, in order.
+    static std::vector<const XMLElement*> children(const XMLElement* e, const char* tag) {
+        std::vector<const XMLElement*> out;
+        for (const XMLElement* c = e ? e->FirstChildElement(tag) : nullptr; c; c = c->NextSiblingElement(tag)) out.push_back(c);
+        return out;
+    }
+
+private:
+    const XMLElement* robot_;
+    std::map<std::pair<std::string, std::string>, std::vector<const XMLElement*>> byName_;
+};
+
 // Parses `text` into `doc` and returns its <robot> element; null (with the error) when the XML is
 // not well formed or the root is something else. `kind`: "URDF" or "SRDF", for the message.
-const XMLElement* robotElement(tinyxml2::XMLDocument& doc, const std::string& text, Reader& rd, const std::string& kind) {
+const XMLElement* robotElement(tinyxml2::XMLDocument& doc, const std::string& text, Reporter& rd, const std::string& kind) {
     if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
         rd.error(doc.ErrorLineNum(), "not well-formed XML: " + xmlError(doc));
         return nullptr;
@@ -239,82 +139,379 @@ const XMLElement* robotElement(tinyxml2::XMLDocument& doc, const std::string& te
     return robot;
 }
 
+std::string attr(const XMLElement* e, const char* name) {
+    const char* a = e ? e->Attribute(name) : nullptr;
+    return a ? a : "";
+}
+
+// The links no joint has as child, in the order of the text.
+std::vector<std::string> rootLinks(const Locator& at) {
+    std::set<std::string> children;
+    for (const XMLElement* j : Locator::children(at.robot(), "joint")) children.insert(attr(j->FirstChildElement("child"), "link"));
+    std::vector<std::string> roots;
+    for (const XMLElement* l : Locator::children(at.robot(), "link"))
+        if (!children.count(attr(l, "name"))) roots.push_back(attr(l, "name"));
+    return roots;
+}
+
+std::string rootsMessage(const std::vector<std::string>& roots) {
+    if (roots.empty()) return "the joints form a cycle: no link is the root";
+    std::string names;
+    for (const auto& r : roots) names += (names.empty() ? "" : ", ") + r;
+    return "the robot has " + std::to_string(roots.size()) + " root links (" + names + "); a URDF is one tree";
+}
+
+// The first element at or below `e`, in the order of the text, that `pred` accepts.
+template <class Pred>
+const XMLElement* findBelow(const XMLElement* e, Pred&& pred) {
+    if (!e) return nullptr;
+    if (pred(e)) return e;
+    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
+        if (const XMLElement* f = findBelow(c, pred)) return f;
+    return nullptr;
+}
+
+// The element below `in` (a link, joint or material) that urdfdom's messages are about: the
+// first with an attribute holding a value they quote ("mass [x y] is not a float", "component
+// [x]"), else the first of the kind their words name ("joint limit: no effort"); `in` itself
+// when neither is there.
+const XMLElement* refine(const XMLElement* in, const std::vector<std::string>& messages) {
+    static const std::regex quoted(R"(\[([^\]]*)\]|\(([^)]*)\)|'([^']*)')");
+    const std::string own = attr(in, "name");
+    for (const auto& text : messages)
+        for (std::sregex_iterator it(text.begin(), text.end(), quoted), end; it != end; ++it) {
+            const std::string v = (*it)[1].matched ? (*it)[1] : (*it)[2].matched ? (*it)[2] : (*it)[3];
+            if (v.empty() || v == own) continue;
+            const XMLElement* f = findBelow(in, [&](const XMLElement* e) {
+                for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+                    std::istringstream pieces(a->Value());
+                    std::string piece;
+                    if (a->Value() == v) return e != in;
+                    while (pieces >> piece)
+                        if (piece == v) return e != in;
+                }
+                return false;
+            });
+            if (f) return f;
+        }
+    static const std::pair<const char*, const char*> words[] = {
+        {"limit", "limit"},       {"safety", "safety_controller"}, {"dynamics", "dynamics"}, {"calibration", "calibration"},
+        {"mimic", "mimic"},       {"inertia element", "inertia"}, {"mass", "mass"},         {"Inertial", "inertial"},
+        {"origin", "origin"},     {"axis", "axis"},               {"Geometry tag", "geometry"}, {"Box", "box"},
+        {"Sphere", "sphere"},     {"Cylinder", "cylinder"},       {"Mesh", "mesh"},         {"Visual material", "material"}};
+    // Of that kind, preferably one without the attribute a message says is missing ("joint
+    // limit: no effort", "inertia element missing ixx attribute"), or a <geometry> without child.
+    static const std::regex missing(R"((?:missing|no|contain a|have a) (\w+))");
+    std::string lacking;
+    std::smatch mm;
+    for (const auto& text : messages)
+        if (lacking.empty() && std::regex_search(text, mm, missing)) lacking = mm[1];
+    for (const auto& text : messages)
+        for (const auto& [word, tag] : words) {
+            if (text.find(word) == std::string::npos) continue;
+            const std::string t = tag;
+            auto ofKind = [&](const XMLElement* e) { return e != in && t == e->Name(); };
+            const XMLElement* f = findBelow(in, [&](const XMLElement* e) {
+                return ofKind(e) && (t == "geometry" ? !e->FirstChildElement() : lacking.empty() || !e->Attribute(lacking.c_str()));
+            });
+            if (!f) f = findBelow(in, ofKind);
+            if (f) return f;
+        }
+    return in;
+}
+
+const char* kSupportedJoints = "supported: continuous, fixed, prismatic, revolute";
+
+// urdfdom rejected the text (it stops at the first problem, or drops the element, and names it
+// without a position):
+// the error at the element it names, in the words the tinyxml2 reader used for the problems
+// both find, else urdfdom's own.
+void explainRejection(const std::vector<LogMessage>& log, const Locator& at, Reporter& rd) {
+    // The first error is the cause; those after it are urdfdom's consequences of it.
+    std::string first;
+    for (const auto& msg : log)
+        if (msg.error && first.empty()) first = msg.text;
+    std::smatch m;
+    auto find = [&](const char* pattern) { return std::regex_search(first, m, std::regex(pattern)); };
+    const auto jointLine = [&](const std::string& name, std::size_t n = 0) { return at.line(at.named("joint", name, n)); };
+    if (find(R"(Joint \[(.*)\] is of type (REVOLUTE|PRISMATIC))")) {
+        const std::string type = m[2] == "REVOLUTE" ? "revolute" : "prismatic";
+        rd.error(jointLine(m[1]), "joint \"" + m[1].str() + "\" is " + type + " and needs <limit lower=\"...\" upper=\"...\"/>");
+    } else if (find(R"((?:child|parent) link \[(.*)\] of joint \[(.*)\] not found)")) {
+        rd.error(jointLine(m[2]), "joint \"" + m[2].str() + "\" names link \"" + m[1].str() + "\", which is not defined");
+    } else if (find(R"(Joint \[(.*)\] is missing a parent and/or child)")) {
+        rd.error(jointLine(m[1]), "joint \"" + m[1].str() + "\" needs <parent link=\"...\"/> and <child link=\"...\"/>");
+    } else if (find(R"(Two root links found|No root link found)")) {
+        rd.error(at.robot()->GetLineNum(), rootsMessage(rootLinks(at)));
+    } else if (find(R"(link '(.*)' is not unique)")) {
+        rd.error(at.line(at.named("link", m[1], 1)), "link \"" + m[1].str() + "\" is defined twice");
+    } else if (find(R"(joint '(.*)' is not unique)")) {
+        rd.error(jointLine(m[1], 1), "joint \"" + m[1].str() + "\" is defined twice");
+    } else if (find(R"(Joint \[(.*)\] has no known type \[(.*)\])")) {
+        rd.error(jointLine(m[1]), "joint \"" + m[1].str() + "\" has type \"" + m[2].str() + "\"; " + kSupportedJoints);
+    } else if (find(R"(No name given for the link)")) {
+        rd.error(at.line(at.named("link", "")), "<link> needs attribute \"name\"");
+    } else if (find(R"(unnamed joint found|joint \[(.*)\] has no type)")) {
+        rd.error(m[1].matched ? jointLine(m[1]) : at.line(at.named("joint", "")), "<joint> needs attributes \"name\" and \"type\"");
+    } else if (find(R"(No link elements found)")) {
+        rd.error(at.robot()->GetLineNum(), "the robot has no <link>");
+    } else if (find(R"(No name given for the robot)")) {
+        rd.error(at.robot()->GetLineNum(), "<robot> needs attribute \"name\"");
+    } else {
+        // Its detail and the element it names ("Box shape has no size attribute", "Could not
+        // parse collision element for Link [a]"); the closing summaries add nothing.
+        std::vector<std::string> messages;
+        const XMLElement* in = nullptr;
+        for (const auto& msg : log) {
+            if (!msg.error || msg.text.find("is not initialized correctly") != std::string::npos) continue;
+            messages.push_back(msg.text);
+            if (!in) in = at.elementOf(msg.text);
+        }
+        const XMLElement* e = in ? refine(in, messages) : at.robot();
+        if (find(R"(Unknown geometry type '(.*)')")) {
+            const std::string kind = m[1];
+            const XMLElement* k = findBelow(in ? in : at.robot(), [&](const XMLElement* x) { return kind == x->Name(); });
+            rd.error(at.line(k ? k : e), "unknown geometry <" + kind + ">; valid: mesh, box, cylinder, sphere");
+            return;
+        }
+        std::string text;
+        for (const auto& t : messages) text += (text.empty() ? "" : "; ") + t;
+        rd.error(e->GetLineNum(), "urdfdom rejects the file: " + (text.empty() ? "(no reason given)" : text));
+    }
+}
+
+sdk::Vec3 vec(const urdf::Vector3& v) { return sdk::Vec3(v.x, v.y, v.z); }
+
+sdk::Pose pose(const urdf::Pose& p) {
+    sdk::Pose out;
+    out.position = vec(p.position);
+    out.orientation = sdk::Quat(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+    return out;
+}
+
+// urdfdom's model in the plugin's terms, in the order of the text and with its lines, and the
+// checks urdfdom does not make.
+class Builder {
+public:
+    Builder(const Locator& at, Reporter& rd) : at_(at), rd_(rd) {}
+
+    std::optional<UrdfShape> shape(const urdf::Collision* c, const urdf::Visual* v, const XMLElement* e) {
+        UrdfShape s;
+        s.line = at_.line(e);
+        s.origin = pose(c ? c->origin : v->origin);
+        const urdf::Geometry* g = (c ? c->geometry : v->geometry).get();
+        const XMLElement* ge = e ? e->FirstChildElement("geometry") : nullptr;
+        const XMLElement* k = ge ? ge->FirstChildElement() : e;
+        auto& geo = s.geometry;
+        switch (g->type) {
+            case urdf::Geometry::MESH: {
+                const auto& mesh = static_cast<const urdf::Mesh&>(*g);
+                geo.kind = UrdfGeometry::Kind::Mesh;
+                geo.filename = mesh.filename;
+                geo.scale = vec(mesh.scale);
+                if (geo.filename.empty()) {
+                    rd_.error(at_.line(k), "<mesh> needs attribute \"filename\"");
+                    return std::nullopt;
+                }
+                break;
+            }
+            case urdf::Geometry::BOX:
+                geo.kind = UrdfGeometry::Kind::Box;
+                geo.size = vec(static_cast<const urdf::Box&>(*g).dim);
+                break;
+            case urdf::Geometry::CYLINDER:
+                geo.kind = UrdfGeometry::Kind::Cylinder;
+                geo.radius = static_cast<const urdf::Cylinder&>(*g).radius;
+                geo.length = static_cast<const urdf::Cylinder&>(*g).length;
+                break;
+            case urdf::Geometry::SPHERE:
+                geo.kind = UrdfGeometry::Kind::Sphere;
+                geo.radius = static_cast<const urdf::Sphere&>(*g).radius;
+                break;
+        }
+        if (geo.kind != UrdfGeometry::Kind::Mesh && (geo.radius < 0 || geo.length < 0 || (geo.size.array() < 0).any())) {
+            rd_.error(at_.line(k), "<" + std::string(k ? k->Name() : "geometry") + "> dimensions must not be negative");
+            return std::nullopt;
+        }
+        // urdfdom resolves a named material to the top-level one; a texture-only material has
+        // its default colour (black), which is no colour of the file's.
+        if (v && v->material) {
+            const auto& mat = *v->material;
+            const urdf::Color& c = mat.color;
+            const bool defaultColor = c.r == 0 && c.g == 0 && c.b == 0 && c.a == 1;
+            if (mat.texture_filename.empty() || !defaultColor) s.color = std::array<float, 4>{c.r, c.g, c.b, c.a};
+        }
+        return s;
+    }
+
+    std::optional<UrdfInertial> inertial(const urdf::Inertial& i, const XMLElement* e) {
+        UrdfInertial in;
+        in.origin = pose(i.origin);
+        if (i.mass < 0) {
+            rd_.error(at_.line(e ? e->FirstChildElement("mass") : nullptr), "<mass value> must not be negative");
+            return std::nullopt;
+        }
+        in.mass = i.mass;
+        in.inertia << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
+        return in;
+    }
+
+    std::optional<UrdfLink> link(const urdf::Link& ul, const XMLElement* e) {
+        UrdfLink l;
+        l.name = ul.name;
+        l.line = at_.line(e);
+        bool ok = true;
+        if (ul.inertial) {
+            l.inertial = inertial(*ul.inertial, e->FirstChildElement("inertial"));
+            ok = ok && l.inertial.has_value();
+        }
+        // urdfdom keeps the elements' order and fails the link on any bad one, so the i-th of its
+        // array is the i-th element of the text.
+        const auto vx = Locator::children(e, "visual"), cx = Locator::children(e, "collision");
+        for (std::size_t i = 0; i < ul.visual_array.size(); ++i) {
+            if (auto s = shape(nullptr, ul.visual_array[i].get(), i < vx.size() ? vx[i] : e)) l.visuals.push_back(*s);
+            else ok = false;
+        }
+        for (std::size_t i = 0; i < ul.collision_array.size(); ++i) {
+            if (auto s = shape(ul.collision_array[i].get(), nullptr, i < cx.size() ? cx[i] : e)) l.collisions.push_back(*s);
+            else ok = false;
+        }
+        if (!ok) return std::nullopt;
+        return l;
+    }
+
+    std::optional<UrdfJoint> joint(const urdf::Joint& uj, const XMLElement* e) {
+        UrdfJoint j;
+        j.name = uj.name;
+        j.line = at_.line(e);
+        switch (uj.type) {
+            case urdf::Joint::REVOLUTE: j.type = "revolute"; break;
+            case urdf::Joint::CONTINUOUS: j.type = "continuous"; break;
+            case urdf::Joint::PRISMATIC: j.type = "prismatic"; break;
+            case urdf::Joint::FIXED: j.type = "fixed"; break;
+            default: {
+                const std::string t = attr(e, "type");
+                rd_.error(j.line, "joint \"" + j.name + "\" has type \"" + t + "\"; " + kSupportedJoints +
+                                      (t == "floating" || t == "planar" ? " (floating and planar joints are not)" : ""));
+                return std::nullopt;
+            }
+        }
+        j.parent = uj.parent_link_name;
+        j.child = uj.child_link_name;
+        j.origin = pose(uj.parent_to_joint_origin_transform);
+        const XMLElement* a = e ? e->FirstChildElement("axis") : nullptr;
+        if (j.type != "fixed") {
+            j.axis = vec(uj.axis);
+            if (j.axis.norm() < 1e-12) {
+                rd_.error(at_.line(a ? a : e), "joint \"" + j.name + "\": <axis xyz> must not be zero");
+                return std::nullopt;
+            }
+            j.axis.normalize();
+        } else if (const char* xyz = a ? a->Attribute("xyz") : nullptr) {
+            // urdfdom skips a fixed joint's axis; it is kept as written (urdfdom's number parser).
+            try {
+                urdf::Vector3 v;
+                v.init(xyz);
+                j.axis = vec(v);
+                if (j.axis.norm() > 0) j.axis.normalize();
+            } catch (const std::exception&) {
+                rd_.error(a->GetLineNum(), std::string("<axis xyz=\"") + xyz + "\"> must be 3 finite numbers");
+                return std::nullopt;
+            }
+        }
+        if ((j.type == "revolute" || j.type == "prismatic") && uj.limits) {
+            const XMLElement* l = e ? e->FirstChildElement("limit") : nullptr;
+            if (uj.limits->lower > uj.limits->upper) {
+                rd_.error(at_.line(l ? l : e), "joint \"" + j.name + "\": lower limit " + std::to_string(uj.limits->lower) +
+                                                  " exceeds upper " + std::to_string(uj.limits->upper));
+                return std::nullopt;
+            }
+            j.hasLimits = true;
+            j.lower = uj.limits->lower;
+            j.upper = uj.limits->upper;
+        }
+        if (uj.mimic) j.mimic = UrdfMimic{uj.mimic->joint_name, uj.mimic->multiplier, uj.mimic->offset};
+        return j;
+    }
+
+private:
+    const Locator& at_;
+    Reporter& rd_;
+};
+
 }  // namespace
 
 std::optional<UrdfModel> parseUrdf(const std::string& text, const std::string& file, sdk::Diagnostics& diag) {
+    // tinyxml2 first: it gives the line of a malformed text and of every element urdfdom names.
     tinyxml2::XMLDocument doc;
-    Reader rd(file, diag);
+    Reporter rd(file, diag);
     const XMLElement* robot = robotElement(doc, text, rd, "URDF");
     if (!robot) return std::nullopt;
-    const int before = diag.errorCount();
-    UrdfModel m;
-    if (const char* n = robot->Attribute("name")) m.name = n;
-    std::map<std::string, std::array<float, 4>> materials;
-    for (const XMLElement* e = robot->FirstChildElement("material"); e; e = e->NextSiblingElement("material"))
-        if (const char* n = e->Attribute("name"))
-            if (auto c = rd.rgba(e)) materials[n] = *c;
-    std::map<std::string, int> linkIndex;
-    for (const XMLElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
-        UrdfLink l;
-        l.line = e->GetLineNum();
-        const char* n = e->Attribute("name");
-        if (!n || !*n) {
-            rd.error(l.line, "<link> needs attribute \"name\"");
-            continue;
+    const Locator at(robot);
+    urdf::ModelInterfaceSharedPtr um;
+    std::vector<LogMessage> log;
+    {
+        UrdfdomLog capture;
+        try {
+            um = urdf::parseURDF(text);
+        } catch (const std::exception& e) {
+            um.reset();
+            capture.messages.push_back({true, e.what()});
         }
-        l.name = n;
-        if (!linkIndex.emplace(l.name, int(m.links.size())).second) {
-            rd.error(l.line, "link \"" + l.name + "\" is defined twice");
-            continue;
-        }
-        if (const XMLElement* i = e->FirstChildElement("inertial")) l.inertial = rd.inertial(i);
-        for (const XMLElement* v = e->FirstChildElement("visual"); v; v = v->NextSiblingElement("visual"))
-            if (auto s = rd.shape(v, materials)) l.visuals.push_back(*s);
-        for (const XMLElement* c = e->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision"))
-            if (auto s = rd.shape(c, materials)) l.collisions.push_back(*s);
-        m.links.push_back(std::move(l));
+        log = std::move(capture.messages);
     }
-    if (m.links.empty()) {
-        rd.error(robot->GetLineNum(), "the robot has no <link>");
+    // urdfdom returns a model without the links, shapes or colours it logged an error for (it
+    // ignores parseLink's result): an error is a rejection.
+    if (!um || std::any_of(log.begin(), log.end(), [](const LogMessage& msg) { return msg.error; })) {
+        explainRejection(log, at, rd);
         return std::nullopt;
     }
+    // What urdfdom warned of (a visual's material that is defined nowhere: no colour).
+    for (const auto& msg : log) rd.warning(at.line(at.elementOf(msg.text)), "urdfdom: " + msg.text);
+
+    const int before = diag.errorCount();
+    UrdfModel m;
+    m.name = um->getName();
+    Builder build(at, rd);
+    std::map<std::string, int> linkIndex;
+    for (const XMLElement* e : Locator::children(robot, "link")) {
+        const auto ul = um->getLink(attr(e, "name"));
+        if (!ul) continue;  // urdfdom has every named link once; nameless ones it rejects
+        if (auto l = build.link(*ul, e)) {
+            linkIndex[l->name] = int(m.links.size());
+            m.links.push_back(std::move(*l));
+        }
+    }
     std::vector<int> parentJoint(m.links.size(), -1);
-    std::set<std::string> jointNames;
-    for (const XMLElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
-        auto j = rd.joint(e);
+    for (const XMLElement* e : Locator::children(robot, "joint")) {
+        const auto uj = um->getJoint(attr(e, "name"));
+        if (!uj) continue;
+        auto j = build.joint(*uj, e);
         if (!j) continue;
-        if (!jointNames.insert(j->name).second) {
-            rd.error(j->line, "joint \"" + j->name + "\" is defined twice");
-            continue;
-        }
-        const auto p = linkIndex.find(j->parent), c = linkIndex.find(j->child);
-        if (p == linkIndex.end() || c == linkIndex.end()) {
-            rd.error(j->line, "joint \"" + j->name + "\" names link \"" + (p == linkIndex.end() ? j->parent : j->child) +
-                                  "\", which is not defined");
-            continue;
-        }
+        const auto c = linkIndex.find(j->child);
+        if (c == linkIndex.end() || !linkIndex.count(j->parent)) continue;  // a link with an error above
+        // urdfdom lets a later joint take a child silently.
         if (parentJoint[c->second] >= 0) {
             rd.error(j->line, "link \"" + j->child + "\" is the child of two joints (\"" + m.joints[parentJoint[c->second]].name +
                                   "\" and \"" + j->name + "\"); a URDF is a tree");
             continue;
         }
         parentJoint[c->second] = int(m.joints.size());
-        m.joints.push_back(*j);
+        m.joints.push_back(std::move(*j));
     }
     if (diag.errorCount() != before) return std::nullopt;
-    std::vector<int> roots;
-    for (std::size_t i = 0; i < m.links.size(); ++i)
-        if (parentJoint[i] < 0) roots.push_back(int(i));
-    if (roots.size() != 1) {
-        std::string names;
-        for (int r : roots) names += (names.empty() ? "" : ", ") + m.links[r].name;
-        rd.error(robot->GetLineNum(), roots.empty() ? "the joints form a cycle: no link is the root"
-                                                    : "the robot has " + std::to_string(roots.size()) +
-                                                          " root links (" + names + "); a URDF is one tree");
-        return std::nullopt;
-    }
-    m.root = roots.front();
-    // Every link reachable from the root (a cycle elsewhere leaves links unreachable).
+    std::set<std::string> jointNames;
+    for (const auto& j : m.joints) jointNames.insert(j.name);
+    for (auto& j : m.joints)
+        if (j.mimic && !jointNames.count(j.mimic->joint)) {
+            const XMLElement* e = at.named("joint", j.name);
+            rd.warning(at.line(e ? e->FirstChildElement("mimic") : nullptr),
+                       "joint \"" + j.name + "\" mimics joint \"" + j.mimic->joint + "\", which is not defined; the mimic is ignored");
+            j.mimic.reset();
+        }
+    m.root = linkIndex.at(um->getRoot()->name);
+    // Every link reachable from the root: urdfdom finds one root, and a cycle elsewhere leaves
+    // links unreachable.
     std::vector<bool> seen(m.links.size(), false);
     std::vector<int> stack{m.root};
     while (!stack.empty()) {
@@ -322,7 +519,7 @@ std::optional<UrdfModel> parseUrdf(const std::string& text, const std::string& f
         stack.pop_back();
         seen[l] = true;
         for (const auto& j : m.joints)
-            if (j.parent == m.links[l].name) stack.push_back(linkIndex[j.child]);
+            if (j.parent == m.links[l].name && !seen[linkIndex[j.child]]) stack.push_back(linkIndex[j.child]);
     }
     for (std::size_t i = 0; i < m.links.size(); ++i)
         if (!seen[i]) {
@@ -336,7 +533,7 @@ std::optional<std::vector<std::pair<std::string, std::string>>> parseSrdfDisable
                                                                                             const std::string& file,
                                                                                             sdk::Diagnostics& diag) {
     tinyxml2::XMLDocument doc;
-    Reader rd(file, diag);
+    Reporter rd(file, diag);
     const XMLElement* robot = robotElement(doc, text, rd, "SRDF");
     if (!robot) return std::nullopt;
     std::vector<std::pair<std::string, std::string>> out;

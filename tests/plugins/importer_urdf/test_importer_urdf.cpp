@@ -1,8 +1,12 @@
 // importer_urdf on the robots of resources/robots (UR5, Panda, ABB IRB 2400) and on broken
 // files: structure, link frames at zero against the arms' published geometry, package://
-// resolution, inertials, visuals, SRDF pairs, and located errors.
+// resolution, inertials, visuals, SRDF pairs, mimic joints, and located errors (also where
+// urdfdom rejects a file without saying where).
 #include "assimp_importer.h"
 #include "urdf_importer.h"
+#include "urdf_model.h"
+
+#include "protoplan/io.h"
 
 #include <gtest/gtest.h>
 
@@ -145,8 +149,51 @@ INSTANTIATE_TEST_SUITE_P(
                       Broken{"two_roots.urdf", ":2: error: the robot has 2 root links (a, b); a URDF is one tree"},
                       Broken{"revolute_without_limits.urdf", ":5: error: joint \"hinge\" is revolute and needs <limit"},
                       Broken{"missing_meshes.urdf", ":12: error: collision mesh \"package://nowhere/meshes/collision/b.stl\" of link "
-                                                    "\"b\" not found"}),
+                                                    "\"b\" not found"},
+                      // urdfdom rejects these without a position: placed at the element it means.
+                      Broken{"box_without_size.urdf", ":5: error: urdfdom rejects the file: Box shape has no size attribute"},
+                      Broken{"limit_without_effort.urdf", ":8: error: urdfdom rejects the file: joint limit: no effort"},
+                      Broken{"unknown_geometry.urdf", ":5: error: unknown geometry <capsule>; valid: mesh, box, cylinder, sphere"},
+                      // urdfdom lets the second joint take the child: our check.
+                      Broken{"child_of_two_joints.urdf", ":10: error: link \"b\" is the child of two joints (\"ab\" and \"cb\"); a "
+                                                         "URDF is a tree"}),
     [](const auto& info) { return info.param.file.substr(0, info.param.file.find('.')); });
+
+TEST(UrdfImporter, UrdfdomSaysNothingOnStderr) {
+    // Its messages are the diagnostics (console_bridge's output is captured).
+    testing::internal::CaptureStderr();
+    const auto r = importUrdf(kBroken / "box_without_size.urdf");
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+    EXPECT_EQ(r.status, sdk::ImportStatus::Error);
+}
+
+TEST(UrdfImporter, MimicIsRead) {
+    const fs::path file = kBroken / "mimic.urdf";
+    sdk::Diagnostics d;
+    const auto m = plugins::importer_urdf::parseUrdf(*sdk::readFile(file.string()), file.string(), d);
+    ASSERT_TRUE(m) << d.format();
+    EXPECT_TRUE(d.empty()) << d.format();
+    ASSERT_EQ(m->joints.size(), 2u);
+    EXPECT_FALSE(m->joints[0].mimic);
+    ASSERT_TRUE(m->joints[1].mimic);
+    EXPECT_EQ(m->joints[1].mimic->joint, "left_finger");
+    EXPECT_DOUBLE_EQ(m->joints[1].mimic->multiplier, -1.0);
+    EXPECT_DOUBLE_EQ(m->joints[1].mimic->offset, 0.01);
+    // The Panda's second finger follows the first with urdfdom's defaults (1, 0).
+    const fs::path panda = kRobots / "panda/urdf/panda.urdf";
+    const auto p = plugins::importer_urdf::parseUrdf(*sdk::readFile(panda.string()), panda.string(), d);
+    ASSERT_TRUE(p) << d.format();
+    int mimics = 0;
+    for (const auto& j : p->joints)
+        if (j.mimic) {
+            ++mimics;
+            EXPECT_EQ(j.name, "panda_finger_joint2");
+            EXPECT_EQ(j.mimic->joint, "panda_finger_joint1");
+            EXPECT_DOUBLE_EQ(j.mimic->multiplier, 1.0);
+            EXPECT_DOUBLE_EQ(j.mimic->offset, 0.0);
+        }
+    EXPECT_EQ(mimics, 1);
+}
 
 TEST(UrdfImporter, AMissingVisualIsOnlyAWarning) {
     const auto r = importUrdf(kBroken / "missing_meshes.urdf");
