@@ -65,6 +65,13 @@ add_executable(time_importer_urdf plugins/importer_urdf/time_importer_urdf.cpp)
 target_link_libraries(time_importer_urdf PRIVATE importer_urdf_core importer_assimp_core)
 add_executable(time_importer_sdf_world plugins/importer_sdf_world/time_importer_sdf_world.cpp)
 target_link_libraries(time_importer_sdf_world PRIVATE importer_sdf_world_core importer_assimp_core)
+# libsdformat against importer_sdf_world's own reader, for that choice; built only where
+# libsdformat-dev is installed (nothing else uses it).
+find_package(sdformat12 QUIET)
+if(sdformat12_FOUND)
+  add_executable(probe_sdformat plugins/importer_sdf_world/probe_sdformat.cpp)
+  target_link_libraries(probe_sdformat PRIVATE importer_sdf_world_core sdformat12::sdformat12)
+endif()
 
 # The "overlap25d" backend (OSMesa occlusion queries) against the "fcl" backend.
 add_executable(test_overlap25d plugins/test_overlap25d.cpp)

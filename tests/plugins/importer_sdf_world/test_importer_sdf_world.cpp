@@ -205,6 +205,30 @@ TEST(SdfWorldImporter, MissingModelIsAnErrorAtItsUri) {
     EXPECT_NE(d->message.find("models/no_such_model"), std::string::npos) << d->message;  // where it looked
 }
 
+// An include inside an included model that is nowhere: the error is at that model's file and
+// the line of its <uri> (libsdformat 12.3 prints it and drops the include: see
+// docs/importers_libraries.md).
+TEST(SdfWorldImporter, MissingNestedIncludeIsAnErrorAtItsFileAndLine) {
+    const auto r = importSdf(kData / "worlds/missing_nested_include.world");
+    EXPECT_EQ(r.status, sdk::ImportStatus::Error);
+    const auto* d = find(r.diagnostics, sdk::Severity::Error, "model://no_such_part");
+    ASSERT_TRUE(d) << r.diagnostics.format();
+    EXPECT_EQ(fs::path(d->file).lexically_normal(), (kData / "models/broken_nest/model.sdf").lexically_normal());
+    EXPECT_EQ(d->line, 8);
+    EXPECT_NE(d->message.find("not found; tried"), std::string::npos) << d->message;
+}
+
+// A model that includes itself stops at 32 levels with an error at its <uri> (libsdformat 12.3
+// recurses until the stack overflows when it can find the model).
+TEST(SdfWorldImporter, SelfIncludeIsAnErrorAtItsUri) {
+    const auto r = importSdf(kData / "worlds/self_include.world");
+    EXPECT_EQ(r.status, sdk::ImportStatus::Error);
+    const auto* d = find(r.diagnostics, sdk::Severity::Error, "includes nested deeper than 32");
+    ASSERT_TRUE(d) << r.diagnostics.format();
+    EXPECT_EQ(fs::path(d->file).lexically_normal(), (kData / "models/self_include/model.sdf").lexically_normal());
+    EXPECT_EQ(d->line, 10);
+}
+
 TEST(SdfWorldImporter, MissingMeshIsAnErrorAtItsUri) {
     const auto r = importSdf(kData / "worlds/missing_mesh.world");
     EXPECT_EQ(r.status, sdk::ImportStatus::Error);
