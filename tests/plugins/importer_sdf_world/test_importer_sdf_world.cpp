@@ -3,10 +3,7 @@
 // include resolution, pose composition (include, model, link, collision, frames), primitives,
 // mesh scale, and located errors and warnings.
 #include "assimp_importer.h"
-#include "moveit_scene_importer.h"
-#include "procedural_importer.h"
 #include "sdf_world_importer.h"
-#include "urdf_importer.h"
 
 #include "protoplan/mesh.h"
 #include "protoplan/util/pose_params.h"
@@ -64,17 +61,15 @@ fs::path smallHouse() {
     return (fs::path(PROTOPLAN_SOURCE_DIR) / "resources/worlds/small_house/worlds/small_house.world").lexically_normal();
 }
 
+// That no other importer claims these files is checked in test_sdf_claims.cpp (test_plugins,
+// which links every importer); this executable links importer_sdf_world and assimp only.
 TEST(SdfWorldImporter, ClaimsWorldAndSdfFilesOnly) {
     const plugins::importer_sdf_world::SdfWorldImporter sdf;
     sdk::ImportRequest req;
     for (const char* f : {"a.world", "b.SDF", "c.sdf"}) {
         req.file = f;
         EXPECT_TRUE(sdf.canImport(req)) << f;
-        // No other importer claims them, so the host picks this one by extension.
         EXPECT_FALSE(plugins::importer_assimp::AssimpImporter().canImport(req)) << f;
-        EXPECT_FALSE(plugins::importer_urdf::UrdfImporter().canImport(req)) << f;
-        EXPECT_FALSE(plugins::importer_moveit_scene::MoveitSceneImporter().canImport(req)) << f;
-        EXPECT_FALSE(plugins::importer_procedural::ProceduralImporter().canImport(req)) << f;
     }
     for (const char* f : {"a.urdf", "b.dae", "c.yaml", "world"}) {
         req.file = f;
@@ -208,6 +203,30 @@ TEST(SdfWorldImporter, MissingModelIsAnErrorAtItsUri) {
     EXPECT_EQ(d->line, 9);
     EXPECT_NE(d->message.find("not found"), std::string::npos);
     EXPECT_NE(d->message.find("models/no_such_model"), std::string::npos) << d->message;  // where it looked
+}
+
+// An include inside an included model that is nowhere: the error is at that model's file and
+// the line of its <uri> (libsdformat 12.3 prints it and drops the include: see
+// docs/importers_libraries.md).
+TEST(SdfWorldImporter, MissingNestedIncludeIsAnErrorAtItsFileAndLine) {
+    const auto r = importSdf(kData / "worlds/missing_nested_include.world");
+    EXPECT_EQ(r.status, sdk::ImportStatus::Error);
+    const auto* d = find(r.diagnostics, sdk::Severity::Error, "model://no_such_part");
+    ASSERT_TRUE(d) << r.diagnostics.format();
+    EXPECT_EQ(fs::path(d->file).lexically_normal(), (kData / "models/broken_nest/model.sdf").lexically_normal());
+    EXPECT_EQ(d->line, 8);
+    EXPECT_NE(d->message.find("not found; tried"), std::string::npos) << d->message;
+}
+
+// A model that includes itself stops at 32 levels with an error at its <uri> (libsdformat 12.3
+// recurses until the stack overflows when it can find the model).
+TEST(SdfWorldImporter, SelfIncludeIsAnErrorAtItsUri) {
+    const auto r = importSdf(kData / "worlds/self_include.world");
+    EXPECT_EQ(r.status, sdk::ImportStatus::Error);
+    const auto* d = find(r.diagnostics, sdk::Severity::Error, "includes nested deeper than 32");
+    ASSERT_TRUE(d) << r.diagnostics.format();
+    EXPECT_EQ(fs::path(d->file).lexically_normal(), (kData / "models/self_include/model.sdf").lexically_normal());
+    EXPECT_EQ(d->line, 10);
 }
 
 TEST(SdfWorldImporter, MissingMeshIsAnErrorAtItsUri) {
