@@ -60,6 +60,57 @@ int badInput(const sdk::Diagnostics& diag, RunLog& log, const std::string& logPa
     return kExitBadInput;
 }
 
+// --seed and --max-steps into `ro`; false (said on stderr) when one is not a non-negative integer.
+bool parseOverrides(const Options& o, RunOptions& ro) {
+    std::uint64_t n = 0;
+    if (o.isSet("seed")) {
+        if (!parseUnsigned(o.value("seed"), n)) {
+            std::fprintf(stderr, "protoplan run: --seed must be a non-negative integer, got \"%s\"\n", qPrintable(o.value("seed")));
+            return false;
+        }
+        ro.seed = n;
+    }
+    if (o.isSet("max-steps")) {
+        if (!parseUnsigned(o.value("max-steps"), n)) {
+            std::fprintf(stderr, "protoplan run: --max-steps must be a non-negative integer, got \"%s\"\n",
+                         qPrintable(o.value("max-steps")));
+            return false;
+        }
+        ro.maxSteps = std::int64_t(n);
+    }
+    return true;
+}
+
+void logPlugins(const PluginRegistry& registry, RunLog& log) {
+    for (const auto& e : registry.providers())
+        log.line("plugins: " + std::string(sdk::kindName(e.kind)) + " \"" + e.name + "\" " + e.version + " from " + e.library);
+    for (const auto& r : registry.rejections()) log.line("plugins: rejected " + r.path + ": " + r.reason);
+}
+
+// The planning loop with its progress lines (stderr unless quiet, and run.log); false, with the
+// failure in `result`, when something inside threw (an internal error: a broken contract).
+bool plan(Engine& engine, RunLog& log, bool quiet, RunResult& result) {
+    try {
+        result = engine.run([&](const Progress& p) {
+            char buf[256];
+            std::snprintf(buf, sizeof buf, "step %lld  t %.3f s  to goal %.4g m  %.0f steps/s  ETA %s",
+                          (long long)p.step, p.simTime, p.distanceToGoal, p.stepsPerSecond,
+                          p.etaSeconds < 0 ? "?" : (std::to_string(int(p.etaSeconds + 0.5)) + " s").c_str());
+            log.line(std::string("engine: ") + buf);
+            if (!quiet) std::fprintf(stderr, "%s\n", buf);
+        });
+        return true;
+    } catch (const std::exception& e) {
+        const std::string why = std::string("internal error: ") + e.what();
+        std::fprintf(stderr, "protoplan: %s\n", why.c_str());
+        log.line("engine: " + why);
+        result = RunResult{};
+        result.status = "failed";
+        result.reason = why;
+        return false;
+    }
+}
+
 }  // namespace
 
 int cmdRun(const QStringList& args) {
@@ -74,22 +125,7 @@ int cmdRun(const QStringList& args) {
         return kExitBadInput;
     }
     RunOptions ro;
-    std::uint64_t n = 0;
-    if (o.isSet("seed")) {
-        if (!parseUnsigned(o.value("seed"), n)) {
-            std::fprintf(stderr, "protoplan run: --seed must be a non-negative integer, got \"%s\"\n", qPrintable(o.value("seed")));
-            return kExitBadInput;
-        }
-        ro.seed = n;
-    }
-    if (o.isSet("max-steps")) {
-        if (!parseUnsigned(o.value("max-steps"), n)) {
-            std::fprintf(stderr, "protoplan run: --max-steps must be a non-negative integer, got \"%s\"\n",
-                         qPrintable(o.value("max-steps")));
-            return kExitBadInput;
-        }
-        ro.maxSteps = std::int64_t(n);
-    }
+    if (!parseOverrides(o, ro)) return kExitBadInput;
     const bool quiet = o.isSet("quiet");
     const std::string out = o.value("out").toStdString();
     const std::string studyPath = o.positional(0);
@@ -103,9 +139,7 @@ int cmdRun(const QStringList& args) {
     PluginRegistry registry;
     registry.loadDirectories(PluginRegistry::searchPath(o.pluginDirs()));
     const double pluginsMs = msSince(t0);
-    for (const auto& e : registry.providers())
-        log.line("plugins: " + std::string(sdk::kindName(e.kind)) + " \"" + e.name + "\" " + e.version + " from " + e.library);
-    for (const auto& r : registry.rejections()) log.line("plugins: rejected " + r.path + ": " + r.reason);
+    logPlugins(registry, log);
 
     const auto t1 = std::chrono::steady_clock::now();
     LoadedStudy study = loadStudy(studyPath, registry);
@@ -144,24 +178,9 @@ int cmdRun(const QStringList& args) {
     const nlohmann::json prov = provenance(model, registry, components->provenance, seed, joinArgs(args));
 
     RunResult result;
-    try {
-        result = engine.run([&](const Progress& p) {
-            char buf[256];
-            std::snprintf(buf, sizeof buf, "step %lld  t %.3f s  to goal %.4g m  %.0f steps/s  ETA %s",
-                          (long long)p.step, p.simTime, p.distanceToGoal, p.stepsPerSecond,
-                          p.etaSeconds < 0 ? "?" : (std::to_string(int(p.etaSeconds + 0.5)) + " s").c_str());
-            log.line(std::string("engine: ") + buf);
-            if (!quiet) std::fprintf(stderr, "%s\n", buf);
-        });
-    } catch (const std::exception& e) {
-        const std::string why = std::string("internal error: ") + e.what();
-        std::fprintf(stderr, "protoplan: %s\n", why.c_str());
-        log.line("engine: " + why);
-        RunResult failed;
-        failed.status = "failed";
-        failed.reason = why;
+    if (!plan(engine, log, quiet, result)) {
         sdk::writeFileAtomically((std::filesystem::path(out) / "metrics.json").string(),
-                            metricsJson(model, failed, prov, startup).dump(2) + "\n");
+                                 metricsJson(model, result, prov, startup).dump(2) + "\n");
         log.write(logPath);
         return kExitInternal;
     }

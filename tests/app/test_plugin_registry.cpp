@@ -1,5 +1,7 @@
 #include "plugins/plugin_registry.h"
 
+#include "protoplan/version.h"
+
 #include <gtest/gtest.h>
 
 #include <map>
@@ -27,12 +29,15 @@ protected:
 };
 
 TEST_F(BrokenPlugins, EveryBrokenLibraryIsRejectedWithItsReason) {
+    // The broken plugins are built for the host's SDK but for what each breaks (tests/plugins_broken).
+    const std::string major = std::to_string(PROTOPLAN_SDK_VERSION_MAJOR), minor = std::to_string(PROTOPLAN_SDK_VERSION_MINOR);
+    const std::string host = major + "." + minor;
     EXPECT_EQ(reason("broken_wrong_iid.so"),
-              "plugin IID is \"org.example.NotProtoplan/1\", expected \"org.protoplan.PluginFactory/2\"");
-    EXPECT_EQ(reason("broken_sdk_major.so"),
-              "built for SDK 1.1; this host has SDK 2.1 (the major version must match)");
-    EXPECT_EQ(reason("broken_newer_minor.so"),
-              "built for SDK 2.99, newer than this host's SDK 2.1 (a plugin's minor version must not exceed the host's)");
+              "plugin IID is \"org.example.NotProtoplan/1\", expected \"org.protoplan.PluginFactory/" + major + "\"");
+    EXPECT_EQ(reason("broken_sdk_major.so"), "built for SDK " + std::to_string(PROTOPLAN_SDK_VERSION_MAJOR - 1) + "." + minor +
+                                                 "; this host has SDK " + host + " (the major version must match)");
+    EXPECT_EQ(reason("broken_newer_minor.so"), "built for SDK " + major + ".99, newer than this host's SDK " + host +
+                                                   " (a plugin's minor version must not exceed the host's)");
     EXPECT_EQ(reason("broken_abi_tag.so").rfind("ABI tag \"msvc19-msvcrt-debug-eigen32\" differs from the host's \"", 0), 0u)
         << reason("broken_abi_tag.so");
     EXPECT_EQ(reason("broken_duplicate.so").rfind("provider sampler \"waypoints\" is already provided by ", 0), 0u)

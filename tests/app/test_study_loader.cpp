@@ -1,6 +1,7 @@
 #include "study/study_loader.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -139,6 +140,57 @@ TEST_F(StudyLoader, EveryProblemIsReportedAtOnce) {
     expectContains(e, "/components/solver: unknown solver \"gs\"; available: gauss_seidel");
     expectContains(e, "/scene/robots/0/mesh: robot \"a\": mesh file \"x.obj\" does not exist (looked for " + dir +
                           "/x.obj)");
+    std::filesystem::remove_all(dir);
+}
+
+// components.importers reaches the importer before anything is imported: the MoveIt scene's
+// cylinders have as many sides as the study asks for.
+TEST_F(StudyLoader, ImporterParametersComeFromTheStudy) {
+    const std::string dir = std::filesystem::temp_directory_path() / ("protoplan_importers_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    auto study = [&](const nlohmann::json& importers) {
+        nlohmann::json j = {
+            {"protoplan", 1},
+            {"name", "importers"},
+            {"scene",
+             {{"robots", {{{"name", "a"},
+                           {"mesh", std::string(PROTOPLAN_SOURCE_DIR) + "/scenes/peg_removal/meshes/round_peg_12mm_loose.obj"},
+                           {"start", {{"position", {0, 0, 2}}}},
+                           {"goal", {{"position", {0, 0, 2.1}}}}}}},
+              {"obstacles", {{{"name", "scene"}, {"mesh", std::string(PROTOPLAN_TEST_DATA_DIR) + "/moveit/shapes.yaml"}}}}}},
+            {"components", {{"dynamics", "rigid"}, {"collision", "fcl"}, {"solver", "gauss_seidel"}}}};
+        if (!importers.is_null()) j["components"]["importers"] = importers;
+        const std::string path = dir + "/study.json";
+        std::ofstream(path) << j.dump(2);
+        return loadStudy(path, *registry_);
+    };
+    const auto plain = study(nullptr), fine = study({{"moveit_scene", {{"segments", 96}}}});
+    ASSERT_TRUE(plain.ok()) << plain.diagnostics.format();
+    ASSERT_TRUE(fine.ok()) << fine.diagnostics.format();
+    const auto triangles = [](const app::LoadedStudy& s) { return s.model->bodies[std::size_t(s.model->findBody("scene"))].mesh->triangleCount(); };
+    EXPECT_GT(triangles(fine), triangles(plain));  // 96 sides instead of the default 32
+    const auto bad = study({{"moveit_scene", {{"segments", 2}}}, {"no_such_importer", nlohmann::json::object()}});
+    ASSERT_FALSE(bad.ok());
+    const std::string e = bad.diagnostics.format();
+    expectContains(e, "/components/importers/moveit_scene/segments");
+    expectContains(e, "/components/importers/no_such_importer: unknown importer \"no_such_importer\"; available: ");
+    std::filesystem::remove_all(dir);
+}
+
+// A robot entry is built by the robot kind whose key it holds; none, or two, is an error at the
+// entry that names the kinds.
+TEST_F(StudyLoader, ARobotEntryNeedsTheKeyOfOneKind) {
+    const std::string dir = std::filesystem::temp_directory_path() / ("protoplan_kinds_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/study.json";
+    std::ofstream(path) << R"({"protoplan": 1, "name": "kinds",
+      "scene": {"robots": [{"name": "a", "goal": {"position": [0, 0, 1]}},
+                           {"name": "b", "mesh": "x.obj", "chain": {"links": 3}, "goal": {"position": [0, 0, 1]}}]},
+      "components": {"dynamics": "rigid", "collision": "fcl", "solver": "gauss_seidel"}})";
+    const std::string e = errors(path);
+    expectContains(e, "/scene/robots/0: robot \"a\" needs one of the keys that say what kind of robot it is: cable, chain, mesh, urdf");
+    expectContains(e, "/scene/robots/1: robot \"b\": the entry holds the keys of 2 robot kinds (chain, mesh); a robot is of one kind: "
+                      "cable, chain, mesh, urdf");
     std::filesystem::remove_all(dir);
 }
 
