@@ -58,6 +58,7 @@ add_library(protoplan_host STATIC
   engine/engine.cpp
   engine/force_field.cpp
   engine/goal_tracker.cpp
+  engine/path_check.cpp
   engine/guide_planner.cpp
   engine/run_metrics.cpp
   engine/start_check.cpp
@@ -87,7 +88,8 @@ add_library(protoplan_host STATIC
   verify/verifier.cpp)
 target_include_directories(protoplan_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                  ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(protoplan_host PUBLIC protoplan::sdk_qt)
+find_package(Threads REQUIRED)
+target_link_libraries(protoplan_host PUBLIC protoplan::sdk_qt Threads::Threads)
 target_compile_definitions(protoplan_host PRIVATE PROTOPLAN_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 
 add_executable(protoplan main.cpp)

@@ -187,6 +187,17 @@ int cmdRun(const QStringList& args) {
     for (const auto& b : result.backtracks)
         log.line("engine: backtrack at step " + std::to_string(b.step) + " for robot \"" + b.robot + "\": " + b.reason +
                  "; new guiding path of " + std::to_string(b.path.size()) + " milestones from the last valid one");
+    if (const auto& v = result.verification) {
+        char b[320];
+        std::snprintf(b, sizeof b, "verify: %zu states and %zu motions, %zu collision checks at resolution %.3g m (%s), %.2f s beside the loop, "
+                                   "%.2f s waited after it: %s",
+                      v->states, v->motions, v->samples, v->resolution, v->resolutionRule.c_str(), v->seconds, result.verificationWait,
+                      !result.verificationComplete ? "not checked to the end" : v->valid() ? "valid"
+                                                                                           : (std::to_string(v->violations.size()) + " violation(s)").c_str());
+        log.line(b);
+        for (std::size_t i = 0; i < v->violations.size() && i < 10; ++i) log.line("verify: " + v->violations[i]);
+        for (const auto& e : v->errors) log.line("verify: error: " + e);
+    }
     log.line("engine: " + result.status + ": " + result.reason);
     log.line("engine: " + std::to_string(result.steps) + " steps, " + std::to_string(result.simTime) +
              " s simulated, " + std::to_string(result.wallSeconds) + " s wall");

@@ -4,6 +4,7 @@
 
 #include "verify/verifier.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace protoplan::app::cli {
@@ -48,6 +49,14 @@ int cmdVerify(const QStringList& args) {
     std::printf("checked %zu states and %zu motions (%zu collision checks, resolution %.3g m) with collision "
                 "backend \"%s\"\n",
                 rep.states, rep.motions, rep.samples, rep.resolution, model.collision.name.c_str());
+    std::printf("resolution: %s\n", rep.resolutionRule.c_str());
+    for (const auto& e : rep.exemptions) {
+        std::printf("allowed initial contact \"%s\" with \"%s\": %.4g mm deep at the start, ", e.bodyA.c_str(), e.bodyB.c_str(),
+                    e.initialDepth * 1e3);
+        if (e.releasedAt >= 0) std::printf("apart from step %lld", (long long)e.releasedAt);
+        else std::printf("never apart");
+        std::printf(", grew at most %.4g mm (tolerance %.4g mm)\n", std::max(0.0, e.largestGrowth) * 1e3, model.initialContactTolerance * 1e3);
+    }
     if (rep.jointsChecked)
         std::printf("joint limits: %zu limited joints checked at every state (tolerance %.3g rad), worst excursion %.3g rad\n",
                     rep.jointsChecked, vo.jointTolerance, rep.worstJointExcess);

@@ -45,6 +45,8 @@ std::unique_ptr<RunComponents> createComponents(const sdk::SceneModel& model,
         rc->collision = p->createWorld(model, model.collision.params, local);
         placeAt(local, model.collision.pointer, diag);
         local = {};
+        if (rc->collision) rc->verification = p->createWorld(model, model.collision.params, local);
+        local = {};
     }
     if (auto* p = provider<sdk::SolverProvider>(registry, sdk::ProviderKind::Solver, model.solver, rc->provenance, diag)) {
         rc->solver = p->create(model, model.solver.params, local);

@@ -20,6 +20,9 @@ namespace protoplan::app {
 struct RunComponents {
     std::unique_ptr<sdk::Dynamics> dynamics;
     std::unique_ptr<sdk::CollisionWorld> collision;
+    /// A second world of the same backend and parameters, for the run's own check of its
+    /// trajectory (verify/verifier.h), which runs beside the loop on a thread of its own.
+    std::unique_ptr<sdk::CollisionWorld> verification;
     std::unique_ptr<sdk::Solver> solver;
     std::unique_ptr<sdk::Sampler> sampler;
     std::vector<std::unique_ptr<sdk::Constraint>> constraints;

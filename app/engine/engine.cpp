@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace protoplan::app {
@@ -88,6 +89,13 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
         }
     state_.suspendedPairs = model_.initialContactPairs;
     if (!checkStart(model_, *c_.collision, state_, diag, log)) return false;
+    // Where the scene is: a body a million times its size away has diverged.
+    sdk::Aabb scene;
+    for (std::size_t i = 0; i < model_.bodies.size(); ++i)
+        if (model_.bodies[i].mesh && !model_.bodies[i].mesh->empty())
+            scene.extend(model_.bodies[i].localBounds.transformed(state_.bodies[i].pose));
+    sceneCentre_ = scene.empty() ? sdk::Vec3::Zero() : scene.center();
+    farAway_ = 1e6 * std::max(scene.empty() ? 1.0 : scene.extents().maxCoeff(), 1e-3);
 
     points_ = std::make_unique<sdk::PointSystem>(model_);
     for (auto* c : c_.hard) c->registerPoints(*points_);
@@ -144,6 +152,7 @@ void Engine::record(double residual) {
         const auto& points = state_.robots[d.robot].points;
         s.vertices.emplace_back(points.begin(), points.begin() + std::ptrdiff_t(d.vertices));
     }
+    if (check_) check_->push(s);
     result_.trajectory.states.push_back(std::move(s));
 }
 
@@ -156,19 +165,32 @@ bool Engine::backtrack(std::string& why) {
 
 std::string Engine::divergence() const {
     const std::string step = std::to_string(previous_.step + 1);
+    const std::string who = "dynamics \"" + model_.dynamics.name + "\" diverged at step " + step + ": ";
+    auto far = [&](const sdk::Vec3& p) { return (p - sceneCentre_).cwiseAbs().maxCoeff() > farAway_; };
+    auto distance = [&](const sdk::Vec3& p) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%.3g m", (p - sceneCentre_).norm());
+        return std::string(b);
+    };
     for (std::size_t b = 0; b < model_.bodies.size(); ++b) {
         const auto& s = state_.bodies[b];
-        if (model_.bodies[b].role == sdk::BodyRole::Robot &&
-            !(s.pose.position.allFinite() && s.pose.orientation.coeffs().allFinite() && s.linearVelocity.allFinite() &&
+        if (model_.bodies[b].role != sdk::BodyRole::Robot) continue;
+        if (!(s.pose.position.allFinite() && s.pose.orientation.coeffs().allFinite() && s.linearVelocity.allFinite() &&
               s.angularVelocity.allFinite()))
-            return "dynamics \"" + model_.dynamics.name + "\" diverged at step " + step + ": body \"" + model_.bodies[b].name +
-                   "\" has a non-finite pose or velocity (try a smaller time step)";
+            return who + "body \"" + model_.bodies[b].name + "\" has a non-finite pose or velocity (try a smaller time step)";
+        if (far(s.pose.position))
+            return who + "body \"" + model_.bodies[b].name + "\" is " + distance(s.pose.position) +
+                   " from the scene's centre, more than a million times the scene's size (try a smaller time step)";
     }
     for (const auto& d : deformed_)
-        for (const auto& p : state_.robots[d.robot].points)
+        for (const auto& p : state_.robots[d.robot].points) {
             if (!p.allFinite())
-                return "dynamics \"" + model_.dynamics.name + "\" diverged at step " + step + ": a point of deformable robot \"" +
-                       model_.robots[d.robot].name + "\" is not finite (try a smaller time step or softer springs)";
+                return who + "a point of deformable robot \"" + model_.robots[d.robot].name +
+                       "\" is not finite (try a smaller time step or softer springs)";
+            if (far(p))
+                return who + "a point of deformable robot \"" + model_.robots[d.robot].name + "\" is " + distance(p) +
+                       " from the scene's centre, more than a million times the scene's size (try a smaller time step or softer springs)";
+        }
     return {};
 }
 
@@ -191,6 +213,8 @@ void Engine::begin() {
     for (const char* p : {"forces", "dynamics", "constraints", "collision", "metrics", "record"}) result_.phaseSeconds[p] = 0;
     runStart_ = Clock::now();
     for (const auto& rs : state_.robots) result_.trajectory.guides.push_back(rs.guide.milestones);
+    check_.reset();
+    if (options_.verify && c_.verification) check_ = std::make_unique<PathCheck>(model_, result_.trajectory, *c_.verification, VerifyOptions{});
     record();
     forces_ = std::make_unique<SoftForceField>(model_, *c_.collision, c_.soft);
     std::vector<const sdk::StepValues*> sources;
@@ -226,7 +250,8 @@ Engine::StepOutcome Engine::step() {
     const double dynTotal = since(t);
     failure_ = divergence();
     if (!failure_.empty()) {
-        state_ = previous_;  // keep the last finite state as the run's end
+        diverged_ = true;
+        state_ = previous_;  // keep the last valid state as the run's end
         return StepOutcome::Stopped;
     }
     const double forceTime = forces_->seconds() - force0;
@@ -300,7 +325,7 @@ Engine::StepOutcome Engine::step() {
 RunResult Engine::finish() {
     for (const auto& p : state_.suspendedPairs) result_.initialContactReleases.push_back({p, -1});
     if (!failure_.empty()) {
-        result_.status = "failed";
+        result_.status = diverged_ ? "diverged" : "failed";
         result_.reason = failure_;
     } else if (allReached(state_)) {
         result_.status = "reached_goal";
@@ -315,6 +340,7 @@ RunResult Engine::finish() {
         result_.reason = os.str();
     }
     if (result_.trajectory.states.back().step != state_.step) record();
+    finishCheck();
     auto phases = [&](const void* object, const sdk::PhaseTiming* timing, const std::string& label) {
         if (!object || !timing) return;
         for (const auto& [phase, seconds] : timing->phaseSeconds()) result_.subphaseSeconds[label + "." + phase] += seconds;
@@ -331,6 +357,27 @@ RunResult Engine::finish() {
     return std::move(result_);
 }
 
+void Engine::finishCheck() {
+    if (!check_) return;
+    bool complete = false;
+    result_.verification = check_->finish(result_.status == "interrupted", complete);
+    result_.verificationComplete = complete;
+    result_.verificationWait = check_->waitSeconds();
+    check_.reset();
+    const VerifyReport& v = *result_.verification;
+    result_.maxPenetration = std::max(result_.maxPenetration, v.maxPenetration);
+    if (result_.status != "reached_goal") return;
+    if (!complete || !v.valid()) {
+        // One truth: a goal reached along a path that does not verify is no success.
+        result_.status = "invalid_path";
+        result_.reason = !v.errors.empty() ? "the trajectory cannot be checked: " + v.errors.front()
+                         : !complete      ? "the path was not checked to its end"
+                                          : "every robot reached its goal, but the path does not verify (" +
+                                                std::to_string(v.violations.size()) + " violation" + (v.violations.size() == 1 ? "" : "s") +
+                                                "); the first: " + v.violations.front();
+    }
+}
+
 RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
     begin();
     auto lastReport = Clock::now();
@@ -345,7 +392,9 @@ RunResult Engine::run(const std::function<void(const Progress&)>& progress) {
         p.distanceToGoal = goals_.goalDistance(state_);
         p.stepsPerSecond = double(state_.step - lastStep) / dt;
         const double rate = lastDistance >= 0 ? (lastDistance - p.distanceToGoal) / dt : 0;
-        if (rate > 0) p.etaSeconds = p.distanceToGoal / rate;
+        // No sooner than the distance at this rate, no later than the step limit at this pace.
+        const double toLimit = p.stepsPerSecond > 0 ? double(maxSteps_ - state_.step) / p.stepsPerSecond : -1;
+        if (rate > 0) p.etaSeconds = toLimit >= 0 ? std::min(p.distanceToGoal / rate, toLimit) : p.distanceToGoal / rate;
         progress(p);
         lastReport = Clock::now();
         lastDistance = p.distanceToGoal;

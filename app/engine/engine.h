@@ -12,6 +12,7 @@
 #include "engine/force_field.h"
 #include "engine/goal_tracker.h"
 #include "engine/guide_planner.h"
+#include "engine/path_check.h"
 #include "engine/run_metrics.h"
 #include "engine/run_result.h"
 
@@ -67,6 +68,9 @@ private:
     /// SPEC §4's answer to a failure: a new guiding path from the last valid milestone. False
     /// when no backtrack is left or the sampler finds no path (`why` then says so).
     bool backtrack(std::string& why);
+    /// The check's verdict into the result: a goal reached along a path that does not verify
+    /// becomes invalid_path.
+    void finishCheck();
 
     const sdk::SceneModel& model_;
     RunComponents& c_;
@@ -92,10 +96,14 @@ private:
     // The run in progress (begin() to finish()).
     RunResult result_;
     std::unique_ptr<SoftForceField> forces_;
+    std::unique_ptr<PathCheck> check_;  ///< the run's own check of what it records
     std::optional<sdk::ConstraintContext> constraintContext_;
     std::optional<sdk::SolverContext> solverContext_;
     std::string failure_;
     std::int64_t capRun_ = 0;
+    bool diverged_ = false;
+    sdk::Vec3 sceneCentre_ = sdk::Vec3::Zero();  ///< of the bodies' boxes at the start
+    double farAway_ = 1e6;                         ///< m from it: a million times the scene's size
     std::chrono::steady_clock::time_point runStart_;
 };
 

@@ -174,7 +174,8 @@ void GoalTracker::update(sdk::RunState& state, const sdk::RunState& previous, co
             std::ostringstream os;
             os << "stuck: robot \"" << robot.name << "\" made no progress (> " << sim.stuckProgress
                << " m) towards milestone " << rs.milestone + 1 << " of " << last + 1 << " for "
-               << sim.stuckSteps << " steps, at " << vec(pose.position) << ", " << d
+               << sim.stuckSteps << " steps (" << double(sim.stuckSteps) * sim.timeStep << " s simulated), at "
+               << vec(pose.position) << ", " << d
                << " m from it; ";
             if (t.lastContactBody >= 0)
                 os << "last in contact with \"" << model_.bodies[t.lastContactBody].name << "\" at step "

@@ -6,6 +6,7 @@
 
 #include "engine/route_quality.h"
 #include "report/trajectory.h"
+#include "verify/verifier.h"
 #include "study/study_loader.h"
 
 #include "protoplan/collision.h"
@@ -32,6 +33,9 @@ struct RunOptions {
     std::int64_t clearanceEvery = 1;
     /// How chain robots' routes are judged at the end (outputs.route).
     RouteQualityOptions route;
+    /// Check the recorded trajectory as `protoplan verify` does (beside the loop) and report a
+    /// goal reached only when it passes; off only for auxiliary runs (the sampler comparison).
+    bool verify = true;
 };
 
 /// The run options a loaded study asks for (its backtracks, clearance interval and route
@@ -61,7 +65,9 @@ struct RobotOutcome {
 };
 
 struct RunResult {
-    std::string status;  ///< reached_goal | failed | interrupted
+    /// reached_goal (every robot at its goal along a path that verifies) | invalid_path (the goal
+    /// was reached along a path that does not) | failed | diverged | interrupted
+    std::string status;
     std::string reason;
     std::int64_t steps = 0;
     double simTime = 0;
@@ -108,6 +114,12 @@ struct RunResult {
     };
     std::vector<Plan> plans;
     Trajectory trajectory;
+    /// The run's own check of `trajectory` (every state recorded, as far as the run got); absent
+    /// when not asked for (RunOptions::verify).
+    std::optional<VerifyReport> verification;
+    /// Whether the check saw every recorded state (false: interrupted before it finished).
+    bool verificationComplete = false;
+    double verificationWait = 0;  ///< s the run waited, after its last step, for the check to finish
     std::uint64_t seed = 0;
     /// Per-step series for plots (one entry per step, from step 1).
     struct Series {

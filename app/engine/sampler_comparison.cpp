@@ -102,6 +102,7 @@ nlohmann::json compareSamplers(const sdk::SceneModel& model, const EngineSetting
         }
         RunOptions o = options;
         if (!settings.compareSimulate) o.maxSteps = 0;
+        o.verify = false;  // auxiliary runs: their routes are compared, the study's own run is the verified one
         Engine engine(variant, *components, o);
         std::vector<std::string> prep;
         if (!engine.prepare(diag, prep)) {

@@ -18,7 +18,7 @@ const char* kStyle = R"(
 body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;margin:24px auto;max-width:1100px;color:#222;padding:0 16px}
 h1{font-size:1.5em;margin-bottom:4px} h2{font-size:1.15em;margin-top:28px;border-bottom:1px solid #ddd;padding-bottom:4px}
 #outcome{display:inline-block;padding:6px 12px;border-radius:4px;font-weight:600;margin:8px 0}
-#outcome.reached_goal{background:#dff3e1;color:#17621f} #outcome.failed{background:#fde2e0;color:#8a1c12}
+#outcome.reached_goal{background:#dff3e1;color:#17621f} #outcome.failed,#outcome.diverged,#outcome.invalid_path{background:#fde2e0;color:#8a1c12}
 #outcome.interrupted{background:#fff2cc;color:#7a5b00}
 table{border-collapse:collapse;font-size:0.92em} td,th{border:1px solid #ddd;padding:4px 8px;text-align:left;vertical-align:top}
 th{background:#f4f4f4} .frames{display:flex;flex-wrap:wrap;gap:10px} .frames figure{margin:0}
@@ -76,6 +76,7 @@ std::string writeReport(const std::string& runDir) {
                     " — Protoplan report</title><style>" + kStyle + "</style></head><body>\n";
     report::addHeader(h, m);
     report::addNumbers(h, m);
+    report::addVerification(h, m);
     report::addRoutes(h, m);
     report::addSamplerComparison(h, m);
     report::addTiming(h, m);

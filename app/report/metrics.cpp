@@ -14,6 +14,52 @@ double quantile(std::vector<float> v, double q) {
     return v[lo] + (pos - double(lo)) * (v[hi] - v[lo]);
 }
 
+nlohmann::json verificationJson(const VerifyReport& v, bool complete, double waitSeconds) {
+    auto kind = [](Violation::Kind k) {
+        switch (k) {
+            case Violation::Kind::Collision: return "collision";
+            case Violation::Kind::Exemption: return "initial_contact_deepened";
+            case Violation::Kind::JointLimit: return "joint_limit";
+            case Violation::Kind::Strain: return "material_limit";
+        }
+        return "?";
+    };
+    nlohmann::json j = {{"valid", v.valid() && complete},
+                        {"complete", complete},
+                        {"states", v.states},
+                        {"motions", v.motions},
+                        {"collision_checks", v.samples},
+                        {"resolution_m", v.resolution},
+                        {"resolution_rule", v.resolutionRule},
+                        {"max_penetration_m", v.maxPenetration},
+                        {"violations", v.violations.size()},
+                        {"check_s", v.seconds},
+                        {"wait_s", waitSeconds}};
+    if (!v.details.empty()) {
+        const Violation& f = v.details.front();
+        nlohmann::json first = {{"kind", kind(f.kind)}, {"step", f.step}, {"time_s", f.time}, {"fraction", f.fraction},
+                                {"text", f.text}};
+        if (f.kind == Violation::Kind::Collision || f.kind == Violation::Kind::Exemption) {
+            first["pair"] = {f.bodyA, f.bodyB};
+            first["depth_m"] = f.depth;
+            first["point"] = {f.point.x(), f.point.y(), f.point.z()};
+        } else {
+            first["what"] = f.bodyA;
+            first["excess"] = f.depth;
+        }
+        j["first_violation"] = std::move(first);
+    }
+    if (!v.errors.empty()) j["errors"] = v.errors;
+    nlohmann::json ex = nlohmann::json::array();
+    for (const auto& e : v.exemptions)
+        ex.push_back({{"bodies", {e.bodyA, e.bodyB}},
+                      {"initial_depth_m", e.initialDepth},
+                      {"released_at_step", e.releasedAt >= 0 ? nlohmann::json(e.releasedAt) : nlohmann::json(nullptr)},
+                      {"largest_growth_m", std::max(0.0, e.largestGrowth)}});
+    j["exemptions"] = std::move(ex);
+    return j;
+}
+
 nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
                            const nlohmann::json& provenance, const nlohmann::json& startup) {
     nlohmann::json phases = nlohmann::json::object();
@@ -76,6 +122,7 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
             {"initial_contacts", initial},
             {"provenance", provenance}};
     if (r.maxJointLimitExcess >= 0) out["max_joint_limit_violation_rad"] = r.maxJointLimitExcess;
+    if (r.verification) out["verification"] = verificationJson(*r.verification, r.verificationComplete, r.verificationWait);
     nlohmann::json plans = nlohmann::json::array();
     for (const auto& p : r.plans) {
         nlohmann::json f = nlohmann::json::object();

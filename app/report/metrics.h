@@ -12,6 +12,9 @@ namespace protoplan::app {
 nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& result,
                            const nlohmann::json& provenance, const nlohmann::json& startup);
 
+/// metrics.json "verification": the run's own check of its trajectory (docs/cli.md).
+nlohmann::json verificationJson(const VerifyReport& report, bool complete, double waitSeconds);
+
 /// The q-quantile (0..1) of `values` by linear interpolation; 0 for an empty set.
 double quantile(std::vector<float> values, double q);
 

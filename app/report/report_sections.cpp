@@ -75,6 +75,29 @@ void addNumbers(std::string& h, const nlohmann::json& m) {
     h += "</table>\n";
 }
 
+void addVerification(std::string& h, const nlohmann::json& m) {
+    if (!m.contains("verification")) return;
+    const auto& v = m["verification"];
+    h += "<h2>Verification</h2><table id=\"verification\">";
+    h += "<tr><th>verdict</th><td>" + std::string(v.value("valid", false) ? "valid: no collision, limit or exemption violated"
+                                                                        : v.value("complete", false) ? "does not verify" : "not checked to the end") +
+         "</td></tr>";
+    h += "<tr><th>checked</th><td>" + fmt(v.value("states", nlohmann::json())) + " states, " + fmt(v.value("motions", nlohmann::json())) +
+         " motions, " + fmt(v.value("collision_checks", nlohmann::json())) + " collision checks</td></tr>";
+    h += "<tr><th>resolution</th><td>" + fmt(v.value("resolution_m", nlohmann::json()), "m") + ": " + escapeHtml(v.value("resolution_rule", "")) +
+         "</td></tr>";
+    h += "<tr><th>time</th><td>" + fmt(v.value("check_s", nlohmann::json()), "s") + " beside the loop, " +
+         fmt(v.value("wait_s", nlohmann::json()), "s") + " waited after it</td></tr>";
+    if (v.contains("first_violation"))
+        h += "<tr><th>first violation</th><td id=\"first-violation\">" + escapeHtml(v["first_violation"].value("text", "")) + "</td></tr>";
+    for (const auto& e : v.value("exemptions", nlohmann::json::array()))
+        h += "<tr><th>allowed initial contact</th><td>" + escapeHtml(e["bodies"][0].get<std::string>()) + " with " +
+             escapeHtml(e["bodies"][1].get<std::string>()) + ": " + fmt(e.value("initial_depth_m", nlohmann::json()), "m") +
+             " deep at the start, released at step " + fmt(e.value("released_at_step", nlohmann::json())) + ", grew at most " +
+             fmt(e.value("largest_growth_m", nlohmann::json()), "m") + "</td></tr>";
+    h += "</table>\n";
+}
+
 void addRoutes(std::string& h, const nlohmann::json& m) {
     // How each chain (cable) lies at the end of the run (outputs.route).
     std::string routes;

@@ -13,6 +13,8 @@ namespace protoplan::app::report {
 
 void addHeader(std::string& html, const nlohmann::json& metrics);
 void addNumbers(std::string& html, const nlohmann::json& metrics);
+/// The run's own check of its trajectory (metrics.json "verification").
+void addVerification(std::string& html, const nlohmann::json& metrics);
 void addRoutes(std::string& html, const nlohmann::json& metrics);
 void addSamplerComparison(std::string& html, const nlohmann::json& metrics);
 void addTiming(std::string& html, const nlohmann::json& metrics);

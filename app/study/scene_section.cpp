@@ -101,11 +101,16 @@ void readScene(StudyCompilation& c, const nlohmann::json& j) {
               "pairs of body names [a, b] that may touch or overlap (permeable to each other)")
             .withDefault(nlohmann::json::array()),
         param("allow_initial_contact", ParamType::Array,
-              "pairs [a, b] that may be in contact at the start (an interference fit) until they first separate")
+              "pairs [a, b] that may be in contact at the start (an interference fit): they may separate, never deepen")
             .withDefault(nlohmann::json::array()),
+        param("initial_contact_tolerance", ParamType::Double,
+              "how much the interpenetration of a pair allowed to start in contact may grow while it is exempt")
+            .withDefault(1e-5).range(0, 1).inUnit("m"),
         param("joints", ParamType::Array, "joints between bodies (at position 0 in the start configuration)")
             .withDefault(nlohmann::json::array())};
-    sdk::resolveParams(specs, j, "/scene", {}, nullptr, "scene", c.diag);
+    const int before = c.diag.errorCount();
+    const sdk::ParamValues v = sdk::resolveParams(specs, j, "/scene", {}, nullptr, "scene", c.diag);
+    if (c.diag.errorCount() == before) c.model->initialContactTolerance = v.getDouble("initial_contact_tolerance");
     // Names first, so constraints and allow_contact can refer to any body.
     if (j.contains("robots") && j["robots"].is_array()) {
         if (j["robots"].empty()) c.diag.error("/scene/robots", "a study needs at least one robot");

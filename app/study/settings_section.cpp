@@ -3,6 +3,7 @@
 
 #include "study/compilation.h"
 
+#include <cmath>
 #include <set>
 
 namespace protoplan::app {
@@ -41,7 +42,9 @@ void readSimulation(StudyCompilation& c, const nlohmann::json& j) {
     const std::vector<sdk::ParamSpec> specs = {
         param("time_step", ParamType::Double, "h").withDefault(0.002).range(1e-7, 0.1).inUnit("s"),
         param("max_steps", ParamType::Int, "step limit").withDefault(100000).range(0, 1e10),
-        param("stuck_steps", ParamType::Int, "steps without progress that count as stuck").withDefault(2000).range(1, 1e10),
+        param("stuck_time", ParamType::Double, "simulated time without progress that counts as stuck (default 2 s)")
+            .optional().above(0).inUnit("s"),
+        param("stuck_steps", ParamType::Int, "the same as a number of steps (instead of stuck_time)").optional().range(1, 1e10),
         param("stuck_progress", ParamType::Double, "improvement that counts as progress").withDefault(1e-4).atLeast(0).inUnit("m"),
         param("milestone_tolerance", ParamType::Double, "distance at which a waypoint counts as passed").withDefault(2e-3).above(0).inUnit("m"),
         param("record_every", ParamType::Int, "steps between recorded states").withDefault(1).range(1, 1e9),
@@ -53,7 +56,13 @@ void readSimulation(StudyCompilation& c, const nlohmann::json& j) {
     auto& s = c.model->simulation;
     s.timeStep = v.getDouble("time_step");
     s.maxSteps = v.getInt("max_steps");
-    s.stuckSteps = v.getInt("stuck_steps");
+    if (v.has("stuck_time") && v.has("stuck_steps")) {
+        c.diag.error("/simulation/stuck_steps", "give stuck_time (simulated seconds) or stuck_steps, not both");
+        return;
+    }
+    // Counted in steps: stuck_time rounded up to whole steps.
+    s.stuckSteps = v.has("stuck_steps") ? v.getInt("stuck_steps")
+                                        : std::int64_t(std::ceil((v.has("stuck_time") ? v.getDouble("stuck_time") : 2.0) / s.timeStep - 1e-9));
     s.stuckProgress = v.getDouble("stuck_progress");
     s.milestoneTolerance = v.getDouble("milestone_tolerance");
     s.recordEvery = v.getInt("record_every");

@@ -1,6 +1,7 @@
 #include "verify/verifier.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -15,30 +16,21 @@ std::string describePairs(const sdk::SceneModel& model, const std::vector<sdk::B
     return out;
 }
 
-// Where the pairs found colliding touch deepest, re-asked with contacts (only on a violation).
-std::string deepestContact(sdk::CollisionWorld& world, const std::vector<sdk::BodyPair>& pairs) {
-    sdk::CollisionRequest req;
-    req.pairs = pairs;
-    req.computeContacts = true;
-    req.maxContactsPerPair = 1 << 20;
-    sdk::CollisionResult res;
-    world.collide(req, res);
-    const sdk::Contact* deepest = nullptr;
-    for (const auto& c : res.contacts)
-        if (!deepest || c.depth > deepest->depth) deepest = &c;
-    if (!deepest) return "";
-    std::ostringstream out;
-    out << " (" << res.contacts.size() << " contact" << (res.contacts.size() == 1 ? "" : "s") << ", deepest "
-        << deepest->depth * 1e3 << " mm at (" << deepest->point.x() << ", " << deepest->point.y() << ", "
-        << deepest->point.z() << "))";
-    return out.str();
+std::string mm(double metres) {
+    std::ostringstream os;
+    os << metres * 1e3 << " mm";
+    return os.str();
+}
+
+std::string at(const sdk::Vec3& p) {
+    std::ostringstream os;
+    os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+    return os.str();
 }
 
 // Bound on vertex motion under interpolate(): translation of the origin plus rotation angle
-// times the farthest vertex from the origin.
-double vertexMotion(const sdk::Body& body, const sdk::Pose& a, const sdk::Pose& b) {
-    double reach = 0;
-    for (const auto& v : body.mesh->vertices) reach = std::max(reach, v.norm());
+// times the farthest vertex from the origin (`reach`).
+double vertexMotion(double reach, const sdk::Pose& a, const sdk::Pose& b) {
     return (b.position - a.position).norm() + sdk::angleBetween(a.orientation, b.orientation) * reach;
 }
 
@@ -174,83 +166,232 @@ struct Deformables {
 
 }  // namespace
 
-VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
-                              sdk::CollisionWorld& world, const VerifyOptions& options) {
+struct TrajectoryVerifier::Impl {
+    const sdk::SceneModel& model;
+    sdk::CollisionWorld& world;
+    VerifyOptions options;
     VerifyReport rep;
-    if (t.bodies.size() != model.bodies.size()) {
-        rep.errors.push_back("the trajectory has " + std::to_string(t.bodies.size()) + " bodies, the study " +
-                             std::to_string(model.bodies.size()));
-        return rep;
-    }
-    for (std::size_t i = 0; i < t.bodies.size(); ++i)
-        if (t.bodies[i] != model.bodies[i].name)
-            rep.errors.push_back("body " + std::to_string(i) + " is \"" + t.bodies[i] + "\" in the trajectory but \"" +
-                                 model.bodies[i].name + "\" in the study");
-    if (!rep.errors.empty()) return rep;
-
-    double feature = std::numeric_limits<double>::infinity();
-    for (const auto& [a, b] : model.collisionPairs)
-        feature = std::min({feature, model.bodies[a].featureSize, model.bodies[b].featureSize});
-    rep.resolution = options.resolution > 0 ? options.resolution
-                     : std::isfinite(feature) ? options.fraction * feature : 1e-3;
-    sdk::CollisionRequest req;
-    req.computeContacts = false;
+    std::unique_ptr<ChainInterpolation> chains;
+    std::unique_ptr<Deformables> deformables;
+    std::vector<double> reach;  ///< per body: its farthest vertex from the mesh-frame origin
+    struct Exempt {
+        sdk::BodyPair pair;
+        double initialDepth = 0;
+        bool released = false;
+    };
+    std::vector<Exempt> exempt;
+    double tolerance = 1e-5;  ///< growth an exempt pair may show
+    bool started = false;
+    TrajectoryState previous;
+    std::vector<sdk::Pose> poses;
     sdk::CollisionResult res;
-    std::vector<sdk::Pose> poses(model.bodies.size());
-    for (const auto& j : model.joints) rep.jointsChecked += j.type == sdk::JointType::Revolute && j.limited;
-    // Allowed initial contacts are exempt until the first recorded state where they are apart.
-    std::vector<sdk::BodyPair> suspended = model.initialContactPairs;
-    auto isSuspended = [&](const sdk::BodyPair& p) { return std::find(suspended.begin(), suspended.end(), p) != suspended.end(); };
-    std::vector<sdk::BodyPair> bad;
-    const ChainInterpolation chains(model, t);
-    Deformables deformables(model, t, rep.errors);
-    if (!deformables.bodies.empty() && !world.capabilities().deformable)
-        rep.errors.push_back("the collision backend cannot follow deforming meshes; verify with one that can (fcl)");
-    if (!rep.errors.empty()) return rep;
-    for (const auto& d : deformables.bodies) rep.edgesChecked += d.strainLimit > 0 ? d.edges.size() : 0;
-    auto check = [&](const std::vector<sdk::Pose>& p, const std::string& where) {
+    std::chrono::steady_clock::duration spent{};
+
+    Impl(const sdk::SceneModel& m, const Trajectory& t, sdk::CollisionWorld& w, const VerifyOptions& o)
+        : model(m), world(w), options(o) {
+        if (t.bodies.size() != model.bodies.size()) {
+            rep.errors.push_back("the trajectory has " + std::to_string(t.bodies.size()) + " bodies, the study " +
+                                 std::to_string(model.bodies.size()));
+            return;
+        }
+        for (std::size_t i = 0; i < t.bodies.size(); ++i)
+            if (t.bodies[i] != model.bodies[i].name)
+                rep.errors.push_back("body " + std::to_string(i) + " is \"" + t.bodies[i] + "\" in the trajectory but \"" +
+                                     model.bodies[i].name + "\" in the study");
+        if (!rep.errors.empty()) return;
+        chains = std::make_unique<ChainInterpolation>(model, t);
+        deformables = std::make_unique<Deformables>(model, t, rep.errors);
+        if (!deformables->bodies.empty() && !world.capabilities().deformable)
+            rep.errors.push_back("the collision backend cannot follow deforming meshes; verify with one that can (fcl)");
+        for (const auto& d : deformables->bodies) rep.edgesChecked += d.strainLimit > 0 ? d.edges.size() : 0;
+        for (const auto& j : model.joints) rep.jointsChecked += j.type == sdk::JointType::Revolute && j.limited;
+        reach.assign(model.bodies.size(), 0.0);
+        for (std::size_t i = 0; i < model.bodies.size(); ++i)
+            if (model.bodies[i].mesh)
+                for (const auto& v : model.bodies[i].mesh->vertices) reach[i] = std::max(reach[i], v.norm());
+        tolerance = model.initialContactTolerance;
+        poses.resize(model.bodies.size());
+    }
+
+    bool ready() const { return rep.errors.empty(); }
+
+    Exempt* exemption(const sdk::BodyPair& p) {
+        for (auto& e : exempt)
+            if (e.pair == p && !e.released) return &e;
+        return nullptr;
+    }
+
+    // The deepest contact of the pairs at the world's current poses (computed only on a
+    // violation or for an exempt pair): its depth, point and pair.
+    sdk::Contact deepest(const std::vector<sdk::BodyPair>& pairs, std::size_t& count) {
+        sdk::CollisionRequest req;
+        req.pairs = pairs;
+        req.computeContacts = true;
+        req.maxContactsPerPair = 1 << 20;
+        sdk::CollisionResult r;
+        world.collide(req, r);
+        count = r.contacts.size();
+        sdk::Contact best;
+        best.depth = -1;
+        for (const auto& c : r.contacts)
+            if (c.depth > best.depth) best = c;
+        if (best.depth < 0) best.depth = 0;
+        return best;
+    }
+
+    // One collision check at the world's poses (placed by the caller); a violation is recorded
+    // with `where`. True when there was one.
+    bool check(const std::string& where, std::int64_t step, double time, double fraction) {
         ++rep.samples;
-        world.update(p);
+        sdk::CollisionRequest req;
+        req.computeContacts = false;
         world.collide(req, res);
-        bad.clear();
-        for (const auto& pr : res.collidingPairs)
-            if (!isSuspended(pr)) bad.push_back(pr);
-        if (bad.empty()) return false;
-        rep.violations.push_back(where + ": " + describePairs(model, bad) + " collide" + deepestContact(world, bad));
+        std::vector<sdk::BodyPair> bad;
+        bool found = false;
+        for (const auto& p : res.collidingPairs) {
+            Exempt* e = exemption(p);
+            if (!e) {
+                bad.push_back(p);
+                continue;
+            }
+            // May separate, never deepen.
+            std::size_t n = 0;
+            const sdk::Contact c = deepest({p}, n);
+            const double growth = c.depth - e->initialDepth;
+            auto& out = rep.exemptions[std::size_t(e - exempt.data())];
+            out.largestGrowth = std::max(out.largestGrowth, growth);
+            if (growth > tolerance) {
+                Violation v;
+                v.kind = Violation::Kind::Exemption;
+                v.step = step, v.time = time, v.fraction = fraction;
+                v.bodyA = model.bodies[p.first].name, v.bodyB = model.bodies[p.second].name;
+                v.depth = growth, v.point = c.point;
+                v.text = where + ": \"" + v.bodyA + "\" with \"" + v.bodyB + "\", allowed to start in contact, interpenetrate " +
+                         mm(c.depth) + " deep at " + at(c.point) + ", " + mm(growth) + " more than at the start (" +
+                         mm(e->initialDepth) + "; tolerance " + mm(tolerance) + ")";
+                record(v);
+                found = true;
+            }
+        }
+        if (bad.empty()) return found;
+        std::size_t n = 0;
+        const sdk::Contact c = deepest(bad, n);
+        Violation v;
+        v.step = step, v.time = time, v.fraction = fraction;
+        const sdk::BodyPair named = c.bodyA >= 0 ? sdk::BodyPair{std::min(c.bodyA, c.bodyB), std::max(c.bodyA, c.bodyB)} : bad.front();
+        v.bodyA = model.bodies[named.first].name, v.bodyB = model.bodies[named.second].name;
+        v.depth = c.depth, v.point = c.point;
+        std::ostringstream os;
+        os << where << ": " << describePairs(model, bad) << " collide";
+        if (n > 0)
+            os << " (" << n << " contact" << (n == 1 ? "" : "s") << ", deepest " << c.depth * 1e3 << " mm at (" << c.point.x() << ", "
+               << c.point.y() << ", " << c.point.z() << "))";
+        v.text = os.str();
+        rep.maxPenetration = std::max(rep.maxPenetration, c.depth);
+        record(v);
         return true;
-    };
-    auto release = [&] {
-        std::erase_if(suspended, [&](const sdk::BodyPair& p) {
-            return std::find(res.collidingPairs.begin(), res.collidingPairs.end(), p) == res.collidingPairs.end();
-        });
-    };
-    for (std::size_t k = 0; k < t.states.size(); ++k) {
-        const auto& s = t.states[k];
-        if (k > 0) {
+    }
+
+    void record(Violation v) {
+        rep.violations.push_back(v.text);
+        rep.details.push_back(std::move(v));
+    }
+
+    // The first state: the exempt pairs' initial depths and the resolution.
+    void start(const TrajectoryState& s) {
+        world.update(s.poses);
+        deformables->apply(world, s, s, 1.0, s.poses);
+        for (const auto& p : model.initialContactPairs) {
+            std::size_t n = 0;
+            Exempt e;
+            e.pair = p;
+            e.initialDepth = deepest({p}, n).depth;
+            if (n == 0) e.initialDepth = 0;
+            exempt.push_back(e);
+            rep.exemptions.push_back({model.bodies[p.first].name, model.bodies[p.second].name, e.initialDepth, -1, 0});
+        }
+        double feature = std::numeric_limits<double>::infinity();
+        int featureBody = -1;
+        for (const auto& [a, b] : model.collisionPairs)
+            for (int x : {a, b})
+                if (model.bodies[x].featureSize < feature) feature = model.bodies[x].featureSize, featureBody = x;
+        std::ostringstream rule;
+        if (options.resolution > 0) {
+            rep.resolution = options.resolution;
+            rule << "as given";
+        } else if (!std::isfinite(feature)) {
+            rep.resolution = 1e-3;
+            rule << "1 mm: the study has no collision pairs";
+        } else {
+            rep.resolution = options.fraction * feature;
+            rule << options.fraction << " of the smallest feature (" << feature << " m, \"" << model.bodies[featureBody].name << "\")";
+            // The smallest clearance at the start, where it is less: a part with 0.1 mm of play.
+            if (world.capabilities().distance) {
+                sdk::CollisionRequest creq;
+                creq.computeContacts = false;
+                world.collide(creq, res);
+                sdk::DistanceRequest dreq;
+                dreq.nearestPoints = false;
+                for (const auto& p : model.collisionPairs)
+                    if (std::find(res.collidingPairs.begin(), res.collidingPairs.end(), p) == res.collidingPairs.end() &&
+                        std::find(model.initialContactPairs.begin(), model.initialContactPairs.end(), p) == model.initialContactPairs.end())
+                        dreq.pairs.push_back(p);
+                sdk::DistanceResult dres;
+                if (!dreq.pairs.empty()) world.distance(dreq, dres);
+                if (dres.closest >= 0 && dres.pairs[std::size_t(dres.closest)].distance < rep.resolution) {
+                    const auto& c = dres.pairs[std::size_t(dres.closest)];
+                    const double floor = 0.01 * feature;
+                    rep.resolution = std::max(c.distance, floor);
+                    rule.str("");
+                    rule << "the smallest clearance at the start (" << c.distance << " m, \"" << model.bodies[c.pair.first].name
+                         << "\" to \"" << model.bodies[c.pair.second].name << "\")";
+                    if (c.distance < floor) rule << ", floored at a hundredth of the smallest feature";
+                }
+            }
+        }
+        rep.resolutionRule = rule.str();
+    }
+
+    void add(const TrajectoryState& s) {
+        if (!ready()) return;
+        const auto t0 = std::chrono::steady_clock::now();
+        if (!started) {
+            start(s);
+            started = true;
+        } else {
             // The motion from the previous state, with the allowances that held there.
-            const auto& prev = t.states[k - 1];
+            const auto& prev = previous;
             ++rep.motions;
             double motion = 0;
             for (std::size_t i = 0; i < model.bodies.size(); ++i)
-                if (!deformables.deforms(int(i))) motion = std::max(motion, vertexMotion(model.bodies[i], prev.poses[i], s.poses[i]));
-            motion = std::max(motion, deformables.motion(prev, s));
+                if (!deformables->deforms(int(i))) motion = std::max(motion, vertexMotion(reach[i], prev.poses[i], s.poses[i]));
+            motion = std::max(motion, deformables->motion(prev, s));
             const int n = std::max(1, int(std::ceil(motion / rep.resolution)));
             for (int j = 1; j < n; ++j) {
                 const double u = double(j) / n;
                 for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = sdk::interpolate(prev.poses[i], s.poses[i], u);
-                chains.apply(model, prev, s, u, poses);
-                deformables.apply(world, prev, s, u, poses);
+                chains->apply(model, prev, s, u, poses);
+                deformables->apply(world, prev, s, u, poses);
+                world.update(poses);
                 std::ostringstream w;
                 w << "between steps " << prev.step << " and " << s.step << " (fraction " << u << ")";
-                if (check(poses, w.str())) break;  // one report per motion
+                if (check(w.str(), s.step, prev.time + u * (s.time - prev.time), u)) break;  // one report per motion
             }
         }
         std::ostringstream where;
         where << "step " << s.step << " (t = " << s.time << " s)";
         ++rep.states;
-        deformables.apply(world, s, s, 1.0, s.poses);
-        check(s.poses, where.str());
-        for (const auto& d : deformables.bodies) {
+        deformables->apply(world, s, s, 1.0, s.poses);
+        world.update(s.poses);
+        check(where.str(), s.step, s.time, 1.0);
+        // An exempt pair apart at a recorded state is enforced from then on.
+        for (std::size_t k = 0; k < exempt.size(); ++k) {
+            auto& e = exempt[k];
+            if (e.released || std::find(res.collidingPairs.begin(), res.collidingPairs.end(), e.pair) != res.collidingPairs.end()) continue;
+            e.released = true;
+            rep.exemptions[k].releasedAt = s.step;
+        }
+        for (const auto& d : deformables->bodies) {
             if (d.strainLimit <= 0) continue;
             const auto& v = s.vertices[d.column];
             double worst = 0;
@@ -264,27 +405,58 @@ VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t,
             }
             rep.worstStrainRatio = std::max(rep.worstStrainRatio, worst / d.strainLimit);
             if (worst > d.strainLimit + options.strainTolerance) {
+                Violation x;
+                x.kind = Violation::Kind::Strain;
+                x.step = s.step, x.time = s.time;
+                x.bodyA = model.bodies[d.body].name;
+                x.depth = worst;
                 std::ostringstream v2;
                 v2 << where.str() << ": edge " << d.edges[worstEdge].first << "-" << d.edges[worstEdge].second << " of \""
                    << model.bodies[d.body].name << "\" strained " << worst << ", beyond its material limit " << d.strainLimit;
-                rep.violations.push_back(v2.str());
+                x.text = v2.str();
+                record(std::move(x));
             }
         }
-        release();
         for (const auto& j : model.joints) {
             if (j.type != sdk::JointType::Revolute || !j.limited) continue;
             const double q = model.jointAngle(j, s.poses);
             const double excess = std::max(q - j.upper, j.lower - q);
             rep.worstJointExcess = std::max(rep.worstJointExcess, std::max(0.0, excess));
             if (excess > options.jointTolerance) {
+                Violation x;
+                x.kind = Violation::Kind::JointLimit;
+                x.step = s.step, x.time = s.time;
+                x.bodyA = j.name;
+                x.depth = excess;
                 std::ostringstream v;
-                v << where.str() << ": joint \"" << j.name << "\" at " << q << " rad, outside [" << j.lower << ", "
-                  << j.upper << "] by " << excess << " rad";
-                rep.violations.push_back(v.str());
+                v << where.str() << ": joint \"" << j.name << "\" at " << q << " rad, outside [" << j.lower << ", " << j.upper << "] by "
+                  << excess << " rad";
+                x.text = v.str();
+                record(std::move(x));
             }
         }
+        previous = s;
+        spent += std::chrono::steady_clock::now() - t0;
+        rep.seconds = std::chrono::duration<double>(spent).count();
     }
-    return rep;
+};
+
+TrajectoryVerifier::TrajectoryVerifier(const sdk::SceneModel& model, const Trajectory& trajectory, sdk::CollisionWorld& world,
+                                       const VerifyOptions& options)
+    : impl_(std::make_unique<Impl>(model, trajectory, world, options)) {}
+TrajectoryVerifier::~TrajectoryVerifier() = default;
+bool TrajectoryVerifier::ready() const { return impl_->ready(); }
+void TrajectoryVerifier::add(const TrajectoryState& state) { impl_->add(state); }
+const VerifyReport& TrajectoryVerifier::report() const { return impl_->rep; }
+
+VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t, sdk::CollisionWorld& world,
+                              const VerifyOptions& options) {
+    TrajectoryVerifier v(model, t, world, options);
+    for (const auto& s : t.states) {
+        if (!v.ready()) break;
+        v.add(s);
+    }
+    return v.report();
 }
 
 }  // namespace protoplan::app

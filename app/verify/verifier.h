@@ -1,18 +1,30 @@
 #pragma once
 
-// `protoplan verify`: re-checks a saved trajectory against its study, independently of the
-// run that wrote it: every recorded state, and the motion between consecutive states
-// sub-sampled so that no vertex moves more than `resolution` between samples (default: a
-// fraction of the smallest bounding-box extent of any body in a collision pair), must be free
-// of collisions among the study's collision pairs; joint limits hold where the study has any.
-// Deformable robots are checked with their recorded vertices (interpolated linearly between
-// states), and every edge of their meshes within the stress (strain) limit of the study's
-// material_limits constraint on them, at every recorded state.
+// The one check of a trajectory (principle 8, "one truth"): `protoplan verify` runs it on a
+// saved trajectory and `protoplan run` on its own before it reports a goal reached. Every
+// recorded state, and the motion between consecutive states sub-sampled so that no vertex moves
+// more than the resolution between samples, must be free of collisions among the study's
+// collision pairs; joint limits hold where the study has any; deformable robots are checked with
+// their recorded vertices (interpolated linearly between states), every edge of their meshes
+// within the strain limit of the study's material_limits constraint on them.
+//
+// The resolution follows from the study: a tenth of the smallest feature of the bodies in
+// collision pairs (their smallest bounding-box extent), or the smallest clearance between a
+// collision pair at the first state when that is less (a peg with 0.1 mm of play is sampled at
+// 0.1 mm), but never below a hundredth of the smallest feature. An explicit resolution overrides.
+//
+// Pairs allowed to start in contact (scene.allow_initial_contact) may separate but never
+// deepen: each is exempt while its interpenetration — the deepest contact the backend reports —
+// stays within scene.initial_contact_tolerance of what it was at the first state, and is
+// enforced like any pair from the first recorded state at which it is apart.
 
 #include "report/trajectory.h"
 #include "protoplan/collision.h"
 #include "protoplan/scene_model.h"
 
+#include <cstdint>
+#include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,9 +32,29 @@ namespace protoplan::app {
 
 struct VerifyOptions {
     double fraction = 0.1;  ///< of the smallest feature
-    double resolution = 0;  ///< m; overrides fraction when > 0
+    double resolution = 0;  ///< m; overrides the rule when > 0
     double jointTolerance = 1e-4;  ///< rad beyond a limit that still counts as within it
     double strainTolerance = 1e-6;  ///< strain beyond a material limit that still counts as within it
+};
+
+/// One violation, as found (the first of each motion; every state's).
+struct Violation {
+    enum class Kind { Collision, Exemption, JointLimit, Strain } kind = Kind::Collision;
+    std::int64_t step = 0;  ///< the state's step, or the step the motion ends at
+    double time = 0;        ///< s
+    double fraction = 1;    ///< along the motion into `step` (1: the state itself)
+    std::string bodyA, bodyB;  ///< the pair (collisions, exemptions), the joint or body otherwise
+    double depth = 0;       ///< m (collisions: the deepest contact; exemptions: the growth), rad, strain
+    sdk::Vec3 point = sdk::Vec3::Zero();  ///< world, where the deepest contact is
+    std::string text;       ///< one line, as printed
+};
+
+/// What became of a pair allowed to start in contact.
+struct ExemptionOutcome {
+    std::string bodyA, bodyB;
+    double initialDepth = 0;      ///< m, at the first state (0: they start apart)
+    std::int64_t releasedAt = -1;  ///< the first recorded step at which they are apart; -1: never
+    double largestGrowth = 0;     ///< m, the most the interpenetration grew while exempt
 };
 
 struct VerifyReport {
@@ -30,15 +62,47 @@ struct VerifyReport {
     std::size_t motions = 0;
     std::size_t samples = 0;  ///< collision checks made
     double resolution = 0;    ///< m
+    std::string resolutionRule;  ///< where the resolution came from, one phrase
     std::size_t jointsChecked = 0;  ///< limited joints checked at every state
     double worstJointExcess = 0;    ///< rad, largest excursion beyond a limit
     std::size_t edgesChecked = 0;   ///< mesh edges of deformable robots under a material limit
     double worstStrainRatio = 0;    ///< largest strain / limit over those edges and states
-    std::vector<std::string> violations;
-    std::vector<std::string> errors;  ///< trajectory does not match the study
+    double maxPenetration = 0;      ///< m, the deepest contact among the collisions found
+    double seconds = 0;             ///< wall time of the check
+    std::vector<Violation> details;
+    std::vector<std::string> violations;  ///< the details' texts
+    std::vector<ExemptionOutcome> exemptions;
+    std::vector<std::string> errors;  ///< the trajectory does not match the study
+    bool valid() const { return errors.empty() && violations.empty(); }
 };
 
-VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& trajectory,
-                              sdk::CollisionWorld& world, const VerifyOptions& options);
+/// The check, a state at a time: start() with the first recorded state, add() with each next
+/// one (the motion to it, then it), finish(). The run feeds it as it records; verify with a
+/// whole trajectory (verifyTrajectory). Uses `world` (which it places as it goes) and nothing
+/// of the run that wrote the trajectory. Not thread-safe; one per trajectory.
+class TrajectoryVerifier {
+public:
+    /// `trajectory` gives the bodies, joints and deformable bodies of the states to come (its
+    /// states are not read); a mismatch with the model is an error in report().errors.
+    TrajectoryVerifier(const sdk::SceneModel& model, const Trajectory& trajectory, sdk::CollisionWorld& world,
+                       const VerifyOptions& options);
+    ~TrajectoryVerifier();
+    TrajectoryVerifier(const TrajectoryVerifier&) = delete;
+    TrajectoryVerifier& operator=(const TrajectoryVerifier&) = delete;
+
+    /// False when the trajectory cannot be checked against the model (see report().errors).
+    bool ready() const;
+    void add(const TrajectoryState& state);
+    /// The report so far (complete once every state was added).
+    const VerifyReport& report() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+/// Every state of `trajectory`, in order.
+VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& trajectory, sdk::CollisionWorld& world,
+                              const VerifyOptions& options);
 
 }  // namespace protoplan::app

@@ -242,6 +242,19 @@ protected:
             fcl::DistanceRequestd req(request.nearestPoints);
             fcl::DistanceResultd res;
             fcl::distance(objects_[a].get(), objects_[b].get(), req, res);
+            if (res.min_distance <= 0 && !contained(a, b) && !deforming(a) && !deforming(b) && !surfacesMeet(a, b)) {
+                // FCL 0.7 answers 0 for some meshes that are apart (12.6 um, 0.2 nm gaps seen):
+                // the surfaces do not meet, so the exact distance decides.
+                const auto& ma = *model().bodies[std::size_t(a)].mesh;
+                const auto& mb = *model().bodies[std::size_t(b)].mesh;
+                const auto exact = sdk::meshPairDistance(ma, surfaceOf(a), world_[std::size_t(a)], mb, surfaceOf(b), world_[std::size_t(b)]);
+                if (exact.found && exact.distance > 0) {
+                    ++exactRechecks_;
+                    res.min_distance = exact.distance;
+                    res.nearest_points[0] = exact.pointA;
+                    res.nearest_points[1] = exact.pointB;
+                }
+            }
             if (res.min_distance <= 0 || contained(a, b)) {
                 d.distance = 0;
                 d.penetrating = true;
@@ -321,6 +334,16 @@ private:
         return false;
     }
 
+    bool deforming(int body) const { return bool(deform_[std::size_t(body)]); }
+
+    // Whether the two surfaces intersect (FCL's collision test on the pair alone).
+    bool surfacesMeet(int a, int b) {
+        fcl::CollisionRequestd req(1, false);
+        fcl::CollisionResultd res;
+        fcl::collide(objects_[a].get(), objects_[b].get(), req, res);
+        return res.isCollision();
+    }
+
     bool contained(int a, int b) {
         sdk::Contact c;
         return options_.containment && containedContact(a, b, c);
@@ -341,8 +364,16 @@ private:
             const sdk::Mesh& outerMesh = meshOf(outer);
             const sdk::Vec3 v = world_[inner].transformPoint(meshOf(inner).vertices.front());
             const sdk::Vec3 local = world_[outer].inverseTransformPoint(v);
-            if (!sdk::containsPoint(outerMesh, local)) continue;
-            const sdk::Vec3 surface = world_[outer].transformPoint(sdk::closestSurfacePoint(outerMesh, local));
+            sdk::Vec3 nearest;
+            if (deforming(outer)) {  // its vertices move: no hierarchy to ask
+                if (!sdk::containsPoint(outerMesh, local)) continue;
+                nearest = sdk::closestSurfacePoint(outerMesh, local);
+            } else {
+                // The same parity test through the SDK's hierarchy of the mesh: O(log n), not O(n).
+                if (!ob.localBounds.overlaps(sdk::Aabb{local, local}) || !surfaceOf(outer).inside(local)) continue;
+                nearest = surfaceOf(outer).closest(local).point;
+            }
+            const sdk::Vec3 surface = world_[outer].transformPoint(nearest);
             c.bodyA = a;
             c.bodyB = b;
             c.point = v;
@@ -359,6 +390,7 @@ private:
     std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects_;
     std::vector<sdk::Pose> world_;
     std::vector<std::unique_ptr<Deforming>> deform_;  ///< per body; null until it first deforms
+    std::int64_t exactRechecks_ = 0;  ///< distances FCL answered 0 for surfaces that do not meet, re-measured exactly
     std::unordered_set<std::uint64_t> allowed_;
     fcl::DynamicAABBTreeCollisionManagerd manager_;
     std::vector<std::pair<int, int>> candidates_;

@@ -82,9 +82,21 @@ void massProperties(sdk::Body& body, const sdk::ParamValues& v, const std::strin
         }
         body.inertia = I;
     }
-    if (!mp && (!v.has("mass") || !v.has("inertia")))
-        diag.error(ptr, "robot \"" + body.name + "\": its mesh is not a closed surface, so mass "
-                        "properties cannot be computed from it; give \"mass\" and \"inertia\"");
+    if (mp) return;
+    if (!v.has("mass") || !v.has("inertia")) {
+        diag.error(ptr, "robot \"" + body.name + "\": its mesh is not a closed surface — " + sdk::surfaceReport(*body.mesh).describe() +
+                            " — so mass properties cannot be computed from it; give \"mass\" and \"inertia\" (and \"center_of_mass\", "
+                            "else the surface's centroid is used), or close the mesh");
+        return;
+    }
+    if (!v.has("center_of_mass")) {
+        body.centerOfMass = sdk::surfaceCentroid(*body.mesh);
+        const auto& c = body.centerOfMass;
+        diag.warning(childPointer(ptr, "center_of_mass"),
+                     "robot \"" + body.name + "\": its mesh is open, so its centre of mass is taken at the surface's centroid [" +
+                         std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " + std::to_string(c.z()) +
+                         "] (mesh frame, m); give \"center_of_mass\" to set it");
+    }
 }
 
 std::optional<sdk::RobotBuild> MeshRobotBuilder::doBuild(const sdk::RobotBuildRequest& rq) const {

@@ -3,6 +3,7 @@
 #include "protoplan/util/hash.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <map>
 #include <unordered_map>
@@ -93,6 +94,78 @@ bool coveredByOpposite(const Mesh& mesh, const std::vector<Edge>& boundary, cons
 }
 
 }  // namespace
+
+SurfaceReport surfaceReport(const Mesh& mesh) {
+    SurfaceReport r;
+    r.triangles = mesh.triangles.size();
+    if (mesh.triangles.empty()) return r;
+    const double extent = bounds(mesh).extents().norm();
+    const double tiny = 1e-12 * std::max(1e-300, extent * extent);  // area below this is degenerate
+    std::unordered_map<std::uint64_t, int> directed;
+    directed.reserve(mesh.triangles.size() * 3);
+    auto key = [](std::int32_t a, std::int32_t b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); };
+    // Degenerate: collapsed by welding (corners at one place), or without area (collinear corners).
+    for (const auto& t : mesh.triangles) {
+        const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+        if (a == b || b == c || a == c || 0.5 * (b - a).cross(c - a).norm() <= tiny) {
+            ++r.degenerate;
+            if (!r.degenerateAt) r.degenerateAt = (a + b + c) / 3.0;
+        }
+    }
+    const Mesh welded = weldVertices(mesh);
+    for (const auto& t : welded.triangles)
+        for (int e = 0; e < 3; ++e)
+            if (++directed[key(t[e], t[(e + 1) % 3])] == 2) {
+                ++r.nonManifoldEdges;
+                if (!r.nonManifoldAt) r.nonManifoldAt = 0.5 * (welded.vertices[t[e]] + welded.vertices[t[(e + 1) % 3]]);
+            }
+    std::vector<Edge> boundary;
+    for (const auto& [k, n] : directed) {
+        const auto a = std::int32_t(k >> 32), b = std::int32_t(k & 0xffffffffu);
+        if (!directed.count(key(b, a))) boundary.emplace_back(a, b);
+    }
+    std::sort(boundary.begin(), boundary.end());  // deterministic order
+    const double tol = 1e-9 * std::max(1e-300, extent);
+    EdgeGrid grid(welded, boundary, tol);
+    for (std::size_t e = 0; e < boundary.size(); ++e)
+        if (!coveredByOpposite(welded, boundary, grid.near(boundary[e]), e, tol)) {
+            ++r.boundaryEdges;
+            if (!r.boundaryAt) r.boundaryAt = 0.5 * (welded.vertices[boundary[e].first] + welded.vertices[boundary[e].second]);
+        }
+    return r;
+}
+
+std::string SurfaceReport::describe() const {
+    auto at = [](const std::optional<Vec3>& p) {
+        char b[96];
+        std::snprintf(b, sizeof b, " (one at [%.6g, %.6g, %.6g])", p->x(), p->y(), p->z());
+        return std::string(b);
+    };
+    std::vector<std::string> parts;
+    if (triangles == 0) return "it has no triangles";
+    if (boundaryEdges) parts.push_back(std::to_string(boundaryEdges) + " boundary edge" + (boundaryEdges == 1 ? "" : "s") +
+                                       " (holes: an edge of one triangle only)" + at(boundaryAt));
+    if (nonManifoldEdges) parts.push_back(std::to_string(nonManifoldEdges) + " non-manifold edge" + (nonManifoldEdges == 1 ? "" : "s") +
+                                          " (used twice the same way: folds or flipped triangles)" + at(nonManifoldAt));
+    if (degenerate) parts.push_back(std::to_string(degenerate) + " degenerate triangle" + (degenerate == 1 ? "" : "s") +
+                                    " after welding" + (degenerateAt ? at(degenerateAt) : ""));
+    if (parts.empty()) return "it is closed";
+    std::string out;
+    for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? "; " : "") + parts[i];
+    return out + " (mesh frame, m)";
+}
+
+Vec3 surfaceCentroid(const Mesh& mesh) {
+    Vec3 sum = Vec3::Zero();
+    double area = 0;
+    for (const auto& t : mesh.triangles) {
+        const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+        const double w = 0.5 * (b - a).cross(c - a).norm();
+        sum += w * (a + b + c) / 3.0;
+        area += w;
+    }
+    return area > 0 ? Vec3(sum / area) : bounds(mesh).center();
+}
 
 bool isClosed(const Mesh& mesh) {
     if (mesh.triangles.empty()) return false;

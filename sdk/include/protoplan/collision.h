@@ -171,9 +171,14 @@ protected:
     virtual void doCollide(const CollisionRequest& request, CollisionResult& result) = 0;
     virtual void doDistance(const DistanceRequest& request, DistanceResult& result) = 0;
 
+protected:
+    /// The SDK's hierarchy over `body`'s mesh (the one closestPoint() uses), built on first use
+    /// and shared by bodies of one mesh; for a backend's exact re-checks. Throws
+    /// std::logic_error for a body whose vertices were replaced.
+    const MeshDistance& surfaceOf(int body) { return surface(body); }
+
 private:
     void checkPairs(const std::vector<BodyPair>& pairs) const;
-    /// The hierarchy over `body`'s mesh, built on first use and shared by bodies of one mesh.
     const MeshDistance& surface(int body);
     const SceneModel* model_;
     CollisionStats stats_;

@@ -45,6 +45,32 @@ Aabb worldBounds(const Mesh& mesh, const Pose& pose);
 /// same direction) make a mesh not closed.
 bool isClosed(const Mesh& mesh);
 
+/// What keeps a mesh from bounding a volume, for messages: counts and one place of each defect
+/// (the same tests as isClosed(), on the welded mesh).
+struct SurfaceReport {
+    std::size_t triangles = 0;
+    /// Edges of the welded mesh used by one triangle only and not covered by collinear edges
+    /// running the other way (holes).
+    std::size_t boundaryEdges = 0;
+    /// Edges of the welded mesh used twice in the same direction (folds, flipped triangles).
+    std::size_t nonManifoldEdges = 0;
+    /// Triangles with repeated corners or no area, and those welding collapses.
+    std::size_t degenerate = 0;
+    /// The midpoint of one such edge, the centroid of one such triangle (mesh frame, m).
+    std::optional<Vec3> boundaryAt, nonManifoldAt, degenerateAt;
+    /// No boundary and no non-manifold edge: what isClosed() says (degenerate triangles aside).
+    bool closed() const { return triangles > 0 && boundaryEdges == 0 && nonManifoldEdges == 0; }
+    /// One line: "12 boundary edges (holes: ...) (one at [x, y, z]); 2 non-manifold edges ...".
+    std::string describe() const;
+};
+
+/// The defects of `mesh` (O(n log n) in its triangles). For messages; isClosed() decides.
+SurfaceReport surfaceReport(const Mesh& mesh);
+
+/// The area-weighted centroid of the surface (mesh frame, m): where a thin shell of the mesh's
+/// shape has its centre of mass; the box centre for a mesh without area.
+Vec3 surfaceCentroid(const Mesh& mesh);
+
 /// Mass properties for a closed mesh (divergence theorem, exact for polyhedra). Returns
 /// nothing when the mesh is not closed or its volume is not positive.
 std::optional<MassProperties> massProperties(const Mesh& mesh, double density);

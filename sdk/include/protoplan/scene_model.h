@@ -239,8 +239,9 @@ struct SimulationSettings {
     double timeStep = 0.002;     ///< h, s
     std::int64_t maxSteps = 100000;
     /// Stuck when the closest approach of a robot to its current target has not improved by
-    /// `stuckProgress` metres within `stuckSteps` steps.
-    std::int64_t stuckSteps = 2000;
+    /// `stuckProgress` metres within `stuckSteps` steps (a study's stuck_time in simulated
+    /// seconds, rounded up to whole steps; 2 s by default).
+    std::int64_t stuckSteps = 1000;
     double stuckProgress = 1e-4;
     /// A waypoint counts as passed when the reference body is within this distance, m.
     double milestoneTolerance = 2e-3;
@@ -262,8 +263,13 @@ struct SceneModel {
     /// solid bodies with at least one robot body, minus the study's allowed-contact pairs.
     std::vector<std::pair<int, int>> collisionPairs;
     /// Collision pairs that may be in contact at the start (an interference fit as authored):
-    /// exempt from non-penetration until they first separate, enforced from then on.
+    /// they may separate but never deepen — exempt while their interpenetration stays within
+    /// `initialContactTolerance` of what it was at the start, enforced from the first recorded
+    /// state at which they are apart.
     std::vector<std::pair<int, int>> initialContactPairs;
+    /// How much an initially interpenetrating pair's interpenetration (its deepest contact) may
+    /// grow while it is exempt, m (scene.initial_contact_tolerance).
+    double initialContactTolerance = 1e-5;
 
     std::vector<ConstraintSpec> constraints;
     ComponentSpec dynamics, collision, solver, sampler;

@@ -26,6 +26,23 @@ public:
     /// Closest surface point to `p` (mesh frame), looking no farther than `maxDistance`.
     Closest closest(const Vec3& p, double maxDistance = std::numeric_limits<double>::infinity()) const;
 
+    struct SegmentClosest {
+        double distance = std::numeric_limits<double>::infinity();  ///< m; inf: nothing within the limit
+        Vec3 onSegment = Vec3::Zero();  ///< the segment's point of the closest pair, mesh frame
+        Vec3 point = Vec3::Zero();      ///< the surface's point of it, mesh frame
+        int triangle = -1;              ///< as Closest::triangle
+    };
+    /// Closest surface point to the segment p-q (mesh frame), looking no farther than
+    /// `maxDistance`: 0 where the segment crosses a triangle. Exact (segment–triangle distances
+    /// through the hierarchy).
+    SegmentClosest closestToSegment(const Vec3& p, const Vec3& q,
+                                    double maxDistance = std::numeric_limits<double>::infinity()) const;
+    /// How many triangles the ray o + t dir (t > 0, mesh frame) crosses: the same count as a
+    /// brute-force test of every triangle (sdk::containsPoint's), in O(log n) for most rays.
+    int rayCrossings(const Vec3& o, const Vec3& dir) const;
+    /// sdk::containsPoint(mesh, p) without its bounds test: the majority of three fixed rays'
+    /// crossing parities, through the hierarchy. Meaningful for closed meshes only.
+    bool inside(const Vec3& p) const;
     /// True when some triangle's bounding box overlaps `box` (mesh frame). Conservative: false
     /// means no triangle touches the box, so no point inside it has a surface point closer than
     /// its distance to the box's boundary. A broad phase for sets of point queries (a chain's
@@ -49,10 +66,30 @@ private:
     };
     int build(int first, int count, std::vector<Vec3>& centroids);
     void query(int node, const Vec3& p, Closest& best, double& best2) const;
+    static bool rayHitsTriangle(const Tri& t, const Vec3& o, const Vec3& dir);
+    int rayCount(int node, const Vec3& o, const Vec3& dir, const Vec3& inv) const;
+    void querySegment(int node, const Vec3& p, const Vec3& q, const Aabb& box, SegmentClosest& best, double& best2) const;
     bool overlaps(int node, const Aabb& box) const;
 
     std::vector<Tri> tris_;
     std::vector<Node> nodes_;
 };
+
+/// The distance between two triangle meshes that do not intersect.
+struct MeshPairDistance {
+    bool found = false;  ///< false: nothing within the limit
+    double distance = std::numeric_limits<double>::infinity();  ///< m
+    Vec3 pointA = Vec3::Zero(), pointB = Vec3::Zero();            ///< the closest pair, world frame
+};
+
+/// The exact distance between mesh `ma` at pose `pa` and mesh `mb` at `pb` (mesh-frame poses in
+/// the world), with `qa`, `qb` hierarchies over them, looking no farther than `maxDistance`: the
+/// least distance of A's edges to B's triangles and of B's vertices to A's triangles — the
+/// closest pair of two disjoint triangle surfaces is an edge–triangle or a vertex–triangle pair.
+/// 0 when an edge of A crosses a triangle of B (the surfaces intersect; an edge of B crossing A
+/// with no edge of A crossing B is not seen: call it both ways for that). O(edges of A · log) +
+/// O(vertices of B · log). Used to re-check a backend's near-zero distances.
+MeshPairDistance meshPairDistance(const Mesh& ma, const MeshDistance& qa, const Pose& pa, const Mesh& mb, const MeshDistance& qb,
+                                  const Pose& pb, double maxDistance = std::numeric_limits<double>::infinity());
 
 }  // namespace protoplan::sdk
