@@ -202,8 +202,9 @@ public:
     /// The same errors as closestPoint().
     bool surfaceMayMeet(int body, const Pose& pose, const Aabb& box);
 
-    /// What this world supports; constant over its life (and, for the same parameters, what
-    /// CollisionProvider::capabilities() says). Thread-safe.
+    /// What this world supports. Callers ask it at any time and expect the same answer over the
+    /// world's life, and what CollisionProvider::capabilities() gives for the same parameters
+    /// (neither is checked). Thread-safe.
     virtual CollisionCapabilities capabilities() const = 0;
     /// The counts and times so far (read by the host after the run for the timing breakdown).
     const CollisionStats& stats() const { return stats_; }
@@ -246,9 +247,9 @@ public:
     /// the conformance suite and tools do.
     virtual CollisionCapabilities capabilities(const ParamValues& params) const = 0;
     /// Builds a world over `model` (which must outlive it) with validated `params`; called by
-    /// the host once per run (and per sampler compared). Problems with the model (a mesh the
-    /// backend cannot use) go to `diag`, at pointers within the component's parameters;
-    /// returns null then.
+    /// the host for every run (`protoplan run`, each sampler of a sampler comparison) and by
+    /// `protoplan validate` and `verify`. Problems with the model (a mesh the backend cannot use)
+    /// go to `diag`, at pointers within the component's parameters; returns null then.
     virtual std::unique_ptr<CollisionWorld> createWorld(const SceneModel& model,
                                                         const ParamValues& params,
                                                         Diagnostics& diag) const = 0;

@@ -4,7 +4,13 @@
 /// RunState: everything that changes during one run of a SceneModel — time, body poses and
 /// velocities, per-robot generalised coordinates and guiding-path progress, the contacts of
 /// the last step, and the run's random number generator. One RunState per run (per thread);
-/// it is plain data that the engine copies to keep the previous step.
+/// it is plain data that the engine copies to keep the previous step (and restores when it
+/// backtracks, the generator's state included).
+///
+/// Who writes what: the host creates it (bodies at their initial poses, robots sized to the
+/// model, the Rng seeded), owns time, step, the obstacles' states, the guiding-path fields and
+/// the suspended pairs; the dynamics writes the robot bodies' states and q, qd, points; hard
+/// constraints correct the robot bodies' states during relaxation. Not thread-safe.
 
 #include "protoplan/geometry.h"
 #include "protoplan/rng.h"
@@ -16,57 +22,71 @@ namespace protoplan::sdk {
 
 /// Kinematic state of one body: mesh-frame pose, velocity of the centre of mass and angular
 /// velocity, all in world coordinates (m/s, rad/s).
+/// Obstacles' velocities are set by the host from their scripts (the backward difference over
+/// the step; zero at the start).
 struct BodyState {
-    Pose pose;
-    Vec3 linearVelocity = Vec3::Zero();
-    Vec3 angularVelocity = Vec3::Zero();
+    Pose pose;                            ///< mesh-frame pose in the world
+    Vec3 linearVelocity = Vec3::Zero();   ///< of the centre of mass, world frame, m/s
+    Vec3 angularVelocity = Vec3::Zero();  ///< world axes, rad/s
 };
 
 /// Sets `b`'s velocities to those of its motion from `before` to `b.pose` over h seconds (the
-/// centre of mass `centerOfMass`, mesh frame, and the turn), as position-based corrections do;
-/// nothing when h <= 0.
+/// centre of mass `centerOfMass`, mesh frame, and the turn, taken the short way round), as
+/// position-based corrections do; nothing when h <= 0.
 void setVelocityFromMotion(BodyState& b, const Vec3& centerOfMass, const Pose& before, double h);
 
 /// A contact between two bodies: `point` in the world, `normal` a unit vector pointing from
 /// body A towards body B, `depth` the penetration depth (m, >= 0).
+/// Plain data, reported by collision worlds (CollisionResult::contacts) and recorded in
+/// RunState::contacts.
 struct Contact {
-    int bodyA = -1;
-    int bodyB = -1;
-    Vec3 point = Vec3::Zero();
-    Vec3 normal = Vec3::UnitZ();
-    double depth = 0;
+    int bodyA = -1;               ///< index into SceneModel::bodies
+    int bodyB = -1;               ///< index into SceneModel::bodies
+    Vec3 point = Vec3::Zero();    ///< world frame, m
+    Vec3 normal = Vec3::UnitZ();  ///< unit, world frame, from A towards B
+    double depth = 0;             ///< penetration depth, m, >= 0
 };
 
 /// A guiding path for a robot's reference body: milestones in the world frame, in order; the
 /// last one is the goal position.
+/// Produced by a Sampler (SamplerResult::path); the host keeps it in RobotState::guide.
 struct GuidingPath {
-    std::vector<Vec3> milestones;
+    std::vector<Vec3> milestones;  ///< world frame, m, in the order they are followed
 };
 
 /// Per-robot state. `q` / `qd` are generalised coordinates owned by the dynamics provider
 /// (empty for rigid robots, whose state is their BodyState); `points` are owned by
-/// dynamics that simulate point sets (deformable robots).
+/// dynamics that simulate point sets (deformable robots). The fields from `guide` on are the
+/// host's (its goal tracking); components read them.
 struct RobotState {
+    /// Generalised positions (rad or m) and velocities (rad/s or m/s); for a robot in reduced
+    /// coordinates one per Robot::joints entry, measured from each joint's initialPosition.
     std::vector<double> q, qd;
+    /// Simulated points, world frame, m; for a deformable robot the first ones are its mesh's
+    /// vertices (RobotProperties::deformable).
     std::vector<Vec3> points;
-    GuidingPath guide;
-    int milestone = 0;          ///< index of the milestone currently pursued
+    GuidingPath guide;           ///< the sampler's path the soft constraints follow
+    int milestone = 0;           ///< index of the milestone currently pursued
     Vec3 target = Vec3::Zero();  ///< position of that milestone
     Pose goal;                   ///< the goal pose now (it moves when attached to a body)
-    bool reached = false;
+    bool reached = false;        ///< the goal was reached (and held for Goal::holdTime)
     double withinSince = -1;  ///< time since which the goal tolerance holds, -1: not within it
-    double pathLength = 0;  ///< distance travelled by the reference body so far, m
+    double pathLength = 0;  ///< distance travelled by the reference frame so far, m
 };
 
+/// The whole state of one run (see the file comment for who writes which part).
 struct RunState {
     double time = 0;         ///< simulated time, s
     std::int64_t step = 0;   ///< number of completed steps
     std::vector<BodyState> bodies;   ///< one per SceneModel::bodies
     std::vector<RobotState> robots;  ///< one per SceneModel::robots
-    std::vector<Contact> contacts;   ///< contacts resolved during the last step
+    /// Contacts resolved during the last step, appended by the dynamics and the hard
+    /// constraints; the host drops the step before's once the dynamics has stepped, so the soft
+    /// forces of a step see the contacts of the step before it.
+    std::vector<Contact> contacts;
     /// SceneModel::initialContactPairs not yet separated (exempt from non-penetration).
     std::vector<std::pair<int, int>> suspendedPairs;
-    Rng rng;
+    Rng rng;  ///< the run's only source of randomness, seeded from the study (or --seed)
 
     /// Every body's pose, indexed like SceneModel::bodies.
     std::vector<Pose> poses() const;
