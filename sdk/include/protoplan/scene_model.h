@@ -10,6 +10,11 @@
 /// Frames: every body has a *mesh frame*, the frame its mesh vertices are given in. Poses
 /// in the model and in the run state are mesh-frame poses in the world. The centre of mass
 /// and the inertia tensor are given in the mesh frame.
+///
+/// Ownership: the host's study compiler builds the model (robot builders contribute robots,
+/// bodies and joints through RobotBuild) and owns it for the whole command; every component
+/// receives it by const reference and may keep that reference for its own life. Indices
+/// (bodies, robots, joints) are positions in the model's vectors and are stable.
 
 #include "protoplan/geometry.h"
 #include "protoplan/mesh.h"
@@ -27,36 +32,44 @@ namespace protoplan::sdk {
 
 /// One keyframe of an obstacle script: the mesh-frame pose at `time` (s from run start).
 struct Keyframe {
-    double time = 0;
-    Pose pose;
+    double time = 0;  ///< s from the run's start
+    Pose pose;        ///< the body's mesh-frame pose in the world at that time
 };
 
 /// How an obstacle moves. The engine samples a script only at the current simulated time;
 /// no component may look ahead (the planner reacts to current poses only).
 struct MotionScript {
+    /// Static: the body stays at its initial pose; Keyframes: `keyframes`; Velocity: constant
+    /// `linearVelocity` and `angularVelocity` from the initial pose.
     enum class Type { Static, Keyframes, Velocity };
+    /// How a pose between two keyframes is found (see `interpolation`).
     enum class Interpolation { Linear, Step, Smooth };
 
-    Type type = Type::Static;
+    Type type = Type::Static;  ///< which of the fields below apply
     /// Keyframes: times strictly increasing; before the first the first pose holds, after
     /// the last the last pose holds unless `loop` is set.
     std::vector<Keyframe> keyframes;
     /// Linear: lerp/slerp; Step: hold each keyframe; Smooth: smoothstep-eased lerp/slerp.
     Interpolation interpolation = Interpolation::Linear;
     /// Velocity: constant linear velocity of the mesh-frame origin (m/s, world) and angular
-    /// velocity about that origin (rad/s, world axes).
+    /// velocity about that origin (rad/s, world axes):
     Vec3 linearVelocity = Vec3::Zero();
     Vec3 angularVelocity = Vec3::Zero();
-    /// Keyframes: repeat with the period of the last keyframe time. Velocity: restart from
-    /// the initial pose every `period` seconds (a conveyor's loop); 0 means never.
+    /// Keyframes: repeat with the period of the last keyframe time (when it is > 0). Velocity:
+    /// when `loop` is set and `period` > 0, restart from the initial pose every `period`
+    /// seconds (a conveyor's loop); the study compiler sets `loop` exactly when the study gives
+    /// a period > 0 ("period": 0 means never). Keyframes ignore `period`.
     bool loop = false;
-    double period = 0;
+    double period = 0;  ///< s
 
+    /// True for Type::Static (the engine then never samples it).
     bool isStatic() const { return type == Type::Static; }
     /// The mesh-frame pose at simulated time `t` (s, t >= 0) for a body starting at `initial`.
+    /// Keyframes replace `initial` (it is used only when the list is empty).
     Pose sample(const Pose& initial, double t) const;
 };
 
+/// A robot's body (simulated by the dynamics) or an obstacle (kinematic: placed by its script).
 enum class BodyRole { Robot, Obstacle };
 
 /// Surface appearance beyond the colour: a Blinn-Phong highlight.
@@ -69,32 +82,39 @@ struct Material {
 /// lies in `box` and whose outward normal is within `maxAngle` of `facing`, all in the body's
 /// mesh frame. Samplers lay paths over it; analyses measure what reached it.
 struct SurfaceRegion {
-    std::string name;
+    std::string name;  ///< unique on its body (Body::findRegion); named by samplers and outputs
+    /// Centroids must lie in it (inclusive), mesh frame; the default holds everything.
     Aabb box{Vec3::Constant(-std::numeric_limits<double>::infinity()), Vec3::Constant(std::numeric_limits<double>::infinity())};
     Vec3 facing = Vec3::UnitZ();  ///< unit
     double maxAngle = M_PI;       ///< rad; pi: any orientation
 };
 
-/// Indices of the triangles of `mesh` in `region` (mesh frame).
+/// Indices of the triangles of `mesh` in `region` (mesh frame), in mesh order; degenerate
+/// (zero-area) triangles are never in a region.
 std::vector<int> regionTriangles(const Mesh& mesh, const SurfaceRegion& region);
 
 /// A rigid body (or, for deformable robots, the rest shape of one). Mass properties are in the
 /// mesh frame: `centerOfMass` is a point of the mesh frame, `inertia` is about the centre of
 /// mass with mesh-frame axes.
 struct Body {
-    std::string name;
-    BodyRole role = BodyRole::Obstacle;
+    std::string name;  ///< unique among all bodies of the study (robots' and obstacles')
+    BodyRole role = BodyRole::Obstacle;  ///< robot body or obstacle
     int robot = -1;  ///< index into SceneModel::robots, -1 for obstacles
+    /// Collision geometry in the mesh frame; never null in a compiled model, possibly empty (a
+    /// link that is only a frame). Shared, immutable: bodies may share one mesh (a chain's
+    /// links), which point queries and caches exploit.
     std::shared_ptr<const Mesh> mesh;
     std::shared_ptr<const Mesh> visualMesh;  ///< drawn instead of `mesh` when set (a URDF's visuals)
     std::string meshFile;  ///< as the study names it
     std::string meshHash;  ///< contentHash() of the mesh
     bool closed = false;   ///< isClosed(mesh): containment and volume are meaningful
+    /// Mesh-frame pose in the world at t = 0 (a robot body: in its start configuration).
     Pose initialPose;
     bool solid = true;  ///< false: permeable, never in a collision pair
-    double mass = 1;
+    double mass = 1;    ///< kg; 0 for obstacles (kinematic)
+    /// Mesh frame, m; for an obstacle the volume centroid (closed mesh) or the box centre.
     Vec3 centerOfMass = Vec3::Zero();
-    Mat3 inertia = Mat3::Identity();
+    Mat3 inertia = Mat3::Identity();  ///< kg m^2 about the centre of mass, mesh-frame axes
     MotionScript motion;  ///< obstacles only
     std::array<float, 4> color{0.7f, 0.7f, 0.7f, 1.0f};  ///< linear RGBA in [0, 1]; alpha is the opacity
     Material material;       ///< how the renderer shades it (colour aside)
@@ -102,6 +122,7 @@ struct Body {
     double featureSize = 0;  ///< smallestExtent(mesh), m
     double boundingRadius = 0;  ///< of the mesh about the centre of mass, m
     std::vector<SurfaceRegion> regions;  ///< named parts of its surface
+    /// The region of that name, null if none (points into `regions`).
     const SurfaceRegion* findRegion(const std::string& name) const {
         for (const auto& r : regions)
             if (r.name == name) return &r;
@@ -109,18 +130,20 @@ struct Body {
     }
 };
 
+/// Fixed: no motion; Revolute: a turn about `axis` (may be limited); Continuous: an unlimited
+/// turn; Prismatic: a slide along `axis` (may be limited); Ball: any turn about the origin.
 enum class JointType { Fixed, Revolute, Continuous, Prismatic, Ball };
 
 /// A joint between two bodies (parent -1 = world). `origin` is the joint frame in the
 /// parent's mesh frame at zero joint position; `axis` is a unit vector in the joint frame.
 struct Joint {
-    std::string name;
-    JointType type = JointType::Fixed;
-    int parent = -1;
-    int child = -1;
-    Pose origin;
-    Vec3 axis = Vec3::UnitZ();
-    bool limited = false;
+    std::string name;                   ///< as its description (a URDF) or the study names it
+    JointType type = JointType::Fixed;  ///< how the child may move
+    int parent = -1;  ///< index into SceneModel::bodies, -1: the world
+    int child = -1;   ///< index into SceneModel::bodies (a robot body)
+    Pose origin;      ///< the joint frame in the parent's mesh frame (see above)
+    Vec3 axis = Vec3::UnitZ();  ///< unit, joint frame (Revolute, Continuous, Prismatic)
+    bool limited = false;       ///< `lower` and `upper` apply (Revolute and Prismatic only)
     double lower = 0, upper = 0;  ///< rad or m
     /// The joint's position (rad or m) in the bodies' initial poses; positions are measured
     /// from there, so limits and goals are in the joint's own coordinates (a URDF's).
@@ -131,15 +154,16 @@ struct Joint {
 /// joint configuration, or both; it may ride on a moving body.
 struct Goal {
     Vec3 position = Vec3::Zero();  ///< world, at t = 0 (where an attached goal starts)
-    bool hasOrientation = false;
-    Quat orientation = Quat::Identity();
+    bool hasOrientation = false;   ///< the orientation below is part of the goal
+    Quat orientation = Quat::Identity();  ///< of the reference frame, world, at t = 0
     double positionTolerance = 1e-3;    ///< m
     double orientationTolerance = 0.05;  ///< rad
     /// Joint-space goal: (index into SceneModel::joints, position); reached when every joint is
     /// within `jointTolerance` of it. The pose above is then the configuration's end-effector pose.
     std::vector<std::pair<int, double>> configuration;
     double jointTolerance = 0.01;  ///< rad or m
-    /// A body the goal moves with (-1: the world); `local` is the goal pose in its frame.
+    /// A body the goal moves with (-1: the world); `local` is the goal pose in its frame
+    /// (its mesh frame). The engine moves RobotState::goal with the body every step:
     int attachedTo = -1;
     Pose local;
     /// The goal counts as reached only after the reference frame stayed within tolerance this
@@ -152,8 +176,8 @@ struct Goal {
 
 /// A named frame fixed on a body (a URDF link on the body its fixed joints were lumped into).
 struct Frame {
-    std::string name;
-    int body = -1;
+    std::string name;  ///< the link's name (Robot::findFrame)
+    int body = -1;     ///< index into SceneModel::bodies
     Pose pose;  ///< in the body's frame
 };
 
@@ -189,12 +213,12 @@ struct RobotProperties {
 
 /// A robot: the bodies it is made of, its start and goal, and the user's waypoints.
 struct Robot {
-    std::string name;
+    std::string name;  ///< the study entry's "name"
     /// The kind of dynamics it needs ("rigid", "articulated", "chain", "deformable"): the
     /// study's dynamics provider must list it in DynamicsProvider::robotTypes().
     std::string type;
-    RobotProperties properties;
-    std::vector<int> bodies;
+    RobotProperties properties;  ///< what its kind declares (set by its builder)
+    std::vector<int> bodies;     ///< indices into SceneModel::bodies, consecutive, in build order
     int referenceBody = -1;  ///< body whose frame the goal and waypoints refer to
     /// The reference frame in the reference body's frame (an end effector on its link);
     /// identity for a rigid robot.
@@ -208,85 +232,103 @@ struct Robot {
     bool selfCollision = false;
     /// Its links as frames (articulated robots); empty for a rigid robot.
     std::vector<Frame> frames;
+    /// The frame of that name, null if none (points into `frames`).
     const Frame* findFrame(const std::string& name) const {
         for (const auto& f : frames)
             if (f.name == name) return &f;
         return nullptr;
     }
+    /// The reference body's mesh-frame pose in the world at t = 0 (reference(start) is the
+    /// reference frame's).
     Pose start;
-    Goal goal;
+    Goal goal;  ///< where it should get to
     std::vector<Vec3> waypoints;  ///< user waypoints for the reference body, world frame
     /// Settings of its kind for its dynamics, as its builder writes them (a chain's link count
     /// and free base, a deformable robot's model and material); read by the dynamics provider.
     nlohmann::json options = nlohmann::json::object();
 };
 
-/// A component the study names: provider kind, name and validated parameters.
+/// A component the study names: provider kind, name and validated parameters. The kind is
+/// implied by the SceneModel member that holds it.
 struct ComponentSpec {
-    std::string name;
-    ParamValues params;
+    std::string name;     ///< the provider's name ("fcl", "gauss_seidel")
+    ParamValues params;   ///< validated against the provider's parameters, defaults filled in
     std::string pointer;  ///< where in the study it was named
 };
 
-/// One entry of the study's "constraints" list.
+/// One entry of the study's "constraints" list (or one the scene implies: see
+/// SceneModel::constraints).
 struct ConstraintSpec {
-    std::string type;
-    ParamValues params;
-    std::string pointer;
+    std::string type;     ///< the constraint provider's name ("goal_attraction")
+    ParamValues params;   ///< validated, defaults filled in; without the "type" key
+    std::string pointer;  ///< the entry ("/constraints/3"); "/scene/joints" for an implied one
 };
 
+/// The study's "simulation" section, validated (the loop's own settings, which plugins never
+/// see, are the host's: app::EngineSettings).
 struct SimulationSettings {
     double timeStep = 0.002;     ///< h, s
-    std::int64_t maxSteps = 100000;
+    std::int64_t maxSteps = 100000;  ///< the run fails at this many steps (`run --max-steps` overrides it)
     /// Stuck when the closest approach of a robot to its current target has not improved by
     /// `stuckProgress` metres within `stuckSteps` steps.
     std::int64_t stuckSteps = 2000;
-    double stuckProgress = 1e-4;
+    double stuckProgress = 1e-4;  ///< m
     /// A waypoint counts as passed when the reference body is within this distance, m.
     double milestoneTolerance = 2e-3;
     /// Steps between recorded trajectory states (1 = every step).
     std::int64_t recordEvery = 1;
 };
 
+/// The compiled study (see the file comment).
 struct SceneModel {
-    std::string name;
+    std::string name;         ///< the study's "name"
     std::string studyFile;    ///< path as given on the command line
-    std::string studyDir;     ///< directory relative files were resolved against
+    std::string studyDir;     ///< directory relative files were resolved against (absolute)
     std::string studySha256;  ///< of the study file's bytes
-    std::uint64_t seed = 0;
+    std::uint64_t seed = 0;   ///< the study's "seed" (`run --seed` overrides it for a run)
 
+    /// Every body: the robots' bodies first (entry by entry, in build order), then the obstacles.
     std::vector<Body> bodies;
-    std::vector<Robot> robots;
+    std::vector<Robot> robots;  ///< in the order of the study's scene.robots
+    /// Every joint: the robots' (in build order), then the study's scene.joints.
     std::vector<Joint> joints;
     /// Pairs of body indices (first < second) that must never interpenetrate: every pair of
-    /// solid bodies with at least one robot body, minus the study's allowed-contact pairs.
+    /// solid bodies with at least one robot body, minus pairs joined by a joint, pairs of one
+    /// robot's own bodies unless Robot::selfCollision, the study's allow_contact pairs and the
+    /// builders' RobotBuild::allowedPairs.
     std::vector<std::pair<int, int>> collisionPairs;
     /// Collision pairs that may be in contact at the start (an interference fit as authored):
     /// exempt from non-penetration until they first separate, enforced from then on.
     std::vector<std::pair<int, int>> initialContactPairs;
 
+    /// The study's constraints in order, then the ones the scene implies when the study does
+    /// not list them: "joints" (for joints not kept by a reduced-coordinates dynamics) and
+    /// "joint_limits" (when such a joint is limited).
     std::vector<ConstraintSpec> constraints;
+    /// The study's components (sampler "waypoints" when it names none):
     ComponentSpec dynamics, collision, solver, sampler;
-    SimulationSettings simulation;
+    SimulationSettings simulation;  ///< the study's "simulation" section
 
-    /// Index of the body / robot of that name, -1 if none.
+    /// Index of the body / robot of that name, -1 if none:
     int findBody(const std::string& name) const;
     int findRobot(const std::string& name) const;
     /// Every body's pose at t = 0 (robots at their start, obstacles at their initial pose).
     std::vector<Pose> initialPoses() const;
     /// Collision pairs that involve `body`.
     std::vector<std::pair<int, int>> pairsOf(int body) const;
-    /// Total triangle count of all bodies.
+    /// Total triangle count of all bodies (a mesh shared by several bodies counts for each).
     std::size_t triangleCount() const;
     /// The mass soft constraints scale a pull on a robot's reference body by, so that the body
     /// takes about the acceleration asked for, kg: the robot's total mass, or, when its
     /// RobotProperties::pullScale is not 1, the reference body's mass times that scale (an arm
     /// whose relaxation shares a displacement of one link among all the links it drags).
+    /// `robot` must be a valid index (not checked).
     double pullMass(int robot) const;
     /// RobotProperties::pullScale: what torques on the reference body are scaled by.
     double pullScale(int robot) const;
-    /// The angle of a revolute or continuous joint in `poses` (one per body): the child's turn
-    /// about the joint axis relative to the parent since t = 0, in (-pi, pi], rad.
+    /// The angle of a revolute or continuous joint in `poses` (one per body): the joint's
+    /// initialPosition plus the child's turn about the joint axis relative to the parent since
+    /// t = 0 (the bodies' initial poses), wrapped to [-pi, pi], rad. The type is not checked.
     double jointAngle(const Joint& joint, const std::vector<Pose>& poses) const;
     /// The position of any joint in `poses`: jointAngle() for revolute and continuous joints,
     /// the child's slide along the axis (m) for prismatic ones, both from the joint's
