@@ -22,7 +22,8 @@ namespace protoplan::sdk {
 
 /// The soft forces of a run, evaluated by the host at any state the integrator asks for
 /// (the midpoint method asks twice per step; a chain's dynamics once more with perturbed
-/// velocities, for the forces' damping). Implemented by the host.
+/// velocities, for the forces' damping). Implemented by the host (and by test harnesses); the
+/// host's object lives for the run and is passed to every Dynamics::step().
 class ForceField {
 public:
     virtual ~ForceField() = default;
@@ -39,8 +40,9 @@ public:
 /// The public methods are non-virtual: they check the call against the model (one BodyState
 /// per body, one RobotState per robot, a positive finite step) and, after the hook, that the
 /// contract held (obstacle poses and velocities, time and step untouched), then report a
-/// broken contract as std::logic_error naming the dynamics. A provider implements the
-/// protected do*() hooks.
+/// broken contract as std::logic_error whose message names the call and the check
+/// ("Dynamics::step: the dynamics moved obstacle ..."); the host ends the run with it as an
+/// internal error. A provider implements the protected do*() hooks.
 class Dynamics {
 public:
     /// `model` must outlive the dynamics.
@@ -51,14 +53,18 @@ public:
 
     /// Sets the robots' initial state in `state` (bodies at their start poses, zero
     /// velocity, generalised coordinates where the model has any). Called once, before the
-    /// first step, with state.bodies and state.robots sized to the model.
+    /// first step, with state.bodies and state.robots sized to the model and every body at its
+    /// initial pose. Checks the sizes before and after doInitialize() (nothing else).
     void initialize(RunState& state);
     /// Advances every robot body by `h` seconds (h > 0): writes poses and velocities of robot
     /// bodies (and q, qd, points) in `state`; obstacle bodies, `state.time` and `state.step`
     /// are the host's and stay as they were. Contacts the dynamics resolves itself are appended
-    /// to state.contacts.
+    /// to state.contacts. Called once per step by the host's loop, with h =
+    /// SimulationSettings::timeStep; the host sets the new time and samples the obstacles
+    /// afterwards. Obstacle states are compared exactly (bit for bit) before and after.
     void step(RunState& state, const ForceField& forces, double h);
 
+    /// The model given at construction.
     const SceneModel& model() const { return *model_; }
     /// The run's collision world, set by the host before initialize(); a dynamics that resolves
     /// contacts itself asks it point queries (CollisionWorld::closestPoint, surfaceMayMeet) about
@@ -68,7 +74,13 @@ public:
 protected:
     /// The world set by setCollisionWorld(); null when none was set.
     CollisionWorld* collisionWorld() const { return world_; }
+    /// Implements initialize(): set what the dynamics owns (robot bodies, q, qd, points; a
+    /// deformable robot needs at least one point per vertex of its mesh, or the host refuses
+    /// the run), and leave the vector sizes as they are.
     virtual void doInitialize(RunState& state) = 0;
+    /// Implements step(): advance every robot body by `h` (> 0, finite), evaluating `forces`
+    /// (into wrenches the dynamics zeroes) at whatever states the integrator needs. Touch no
+    /// obstacle state, no time or step, no vector size.
     virtual void doStep(RunState& state, const ForceField& forces, double h) = 0;
 
 private:
@@ -78,13 +90,17 @@ private:
     std::vector<BodyState> obstacles_;  ///< scratch: obstacle states before a step
 };
 
+/// A dynamics ("rigid", "articulated", "mass_spring"). Created once per process; const and
+/// thread-safe.
 class DynamicsProvider : public Provider {
 public:
-    ProviderKind kind() const final { return ProviderKind::Dynamics; }
-    /// Robot types (Robot::type: "rigid", ...) this provider simulates.
+    ProviderKind kind() const final { return ProviderKind::Dynamics; }  ///< Dynamics
+    /// Robot types (Robot::type: "rigid", ...) this provider simulates. The study compiler
+    /// refuses a study with a robot of another type, naming the types listed here.
     virtual std::vector<std::string> robotTypes() const = 0;
     /// Creates the dynamics for `model` (which must outlive it) with validated `params`;
-    /// problems with the model (a robot it cannot simulate) go to `diag`, null then.
+    /// problems with the model (a robot it cannot simulate) go to `diag`, null then. Called
+    /// once per run, first of the run's components; the host then sets the collision world.
     virtual std::unique_ptr<Dynamics> create(const SceneModel& model, const ParamValues& params,
                                              Diagnostics& diag) const = 0;
 };

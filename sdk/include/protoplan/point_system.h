@@ -11,6 +11,11 @@
 /// One PointSystem per run, owned by the host, built before the first step from the points the
 /// point-level hard constraints register (HardConstraint::registerPoints). Positions are world
 /// coordinates in metres. Not thread-safe.
+///
+/// Who calls what: point-level constraints add their points in registerPoints() (addPoint())
+/// and move them in project() (projectDistance() or position()); the solver places the points
+/// from the bodies, sweeps the structures and reads the bodies back. Point indices are stable
+/// for the run. Indices and bodies are not range-checked: a bad one is undefined behaviour.
 
 #include "protoplan/geometry.h"
 #include "protoplan/run_state.h"
@@ -24,21 +29,32 @@ namespace protoplan::sdk {
 /// A point fixed in the world (`body` = -1, `local` in world coordinates) or in a body's mesh
 /// frame.
 struct PointAnchor {
-    int body = -1;
-    Vec3 local = Vec3::Zero();
+    int body = -1;              ///< index into SceneModel::bodies, -1: the world
+    Vec3 local = Vec3::Zero();  ///< m, in the body's mesh frame (world coordinates for -1)
 };
 
+/// The run's points, the rigid structures of the bodies that carry points and the distance
+/// constraints that hold them; see the file comment.
 class PointSystem {
 public:
+    /// An empty system over `model` (which must outlive it). The host builds one per run, after
+    /// the start check, and passes it to every hard constraint's registerPoints().
     explicit PointSystem(const SceneModel& model) : model_(&model), structureOfBody_(model.bodies.size(), -1) {}
 
     /// Adds a point and returns its index. A body point ties the body into the system (its
-    /// structure is created on first use).
+    /// structure is created on first use: four more points and six distance constraints, then
+    /// four constraints tying the new point to them). The point starts where the anchor is at
+    /// the body's initial pose; it has the weight of its body (see weight()).
     int addPoint(const PointAnchor& anchor);
 
+    /// Number of points (structure points included).
     std::size_t size() const { return positions_.size(); }
+    /// True when no point was added (no point-level constraint in the run).
     bool empty() const { return positions_.empty(); }
+    /// Where point `i` is anchored.
     const PointAnchor& anchor(int i) const { return anchors_[i]; }
+    /// Point `i`'s current world position, m, for a constraint's own projection (set it to
+    /// move the point; weight 0 points should be left where they are):
     Vec3& position(int i) { return positions_[i]; }
     const Vec3& position(int i) const { return positions_[i]; }
     /// 1 for points that may move (on robot bodies), 0 for points that cannot (world points,
@@ -53,9 +69,12 @@ public:
     /// or all of it on the one that can move. Returns the residual |(|p_i - p_j|) - d| before.
     double projectDistance(int i, int j, double d);
     /// Successive over-relaxation of projectDistance(): each correction is multiplied by
-    /// `omega` in [1, 2) (1: plain Gauss-Seidel). Set by the solver.
+    /// `omega` in [1, 2) (1: plain Gauss-Seidel; the range is not checked). Set by the solver
+    /// at the start of every relaxation.
     void setRelaxation(double omega) { relaxation_ = omega; }
+    /// The factor projectDistance() applies (1 until setRelaxation() is called).
     double relaxation() const { return relaxation_; }
+    /// |(|p_i - p_j|) - d| at the current positions, m; moves nothing.
     double distanceResidual(int i, int j, double d) const;
 
     /// One Gauss-Seidel sweep over the structure and attachment distance constraints.
@@ -73,7 +92,7 @@ public:
     /// keep their velocity.
     void updateBodies(RunState& state, const RunState& previous, double h) const;
 
-    /// Bodies that carry a structure.
+    /// Bodies that carry a structure, in the order their structures were created.
     std::vector<int> structuredBodies() const;
 
 private:

@@ -23,8 +23,9 @@ namespace protoplan::sdk {
 enum class SamplerStatus { Found, NotFound, Interrupted };
 
 /// One planning query: a guiding path for robot `robot` from `start` to its goal.
+/// Built by the host for each plan() call and valid only during it.
 struct SamplerQuery {
-    const SceneModel& model;
+    const SceneModel& model;   ///< the run's model (a copy of it in a sampler comparison)
     int robot;                 ///< index into model.robots
     /// The reference frame's pose to plan from (Robot::reference of the reference body's pose;
     /// world frame): the robot's start, or the last valid milestone when the host backtracks.
@@ -37,8 +38,9 @@ struct SamplerQuery {
     const Termination& termination;
 };
 
+/// What plan() found.
 struct SamplerResult {
-    SamplerStatus status = SamplerStatus::NotFound;
+    SamplerStatus status = SamplerStatus::NotFound;  ///< Found, NotFound or Interrupted
     /// When Found: milestones of the reference frame, world frame, at least one, the last one
     /// the goal position (or, for an end_of_path goal, where the path ends).
     GuidingPath path;
@@ -49,21 +51,29 @@ struct SamplerResult {
 ///
 /// plan() is non-virtual: it checks the query (a robot of the model, a finite start), calls
 /// doPlan(), and checks the result (a Found path has milestones, every one finite), reporting
-/// a broken contract as std::logic_error naming the sampler.
+/// a broken contract as std::logic_error whose message names the check ("Sampler::plan: ...").
 class Sampler {
 public:
     virtual ~Sampler();
+    /// Plans a guiding path for query.robot. The host calls it for every robot before the
+    /// first step (in robot order, from the robot's start) and again when it backtracks after
+    /// a failure (from the last milestone passed); a result other than Found ends the run with
+    /// `message` (or, when backtracking, the failure stands). If the sampler also derives from
+    /// PlanFigures, the host reads its figures after each plan before the first step.
     SamplerResult plan(SamplerQuery& query);
 
 protected:
+    /// Implements plan(): the query is valid (robot index, finite start).
     virtual SamplerResult doPlan(SamplerQuery& query) = 0;
 };
 
+/// A sampler ("waypoints", "prm", ...). Created once per process; const and thread-safe.
 class SamplerProvider : public Provider {
 public:
-    ProviderKind kind() const final { return ProviderKind::Sampler; }
+    ProviderKind kind() const final { return ProviderKind::Sampler; }  ///< Sampler
     /// Creates the sampler for `model` (which must outlive it) with validated `params`;
-    /// problems (a parameter naming a body the model lacks) go to `diag`, null then.
+    /// problems (a parameter naming a body the model lacks) go to `diag`, null then. Called
+    /// once per run (and per sampler of a sampler comparison).
     virtual std::unique_ptr<Sampler> create(const SceneModel& model, const ParamValues& params,
                                             Diagnostics& diag) const = 0;
 };
