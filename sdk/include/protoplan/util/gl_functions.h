@@ -15,7 +15,8 @@
 namespace protoplan::sdk {
 
 /// Pointers to the GL 3.3 core functions of protoplan/util/gl_functions.inc, named without the
-/// "gl" prefix (`gl.DrawArrays(...)`); null until load().
+/// "gl" prefix (`gl.DrawArrays(...)`); null until load(). A plain aggregate: one per GL
+/// context, owned by whoever owns the context; the pointers are valid while that context is.
 struct GlFunctions {
 #define PP_GL(ret, name, args) ret(APIENTRY* name) args = nullptr;
 #include "protoplan/util/gl_functions.inc"
@@ -23,7 +24,8 @@ struct GlFunctions {
 
     /// Resolves every function through `procAddress`, called with the full name ("glDrawArrays")
     /// and returning a function pointer or null, with the context current. False, with the first
-    /// name that did not resolve in `missing`, when one is missing.
+    /// name that did not resolve in `missing`, when one is missing (the functions before it are
+    /// then set, the rest still null).
     template <class ProcAddress>
     bool load(ProcAddress procAddress, std::string& missing) {
 #define PP_GL(ret, name, args)                                                   \

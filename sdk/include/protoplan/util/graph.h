@@ -3,7 +3,8 @@
 /// @file
 /// The roadmaps samplers build (milestones joined by straight edges) and shortest paths on
 /// them. One Roadmap for every sampler (prm, prm_contact, prm_random): one adjacency layout, one
-/// Dijkstra, one cache format.
+/// Dijkstra, one cache format. Header-only but for (de)serialisation. Node indices are not
+/// range-checked: an index out of range is undefined behaviour.
 
 #include "protoplan/geometry.h"
 
@@ -23,7 +24,8 @@ namespace protoplan::sdk {
 using Adjacency = std::vector<std::vector<std::pair<int, double>>>;
 
 /// Dijkstra: the nodes of a shortest path from `from` to `to`, both included, in order; empty
-/// when `to` cannot be reached. Ties go to the first path found in edge order (deterministic).
+/// when `to` cannot be reached ({from} when from == to). Ties go to the first path found in edge
+/// order (deterministic). Both indices must name nodes.
 inline std::vector<int> shortestPath(const Adjacency& edges, int from, int to) {
     const int n = int(edges.size());
     std::vector<double> dist(std::size_t(n), std::numeric_limits<double>::infinity());
@@ -54,7 +56,7 @@ inline std::vector<int> shortestPath(const Adjacency& edges, int from, int to) {
 /// An undirected roadmap: milestones (world frame, m) and edges stored at both ends with their
 /// length. Plain data; not thread-safe for writing.
 struct Roadmap {
-    std::vector<Vec3> nodes;
+    std::vector<Vec3> nodes;  ///< milestones, world frame, m, in the order they were added
     Adjacency edges;  ///< per node: (neighbour, length), in the order the edges were added
 
     /// Appends a milestone with no edges; returns its index.
@@ -63,7 +65,8 @@ struct Roadmap {
         edges.emplace_back();
         return int(nodes.size()) - 1;
     }
-    /// Joins nodes a and b by an edge of their distance; a repeated edge is ignored.
+    /// Joins nodes a and b (existing, a != b) by an edge of their distance, stored at both ends;
+    /// a repeated edge is ignored.
     void addEdge(int a, int b) {
         for (const auto& [n, l] : edges[std::size_t(a)])
             if (n == b) return;
@@ -79,10 +82,13 @@ struct Roadmap {
     }
     /// shortestPath() over this roadmap's edges.
     std::vector<int> shortestPath(int from, int to) const { return sdk::shortestPath(edges, from, to); }
-    /// As JSON text ({"format": "protoplan-roadmap", "version": 1, nodes, edges}), for caches.
+    /// As JSON text ({"format": "protoplan-roadmap", "version": 1, nodes: [[x, y, z], ...],
+    /// edges: [[a, b], ...] each once with a < b}, newline-terminated), for caches. Lengths are
+    /// not stored: deserialize() recomputes them.
     std::string serialize() const;
-    /// Back from serialize()'s text; nothing when the text is not a well-formed roadmap (a
-    /// node index out of range, another format).
+    /// Back from serialize()'s text; nothing when the text is not a well-formed roadmap (not
+    /// JSON, another format or version, a node index out of range, an edge from a node to
+    /// itself). Never throws.
     static std::optional<Roadmap> deserialize(const std::string& text);
 };
 

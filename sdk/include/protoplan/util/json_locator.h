@@ -21,14 +21,19 @@ struct SourcePos {
 /// Built once from the text; const methods are thread-safe.
 class JsonLocator {
 public:
+    /// Scans `text` (JSON that has parsed successfully; on other text the positions are a best
+    /// effort). Keeps a view of `text`, which must outlive the locator.
     explicit JsonLocator(std::string_view text);
     /// Position of the value at `pointer`; for an unknown pointer, that of its nearest
-    /// ancestor that exists.
+    /// ancestor that exists ({0, 0} when even the root is missing: an empty text). Keys are
+    /// taken as written, escapes not decoded: a pointer through a key written with escapes
+    /// finds the nearest ancestor.
     SourcePos value(const std::string& pointer) const;
     /// Position of the key naming the value at `pointer` (falls back to value()).
     SourcePos key(const std::string& pointer) const;
 
-    /// Line and column of a byte offset.
+    /// Line and column (1-based, column in bytes) of a byte offset; an offset past the end
+    /// gives the end.
     static SourcePos position(std::string_view text, std::size_t offset);
 
 private:

@@ -13,17 +13,22 @@
 
 namespace protoplan::sdk {
 
+/// An immutable hierarchy over one mesh's triangles (mesh frame, m). Queries go in and come
+/// out in the mesh frame: transform world points with the body's pose yourself (or use
+/// CollisionWorld::closestPoint, which does). An empty mesh is allowed: nothing is ever found.
 class MeshDistance {
 public:
     /// Builds the hierarchy over a copy of the mesh's triangles (the mesh need not outlive it).
     explicit MeshDistance(const Mesh& mesh);
 
+    /// The answer of closest().
     struct Closest {
         double distance = std::numeric_limits<double>::infinity();  ///< m; inf: nothing within the limit
         Vec3 point = Vec3::Zero();  ///< closest surface point, mesh frame
         int triangle = -1;  ///< -1: none found; else an index in the hierarchy's own (reordered) triangle order, not the mesh's
     };
-    /// Closest surface point to `p` (mesh frame), looking no farther than `maxDistance`.
+    /// Closest surface point to `p` (mesh frame), looking no farther than `maxDistance` (m; a
+    /// surface at that distance or beyond is not found).
     Closest closest(const Vec3& p, double maxDistance = std::numeric_limits<double>::infinity()) const;
 
     /// True when some triangle's bounding box overlaps `box` (mesh frame). Conservative: false
@@ -32,9 +37,11 @@ public:
     /// assembly-tree boxes, SPEC §2), O(log n) when the box is far from most triangles.
     bool overlapsAny(const Aabb& box) const;
 
-    /// The mesh's index of the hierarchy's triangle `i` (Closest::triangle).
+    /// The mesh's index of the hierarchy's triangle `i` (Closest::triangle; not range-checked).
     int originalTriangle(int i) const { return tris_[std::size_t(i)].index; }
+    /// The box of every triangle, mesh frame (empty for a mesh without triangles).
     const Aabb& bounds() const { return nodes_.front().box; }
+    /// Number of triangles (the mesh's).
     std::size_t triangleCount() const { return tris_.size(); }
 
 private:
