@@ -147,3 +147,6 @@ endif()
 add_test(NAME study_schema
   COMMAND ${PROTOPLAN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py
           ${PROJECT_SOURCE_DIR} $<TARGET_FILE:protoplan> ${PROTOPLAN_PLUGIN_OUTPUT_DIR})
+
+# Every public declaration of the SDK's headers has a doc comment (the script says what counts).
+add_test(NAME sdk_docs COMMAND ${PROTOPLAN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sdk/check_sdk_docs.py ${PROJECT_SOURCE_DIR}/sdk/include/protoplan)
