@@ -20,12 +20,13 @@
 
 namespace protoplan::sdk {
 
-/// Adjacency list: edges[u] holds (v, length) for every edge u -> v; lengths >= 0.
+/// Adjacency list: edges[u] holds (v, length) for every edge u -> v; lengths >= 0 (Dijkstra
+/// needs them so; not checked). An undirected edge is stored at both ends (Roadmap::addEdge).
 using Adjacency = std::vector<std::vector<std::pair<int, double>>>;
 
 /// Dijkstra: the nodes of a shortest path from `from` to `to`, both included, in order; empty
 /// when `to` cannot be reached ({from} when from == to). Ties go to the first path found in edge
-/// order (deterministic). Both indices must name nodes.
+/// order (deterministic). Both indices must name nodes. O(E log V); stops once `to` is settled.
 inline std::vector<int> shortestPath(const Adjacency& edges, int from, int to) {
     const int n = int(edges.size());
     std::vector<double> dist(std::size_t(n), std::numeric_limits<double>::infinity());
@@ -54,7 +55,9 @@ inline std::vector<int> shortestPath(const Adjacency& edges, int from, int to) {
 }
 
 /// An undirected roadmap: milestones (world frame, m) and edges stored at both ends with their
-/// length. Plain data; not thread-safe for writing.
+/// length. Plain data (copyable; `edges` is parallel to `nodes`); not thread-safe for writing,
+/// const use from several threads is fine. A sampler builds one per plan; sampler_prm also
+/// stores it in its on-disk cache entry (serialize()).
 struct Roadmap {
     std::vector<Vec3> nodes;  ///< milestones, world frame, m, in the order they were added
     Adjacency edges;  ///< per node: (neighbour, length), in the order the edges were added

@@ -18,7 +18,9 @@ namespace protoplan::sdk {
 /// CollisionWorld::closestPoint, which does). An empty mesh is allowed: nothing is ever found.
 class MeshDistance {
 public:
-    /// Builds the hierarchy over a copy of the mesh's triangles (the mesh need not outlive it).
+    /// Builds the hierarchy over a copy of the mesh's triangles (the mesh need not outlive it):
+    /// median splits on the longest axis of the triangles' centroids, leaves of at most four
+    /// triangles. O(n log n) time, O(n) memory; triangle indices must be valid.
     explicit MeshDistance(const Mesh& mesh);
 
     /// The answer of closest().
