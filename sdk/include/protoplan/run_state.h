@@ -10,7 +10,8 @@
 /// Who writes what: the host creates it (bodies at their initial poses, robots sized to the
 /// model, the Rng seeded), owns time, step, the obstacles' states, the guiding-path fields and
 /// the suspended pairs; the dynamics writes the robot bodies' states and q, qd, points; hard
-/// constraints correct the robot bodies' states during relaxation. Not thread-safe.
+/// constraints correct the robot bodies' states (and points) during relaxation and append the
+/// contacts they resolve. Not thread-safe.
 
 #include "protoplan/geometry.h"
 #include "protoplan/rng.h"
