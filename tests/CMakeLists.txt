@@ -91,7 +91,10 @@ add_executable(test_app
   app/test_cable.cpp
   app/test_deformable.cpp
   app/test_coverage.cpp
-  app/test_route_quality.cpp)
+  app/test_route_quality.cpp
+  app/test_truth.cpp
+  app/test_screw.cpp
+  app/test_soup_contacts.cpp)
 target_compile_definitions(test_app PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_app PRIVATE protoplan_host dynamics_articulated_core constraints_standard_core protoplan_sdk_testing GTest::gtest)
 target_sources(test_app PRIVATE app/qt_main.cpp)

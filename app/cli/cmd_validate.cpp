@@ -2,6 +2,7 @@
 #include "cli/options.h"
 
 #include "engine/components.h"
+#include "engine/engine.h"
 #include "plugins/plugin_registry.h"
 #include "study/study_document.h"
 #include "study/study_loader.h"
@@ -21,6 +22,14 @@ int cmdValidate(const QStringList& args) {
         // Components may refuse a model the format allows (a dynamics without a robot type).
         sdk::Diagnostics diag;
         auto components = createComponents(*study.model, registry, diag);
+        if (components) {
+            // Every check the run makes before its first step (start collisions, goals, budgets).
+            RunOptions ro = runOptionsOf(study.engine);
+            ro.checksOnly = true;
+            Engine engine(*study.model, *components, ro);
+            std::vector<std::string> log;
+            engine.prepare(diag, log);
+        }
         locateInStudy(path, diag);
         study.diagnostics.append(diag);
     }

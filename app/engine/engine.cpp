@@ -89,6 +89,9 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
         }
     state_.suspendedPairs = model_.initialContactPairs;
     if (!checkStart(model_, *c_.collision, state_, diag, log)) return false;
+    if (!checkGoals(model_, *c_.collision, state_, diag)) return false;
+    if (!checkSamplers(diag)) return false;
+    if (options_.checksOnly) return true;
     // Where the scene is: a body a million times its size away has diverged.
     sdk::Aabb scene;
     for (std::size_t i = 0; i < model_.bodies.size(); ++i)
@@ -109,6 +112,17 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
     c_.collision->update(state_.poses());
     metrics_.preparePairs();
     return true;
+}
+
+bool Engine::checkSamplers(sdk::Diagnostics& diag) {
+    const int before = diag.errorCount();
+    const sdk::NeverTerminate never;
+    for (std::size_t r = 0; r < model_.robots.size(); ++r) {
+        const auto& robot = model_.robots[r];
+        sdk::SamplerQuery q{model_, int(r), robot.reference(state_.bodies[robot.referenceBody].pose), *c_.collision, state_.rng, never};
+        if (std::string why = c_.sampler->check(q); !why.empty()) diag.error(model_.sampler.pointer, why);
+    }
+    return diag.errorCount() == before;
 }
 
 void Engine::syncDeformed() {

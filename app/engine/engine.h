@@ -34,8 +34,10 @@ class Engine {
 public:
     Engine(const sdk::SceneModel& model, RunComponents& components, const RunOptions& options);
 
-    /// Initial state, start-collision check and guiding paths. Bad input (a robot starting in
-    /// collision) goes to `diag`; a sampler that finds no path makes the run fail at once.
+    /// Initial state, the checks before the first step (start collisions, goals out of reach or
+    /// in collision, sampler budgets) and guiding paths. Bad input (a robot starting in
+    /// collision) goes to `diag`; a sampler that finds no path makes the run fail at once. With
+    /// RunOptions::checksOnly it stops after the checks (`protoplan validate`).
     bool prepare(sdk::Diagnostics& diag, std::vector<std::string>& log);
 
     /// Starts the run after prepare(): records the initial state and sets up the metrics.
@@ -58,6 +60,8 @@ public:
 
 private:
     void sampleObstacles(double time);
+    /// Every robot's query put to the sampler's check (budgets); errors at /components/sampler.
+    bool checkSamplers(sdk::Diagnostics& diag);
     void record(double residual = 0);
     void releaseInitialContacts();
     /// A robot body or point that is not finite after the dynamics step: the failure, else "".

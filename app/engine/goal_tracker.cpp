@@ -119,11 +119,17 @@ void GoalTracker::update(sdk::RunState& state, const sdk::RunState& previous, co
             rs.guide.milestones.back() = rs.goal.position;
         }
         const int last = int(rs.guide.milestones.size()) - 1;
+        const bool oriented = rs.guide.orientations.size() == rs.guide.milestones.size() && !rs.guide.orientations.empty();
+        auto at = [&](int k) {
+            return (pose.position - rs.guide.milestones[std::size_t(k)]).norm() < sim.milestoneTolerance &&
+                   (!oriented || sdk::angleBetween(pose.orientation, rs.guide.orientations[std::size_t(k)]) < sim.milestoneAngleTolerance);
+        };
         // A milestone is passed within the tolerance; a robot that reaches a later one (a
         // deformable body or a chain's tip cutting a bend of the path) has passed those before it.
+        // Not on a path of poses: one turn on, a screw's pose repeats.
         int reachedLater = -1;
-        for (int k = last; k > rs.milestone; --k)
-            if ((pose.position - rs.guide.milestones[k]).norm() < sim.milestoneTolerance) {
+        for (int k = last; k > rs.milestone && !oriented; --k)
+            if (at(k)) {
                 reachedLater = k;
                 break;
             }
@@ -132,7 +138,7 @@ void GoalTracker::update(sdk::RunState& state, const sdk::RunState& previous, co
             records_[r].best = std::numeric_limits<double>::infinity();
             records_[r].bestStep = state.step;
         }
-        while (rs.milestone < last && (pose.position - rs.guide.milestones[rs.milestone]).norm() < sim.milestoneTolerance) {
+        while (rs.milestone < last && at(rs.milestone)) {
             ++rs.milestone;
             records_[r].best = std::numeric_limits<double>::infinity();
             records_[r].bestStep = state.step;
@@ -165,7 +171,12 @@ void GoalTracker::update(sdk::RunState& state, const sdk::RunState& previous, co
         }
         rs.reached = within && state.time - rs.withinSince >= robot.goal.holdTime - 1e-12;
         auto& t = records_[r];
-        const double d = (pose.position - rs.target).norm();
+        // Progress towards the target; on a path of poses its angle counts as the arc it turns
+        // the reference body's farthest point through.
+        double d = (pose.position - rs.target).norm();
+        if (oriented)
+            d += model_.bodies[std::size_t(robot.referenceBody)].boundingRadius *
+                 sdk::angleBetween(pose.orientation, rs.guide.orientations[std::size_t(rs.milestone)]);
         if (d < t.best - sim.stuckProgress) {
             t.best = d;
             t.bestStep = state.step;

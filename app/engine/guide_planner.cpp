@@ -60,9 +60,16 @@ bool GuidePlanner::backtrack(sdk::RunState& state, GoalTracker& goals, int faili
         }
         sdk::GuidingPath path;
         path.milestones.push_back(back);
-        for (const auto& m : sr.path.milestones)
-            if ((m - path.milestones.back()).norm() > model_.simulation.milestoneTolerance) path.milestones.push_back(m);
-        if (path.milestones.size() < 2) path.milestones.push_back(rs.goal.position);
+        if (sr.path.oriented()) {
+            // A path of poses keeps every milestone: its orientations matter as much as its positions.
+            path.orientations.push_back(now.orientation);
+            path.milestones.insert(path.milestones.end(), sr.path.milestones.begin(), sr.path.milestones.end());
+            path.orientations.insert(path.orientations.end(), sr.path.orientations.begin(), sr.path.orientations.end());
+        } else {
+            for (const auto& m : sr.path.milestones)
+                if ((m - path.milestones.back()).norm() > model_.simulation.milestoneTolerance) path.milestones.push_back(m);
+            if (path.milestones.size() < 2) path.milestones.push_back(rs.goal.position);
+        }
         paths.emplace_back(int(r), std::move(path));
     }
     if (paths.empty()) return false;

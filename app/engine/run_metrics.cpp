@@ -6,6 +6,7 @@ namespace protoplan::app {
 
 void RunMetrics::preparePairs() {
     clearancePairs_.clear();
+    if (!world_.capabilities().distance) return;  // a backend without distance queries: no clearance metric
     // Clearance is to the surroundings: a robot's pairs with its own links are left out.
     for (const auto& p : model_.collisionPairs)
         if (model_.bodies[p.first].robot < 0 || model_.bodies[p.first].robot != model_.bodies[p.second].robot)

@@ -36,6 +36,9 @@ struct RunOptions {
     /// Check the recorded trajectory as `protoplan verify` does (beside the loop) and report a
     /// goal reached only when it passes; off only for auxiliary runs (the sampler comparison).
     bool verify = true;
+    /// prepare() makes the checks before the first step and stops there: no guiding path is
+    /// planned and nothing may run (`protoplan validate`).
+    bool checksOnly = false;
 };
 
 /// The run options a loaded study asks for (its backtracks, clearance interval and route

@@ -1,9 +1,10 @@
 #pragma once
 
-// The check a run makes before its first step, shared with `protoplan validate`: no robot may
+// The checks a run makes before its first step, shared with `protoplan validate`: no robot may
 // start in collision with anything it forms a collision pair with, except the pairs allowed to
-// start in contact (scene.allow_initial_contact). One error per robot and body it touches,
-// naming the robot's bodies in contact (a chain's links) and the ways out.
+// start in contact (scene.allow_initial_contact) — one error per robot and body it touches,
+// naming the robot's bodies in contact (a chain's links), how deep, whether one lies inside a
+// closed solid, and the ways out — and no goal may be unreachable on its face.
 
 #include "protoplan/collision.h"
 #include "protoplan/diagnostics.h"
@@ -20,5 +21,10 @@ namespace protoplan::app {
 /// the pair does start in contact). True when no robot starts in a forbidden collision.
 bool checkStart(const sdk::SceneModel& model, sdk::CollisionWorld& world, const sdk::RunState& state, sdk::Diagnostics& diag,
                 std::vector<std::string>& log);
+
+/// The goals a run cannot reach whatever it does: a rigid part's goal pose in collision (the body
+/// placed there, obstacles as at the start), a jointed robot's goal farther from its base than
+/// its links reach. Errors at /scene/robots/<r>/goal; the world is left at `state`'s poses.
+bool checkGoals(const sdk::SceneModel& model, sdk::CollisionWorld& world, const sdk::RunState& state, sdk::Diagnostics& diag);
 
 }  // namespace protoplan::app

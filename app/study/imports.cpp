@@ -59,6 +59,7 @@ std::shared_ptr<const sdk::Mesh> StudyImports::importMesh(const nlohmann::json& 
             diag_.error(ptr, owner + ": mesh file \"" + file + "\" could not be imported by " + importer);
         return nullptr;
     }
+    reportImport(r.diagnostics, ptr, owner, file, importer, "mesh");  // its warnings
     sdk::Mesh merged;
     for (const auto& b : r.scene.bodies) sdk::append(merged, sdk::transformed(b.mesh, b.pose));
     auto m = std::make_shared<const sdk::Mesh>(std::move(merged));

@@ -127,6 +127,8 @@ void readObstacle(StudyCompilation& c, const nlohmann::json& j, const std::strin
         param("mesh", ParamType::Object, "mesh file or {file, scale, up_axis}"),
         param("pose", ParamType::Object, "pose at t = 0").withDefault(nlohmann::json::object()),
         param("solid", ParamType::Bool, "false: permeable, never collides").withDefault(true),
+        param("hollow", ParamType::Bool, "a closed mesh whose inside is free space (a vessel, a room): only its surface counts, "
+                                         "a body wholly inside it is not in collision with it").withDefault(false),
         param("motion", ParamType::Object, "motion script").optional(),
         param("color", ParamType::Vec3, "linear RGB in [0, 1]").optional(),
         param("material", ParamType::Object, "{specular, shininess, opacity} for pictures").optional(),
@@ -147,6 +149,7 @@ void readObstacle(StudyCompilation& c, const nlohmann::json& j, const std::strin
     body.mesh = c.imports.importMesh(j["mesh"], childPointer(ptr, "mesh"), owner, body.meshFile);
     body.initialPose = sdk::parsePose(v.get("pose"), childPointer(ptr, "pose"), owner + " pose", {}, c.diag);
     body.solid = v.getBool("solid");
+    body.hollow = v.getBool("hollow");
     if (v.has("motion")) body.motion = readMotion(c, v.get("motion"), childPointer(ptr, "motion"));
     body.color = sdk::colorFrom(v, ptr, body.motion.isStatic() ? sdk::kObstacleColor : sdk::kMovingObstacleColor, c.diag);
     sdk::applyMaterial(v, ptr, body, c.diag);

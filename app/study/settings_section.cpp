@@ -47,6 +47,8 @@ void readSimulation(StudyCompilation& c, const nlohmann::json& j) {
         param("stuck_steps", ParamType::Int, "the same as a number of steps (instead of stuck_time)").optional().range(1, 1e10),
         param("stuck_progress", ParamType::Double, "improvement that counts as progress").withDefault(1e-4).atLeast(0).inUnit("m"),
         param("milestone_tolerance", ParamType::Double, "distance at which a waypoint counts as passed").withDefault(2e-3).above(0).inUnit("m"),
+        param("milestone_angle_tolerance_deg", ParamType::Double, "on a guiding path of poses (a screw): the angle within which a "
+                                                                  "milestone's orientation counts as reached").withDefault(3.0).above(0).range(0, 180).inUnit("deg"),
         param("record_every", ParamType::Int, "steps between recorded states").withDefault(1).range(1, 1e9),
         param("max_backtracks", ParamType::Int, "failures answered by backing up to the last valid milestone and planning "
                                                 "a new path from there (SPEC 4)").withDefault(0).range(0, 1000)};
@@ -65,6 +67,7 @@ void readSimulation(StudyCompilation& c, const nlohmann::json& j) {
                                         : std::int64_t(std::ceil((v.has("stuck_time") ? v.getDouble("stuck_time") : 2.0) / s.timeStep - 1e-9));
     s.stuckProgress = v.getDouble("stuck_progress");
     s.milestoneTolerance = v.getDouble("milestone_tolerance");
+    s.milestoneAngleTolerance = v.getDouble("milestone_angle_tolerance_deg") * M_PI / 180;
     s.recordEvery = v.getInt("record_every");
     c.engine.maxBacktracks = int(v.getInt("max_backtracks"));
 }

@@ -357,7 +357,7 @@ private:
             const int inner = pass == 0 ? a : b;
             const int outer = pass == 0 ? b : a;
             const auto& ob = model().bodies[outer];
-            if (!ob.closed) continue;
+            if (!ob.closed || ob.hollow) continue;  // a hollow body's inside is free space
             const fcl::AABBd& bi = objects_[inner]->getAABB();
             const fcl::AABBd& bo = objects_[outer]->getAABB();
             if (!bo.contain(bi)) continue;

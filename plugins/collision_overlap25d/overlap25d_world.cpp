@@ -690,7 +690,7 @@ private:
         for (int pass = 0; pass < 2; ++pass) {
             const int inner = pass == 0 ? a : b;
             const int outer = pass == 0 ? b : a;
-            if (!model().bodies[outer].closed) continue;
+            if (!model().bodies[outer].closed || model().bodies[outer].hollow) continue;  // a hollow body's inside is free space
             const BodyData& in = bodies_[inner];
             const BodyData& out = bodies_[outer];
             const Vec3 v = in.pose.transformPoint(in.mesh.vertices.front());

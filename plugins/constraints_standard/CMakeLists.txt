@@ -6,6 +6,7 @@ protoplan_add_plugin(constraints_standard
           distance_field.h distance_field.cpp
           surface_repulsion.h surface_repulsion.cpp
           path_following.h path_following.cpp
+          pose_following.h pose_following.cpp
           joint_attraction.h joint_attraction.cpp
           joint_limits.h joint_limits.cpp
           aim.h aim.cpp
@@ -16,7 +17,7 @@ protoplan_add_plugin(constraints_standard
             constraint:point_planar_angle constraint:joints constraint:surface_repulsion
             constraint:path_following constraint:joint_attraction
             constraint:joint_limits constraint:aim constraint:torsion_springs
-            constraint:cable_guidance
+            constraint:cable_guidance constraint:pose_following
   PROVIDER_CLASSES protoplan::plugins::constraints_standard::GoalAttractionProvider
                    protoplan::plugins::constraints_standard::NonPenetrationProvider
                    protoplan::plugins::constraints_standard::PointDistanceProvider
@@ -29,6 +30,7 @@ protoplan_add_plugin(constraints_standard
                    protoplan::plugins::constraints_standard::AimProvider
                    protoplan::plugins::constraints_standard::TorsionSpringsProvider
                    protoplan::plugins::constraints_standard::CableGuidanceProvider
+                   protoplan::plugins::constraints_standard::PoseFollowingProvider
   PROVIDER_HEADERS goal_attraction.h non_penetration.h point_constraints.h surface_repulsion.h
                    path_following.h joint_attraction.h joint_limits.h aim.h torsion_springs.h
-                   cable_guidance.h)
+                   cable_guidance.h pose_following.h)

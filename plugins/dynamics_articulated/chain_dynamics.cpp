@@ -349,6 +349,7 @@ void ChainDynamics::selectJoints(ChainRobot& c) {
 }
 
 void ChainDynamics::findContacts(ChainRobot& c, const sdk::RunState& state, double h, double extra) {
+    c.sideNext.clear();
     const Eigen::Isometry3d base = toIso(c.base);
     const Eigen::Matrix3d Rt = base.linear().transpose();
     reach_.resize(std::size_t(c.links()));
@@ -372,12 +373,28 @@ void ChainDynamics::findContacts(ChainRobot& c, const sdk::RunState& state, doub
                 world().closestPoint({ob.body, os.pose, p, reach}, cl);
                 if (!std::isfinite(cl.distance) || cl.distance < 1e-12) continue;
                 const sdk::Vec3& surface = cl.point;
+                // The side of the surface the point is on, kept from step to step (obstacle frame):
+                // a point whose nearest-surface direction has turned against the side it was last
+                // on has gone through the surface (a triangle soup has no inside to tell it), and is
+                // pushed back out the side it came from, as deep as it went.
+                sdk::Vec3 out = (p - surface) / cl.distance;
+                double gap = cl.distance - c.shell[i];
+                const std::uint64_t key = (std::uint64_t(i) << 32) | (std::uint64_t(k) << 8) | std::uint64_t(s);
+                const sdk::Vec3 local = os.pose.orientation.conjugate() * out;
+                if (const auto was = c.side.find(key); was != c.side.end() && local.dot(was->second) < 0) {
+                    out = os.pose.orientation * was->second;
+                    gap = -cl.distance - c.shell[i];
+                    c.sideNext[key] = was->second;
+                    ++crossings_;
+                } else {
+                    c.sideNext[key] = local;
+                }
                 ContactPoint cp;
                 cp.link = i;
                 cp.obstacle = ob.body;
-                cp.normal = Rt * ((p - surface) / cl.distance);
+                cp.normal = Rt * out;
                 cp.lever = Rt * (p - a) - c.shell[i] * cp.normal;  // the shell's point nearest the surface
-                cp.gap = cl.distance - c.shell[i];
+                cp.gap = gap;
                 cp.target = cp.gap >= 0 ? -cp.gap / h : -o_.pushOut * cp.gap / h;
                 cp.worldPoint = surface;
                 const sdk::Vec3 com = os.pose.transformPoint(body.centerOfMass);
@@ -386,6 +403,7 @@ void ChainDynamics::findContacts(ChainRobot& c, const sdk::RunState& state, doub
             }
         }
     }
+    std::swap(c.side, c.sideNext);  // sides of the points near a surface now; the others are forgotten
 }
 
 void ChainDynamics::penaltyForces(ChainRobot& c) {

@@ -66,6 +66,7 @@
 #include "protoplan/util/mesh_query.h"
 
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 namespace protoplan::plugins::dynamics_articulated {
@@ -97,6 +98,9 @@ struct ChainDynamicsOptions {
 /// One chain robot's model and scratch.
 struct ChainRobot {
     int robot = -1;
+    /// Per (link, obstacle, sample) near a surface: the side of it the sample was last on,
+    /// obstacle frame (findContacts keeps contacts on it); and the next step's, being built.
+    std::unordered_map<std::uint64_t, sdk::Vec3> side, sideNext;
     std::vector<int> bodies;  ///< link i's body
     std::vector<int> joints;  ///< SceneModel joint of dof j (= of link j, or of link j+1 with a free base)
     sdk::Pose base;           ///< world pose of the model frame (joint 0's origin; a free head's starting pose)
@@ -212,6 +216,7 @@ private:
     };
     std::vector<JointLimit> limits_;
     std::vector<double> reach_;  ///< per link: contact search distance from its axis, m
+    std::int64_t crossings_ = 0;  ///< contact samples found on the far side of a surface and kept on theirs
     std::vector<sdk::Contact> reported_;
     double tForces_ = 0, tSelect_ = 0, tAccel_ = 0, tDetect_ = 0, tSolve_ = 0, tIntegrate_ = 0;
 };

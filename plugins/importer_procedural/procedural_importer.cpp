@@ -1,11 +1,13 @@
 #include "procedural_importer.h"
 
 #include "shapes.h"
+#include "thread.h"
 
 #include "protoplan/util/io.h"
 #include "protoplan/util/json_locator.h"
 #include "protoplan/util/pose_params.h"
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 
@@ -33,6 +35,19 @@ const std::map<std::string, std::vector<sdk::ParamSpec>>& kinds() {
           param("hole_radius", ParamType::Double, "m").above(0),
           param("hole_center", ParamType::Array, "[x, y] in the plate, m").withDefault({0, 0}),
           param("segments", ParamType::Int, "sides of the hole").withDefault(32).range(3, 4096)}},
+        {"threaded_rod",
+         {param("diameter", ParamType::Double, "nominal (major) diameter d, ISO 68-1 basic profile").above(0).inUnit("m"),
+          param("pitch", ParamType::Double, "P").above(0).inUnit("m"), param("length", ParamType::Double, "from z = 0 along +z").above(0).inUnit("m"),
+          param("play", ParamType::Double, "radial clearance to the matching nut (the rod takes half); negative: an interference fit")
+              .withDefault(1e-4).range(-1e-3, 1e-2).inUnit("m"),
+          param("segments", ParamType::Int, "meridians per turn").withDefault(32).range(6, 1024)}},
+        {"threaded_nut",
+         {param("diameter", ParamType::Double, "nominal (major) diameter d of the thread").above(0).inUnit("m"),
+          param("pitch", ParamType::Double, "P").above(0).inUnit("m"), param("length", ParamType::Double, "from z = 0 along +z").above(0).inUnit("m"),
+          param("play", ParamType::Double, "radial clearance to the matching rod (the nut takes half); negative: an interference fit")
+              .withDefault(1e-4).range(-1e-3, 1e-2).inUnit("m"),
+          param("outer_radius", ParamType::Double, "of the nut's round outside").above(0).inUnit("m"),
+          param("segments", ParamType::Int, "meridians per turn").withDefault(32).range(6, 1024)}},
         {"sphere",
          {param("radius", ParamType::Double, "m").above(0),
           param("subdivisions", ParamType::Int, "icosahedron subdivisions").withDefault(2).range(0, 6)}}};
@@ -57,6 +72,20 @@ std::optional<sdk::Mesh> part(const std::string& kind, const sdk::ParamValues& v
         return cylinder(v.getDouble("radius"), v.getDouble("height"), int(v.getInt("segments")), int(v.getInt("rings")));
     if (kind == "hex_prism") return hexPrism(v.getDouble("across_flats"), v.getDouble("height"));
     if (kind == "sphere") return sphere(v.getDouble("radius"), int(v.getInt("subdivisions")));
+    if (kind == "threaded_rod" || kind == "threaded_nut") {
+        ThreadSpec t{v.getDouble("diameter"), v.getDouble("pitch"), v.getDouble("length"), v.getDouble("play"), int(v.getInt("segments"))};
+        const double depth = 5.0 / 8.0 * std::sqrt(3.0) / 2 * t.pitch;
+        if (t.diameter / 2 - depth - t.play <= 0) {
+            diag.error(ptr + "/pitch", kind + ": the thread is deeper than the rod's radius (the minor diameter d - 1.0825 P must be positive)");
+            return std::nullopt;
+        }
+        if (kind == "threaded_rod") return threadedRod(t);
+        if (v.getDouble("outer_radius") <= t.diameter / 2 + t.play) {
+            diag.error(ptr + "/outer_radius", "threaded_nut: outer_radius must exceed the thread's major radius d / 2 + play");
+            return std::nullopt;
+        }
+        return threadedNut(t, v.getDouble("outer_radius"));
+    }
     if (kind == "tube") {
         if (v.getDouble("inner_radius") >= v.getDouble("outer_radius")) {
             diag.error(ptr + "/inner_radius", "tube: inner_radius must be smaller than outer_radius");
@@ -171,7 +200,7 @@ sdk::ProviderInfo ProceduralImporterProvider::info() const {
     sdk::ProviderInfo i;
     i.name = "procedural";
     i.version = PROTOPLAN_PLUGIN_VERSION;
-    i.summary = "closed meshes from *.shape.json part lists: box, cylinder, tube, hex_prism, plate_with_hole, sphere";
+    i.summary = "closed meshes from *.shape.json part lists: box, cylinder, tube, hex_prism, plate_with_hole, sphere, threaded_rod, threaded_nut";
     i.capabilities = {"shape.json"};
     return i;
 }

@@ -23,7 +23,9 @@ std::vector<sdk::ParamSpec> entrySpecs() {
         param("mesh", ParamType::Object, "mesh file or {file, scale, up_axis}"),
         param("start", ParamType::Object, "start pose").withDefault(nlohmann::json::object()),
         param("goal", ParamType::Object, "goal position (and orientation) with tolerances"),
-        param("waypoints", ParamType::Vec3List, "user waypoints of the mesh-frame origin, m").withDefault(nlohmann::json::array()),
+        param("waypoints", ParamType::Array, "user waypoints of the mesh-frame origin: [x, y, z] (m), or {position, turn: {axis, "
+                                             "angle_deg}} to turn on the way there (the angle may exceed 180: a screw)")
+            .withDefault(nlohmann::json::array()),
         param("density", ParamType::Double, "for mass properties from a closed mesh").withDefault(1000.0).above(0).inUnit("kg/m^3"),
         param("mass", ParamType::Double, "overrides the mass from density").optional().above(0).inUnit("kg"),
         param("inertia", ParamType::Array, "[ixx, iyy, izz(, ixy, ixz, iyz)] about the centre of mass").optional(),
@@ -32,6 +34,50 @@ std::vector<sdk::ParamSpec> entrySpecs() {
                                             "model and material)").withDefault(nlohmann::json::object())};
     for (auto& s : sdk::appearanceSpecs()) specs.push_back(s);
     return specs;
+}
+
+// Waypoints: positions, or positions with a turn of the reference frame on the way there.
+void readWaypoints(const nlohmann::json& list, const std::string& ptr, const std::string& owner, sdk::Robot& robot,
+                   sdk::Diagnostics& diag) {
+    bool turns = false;
+    for (const auto& w : list) turns |= w.is_object();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const auto& w = list[i];
+        const std::string wp = childPointer(ptr, i);
+        if (const auto p = sdk::vec3FromJson(w)) {
+            robot.waypoints.push_back(*p);
+            if (turns) robot.waypointTurns.push_back({});
+            continue;
+        }
+        if (!w.is_object()) {
+            diag.error(wp, owner + ": a waypoint is [x, y, z] or {\"position\": [x, y, z], \"turn\": {\"axis\": [x, y, z], \"angle_deg\": a}}, got " + w.dump());
+            continue;
+        }
+        const int before = diag.errorCount();
+        const sdk::ParamValues v = sdk::resolveParams(
+            {param("position", ParamType::Vec3, "where the reference point goes, m"),
+             param("turn", ParamType::Object, "{axis: [x, y, z] world, angle_deg}: the turn on the way there, from the last waypoint's "
+                                              "orientation (the start's for the first); the angle may exceed 180")
+                 .optional()},
+            w, wp, {}, nullptr, owner + " waypoint", diag);
+        if (diag.errorCount() != before) continue;
+        sdk::Robot::Turn turn;
+        if (v.has("turn")) {
+            const sdk::ParamValues t = sdk::resolveParams(
+                {param("axis", ParamType::Vec3, "turn axis, world frame"), param("angle_deg", ParamType::Double, "signed, about the axis (right hand)").inUnit("deg")},
+                v.get("turn"), childPointer(wp, "turn"), {}, nullptr, owner + " waypoint turn", diag);
+            if (diag.errorCount() != before) continue;
+            turn.axis = t.getVec3("axis");
+            if (turn.axis.norm() < 1e-12) {
+                diag.error(childPointer(childPointer(wp, "turn"), "axis"), owner + ": a turn's axis is a non-zero direction");
+                continue;
+            }
+            turn.axis.normalize();
+            turn.angle = t.getDouble("angle_deg") * M_PI / 180;
+        }
+        robot.waypoints.push_back(v.getVec3("position"));
+        robot.waypointTurns.push_back(turn);
+    }
 }
 
 }  // namespace
@@ -147,7 +193,7 @@ std::optional<sdk::RobotBuild> MeshRobotBuilder::doBuild(const sdk::RobotBuildRe
         robot.goal.positionTolerance = gv.getDouble("tolerance");
         robot.goal.orientationTolerance = gv.getDouble("orientation_tolerance");
     }
-    robot.waypoints = v.getVec3List("waypoints");
+    readWaypoints(v.get("waypoints"), childPointer(ptr, "waypoints"), owner, robot, diag);
     if (!body.mesh) return std::nullopt;
     body.closed = sdk::isClosed(*body.mesh);
     body.initialPose = robot.start;

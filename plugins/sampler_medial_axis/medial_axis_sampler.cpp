@@ -51,6 +51,37 @@ std::vector<int> obstaclesOf(const sdk::SceneModel& model, const sdk::Robot& rob
 
 }  // namespace
 
+std::string MedialAxisSampler::voxelBox(const sdk::Aabb& obstacleBounds, const sdk::Vec3& start, const sdk::Vec3& goal, sdk::Aabb& box,
+                                        double& voxel, bool& given) const {
+    box = o_.bounds;
+    voxel = o_.voxelSize;
+    given = !box.empty();
+    if (!given) {
+        box = obstacleBounds;
+        box.extend(start);
+        box.extend(goal);
+    }
+    if (voxel <= 0) voxel = box.extents().maxCoeff() / 100;
+    if (!(voxel > 0)) return "the box to voxelise has no extent (no obstacles and start = goal); give voxel_size";
+    if (!given) box = box.grown(2 * voxel);
+    const double count = VoxelGrid::countFor(box, voxel);
+    if (count > double(o_.maxVoxels))
+        return "a voxel grid of " + num(count) + " voxels (voxel_size " + num(voxel) + " m over the box " + boxText(box) +
+               ") exceeds max_voxels " + std::to_string(o_.maxVoxels) + "; raise voxel_size or max_voxels, or give smaller bounds";
+    return {};
+}
+
+std::string MedialAxisSampler::doCheck(sdk::SamplerQuery& q) {
+    const auto& robot = model_.robots[std::size_t(q.robot)];
+    sdk::Aabb bounds;
+    for (int i : obstaclesOf(model_, robot)) bounds.extend(sdk::worldBounds(*model_.bodies[std::size_t(i)].mesh, model_.bodies[std::size_t(i)].initialPose));
+    sdk::Aabb box;
+    double voxel = 0;
+    bool given = false;
+    const std::string why = voxelBox(bounds, q.start.position, robot.goal.position, box, voxel, given);
+    return why.empty() ? why : "sampler \"medial_axis\": " + why;
+}
+
 sdk::SamplerResult MedialAxisSampler::doPlan(sdk::SamplerQuery& q) {
     run_ = {};
     sdk::SamplerResult result;
@@ -61,25 +92,11 @@ sdk::SamplerResult MedialAxisSampler::doPlan(sdk::SamplerQuery& q) {
     for (int i : bodies) obstacles.add(q.collision, i, model_.bodies[std::size_t(i)].initialPose);
 
     // The box and the voxel size.
-    sdk::Aabb box = o_.bounds;
-    double voxel = o_.voxelSize;
-    const bool given = !box.empty();
-    if (!given) {
-        box = obstacles.bounds();
-        box.extend(start);
-        box.extend(goal);
-    }
-    if (voxel <= 0) voxel = box.extents().maxCoeff() / 100;
-    if (!(voxel > 0)) {
-        result.message = "the box to voxelise has no extent (no obstacles and start = goal); give voxel_size";
-        return result;
-    }
-    if (!given) box = box.grown(2 * voxel);
-    const double count = VoxelGrid::countFor(box, voxel);
-    if (count > double(o_.maxVoxels)) {
-        result.message = "a voxel grid of " + num(count) + " voxels (voxel_size " + num(voxel) + " m over the box " +
-                         boxText(box) + ") exceeds max_voxels " + std::to_string(o_.maxVoxels) +
-                         "; raise voxel_size or max_voxels, or give smaller bounds";
+    sdk::Aabb box;
+    double voxel = 0;
+    bool given = false;
+    if (std::string why = voxelBox(obstacles.bounds(), start, goal, box, voxel, given); !why.empty()) {
+        result.message = why;
         return result;
     }
 

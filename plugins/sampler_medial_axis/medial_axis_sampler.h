@@ -45,11 +45,17 @@ public:
     MedialAxisSampler(const sdk::SceneModel& model, const MedialAxisOptions& o) : model_(model), o_(o) {}
 protected:
     sdk::SamplerResult doPlan(sdk::SamplerQuery& query) override;
+    /// The voxel budget (max_voxels) against the box the plan would voxelise.
+    std::string doCheck(sdk::SamplerQuery& query) override;
 
 public:
     const MedialAxisRun& lastRun() const { return run_; }
 
 private:
+    /// The box and voxel size a plan voxelises (the given bounds, or the obstacles' with start and
+    /// goal, grown by two voxels); the reason when the voxel budget refuses it.
+    std::string voxelBox(const sdk::Aabb& obstacleBounds, const sdk::Vec3& start, const sdk::Vec3& goal, sdk::Aabb& box,
+                         double& voxel, bool& given) const;
     const sdk::SceneModel& model_;
     MedialAxisOptions o_;
     MedialAxisRun run_;

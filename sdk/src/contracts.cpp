@@ -75,6 +75,14 @@ SolverResult Solver::relax(SolverContext& ctx) {
     return r;
 }
 
+std::string Sampler::check(SamplerQuery& query) {
+    if (query.robot < 0 || query.robot >= int(query.model.robots.size()))
+        throw std::logic_error("Sampler::check: no robot " + std::to_string(query.robot) + " in a model of " +
+                               std::to_string(query.model.robots.size()));
+    if (!finite(query.start)) throw std::logic_error("Sampler::check: the start pose is not finite");
+    return doCheck(query);
+}
+
 SamplerResult Sampler::plan(SamplerQuery& query) {
     if (query.robot < 0 || query.robot >= int(query.model.robots.size()))
         throw std::logic_error("Sampler::plan: no robot " + std::to_string(query.robot) + " in a model of " +
@@ -86,6 +94,11 @@ SamplerResult Sampler::plan(SamplerQuery& query) {
         for (std::size_t i = 0; i < r.path.milestones.size(); ++i)
             if (!r.path.milestones[i].allFinite())
                 throw std::logic_error("Sampler::plan: milestone " + std::to_string(i) + " of the path is not finite");
+        if (!r.path.orientations.empty() && r.path.orientations.size() != r.path.milestones.size())
+            throw std::logic_error("Sampler::plan: a path of poses needs one orientation per milestone");
+        for (auto& q : r.path.orientations)
+            if (!q.coeffs().allFinite() || std::abs(q.norm() - 1) > 1e-6)
+                throw std::logic_error("Sampler::plan: an orientation of the path is not a unit quaternion");
     }
     return r;
 }
@@ -123,8 +136,8 @@ std::optional<RobotBuild> RobotBuilderProvider::build(const RobotBuildRequest& r
         const Joint& j = b.joints[k];
         if (j.child < request.firstBody || j.child >= request.firstBody + n || j.parent >= request.firstBody + n ||
             j.parent < -1 || j.parent == j.child)
-            throw std::logic_error(who + "joint \"" + j.name + "\" must join one of the robot's bodies (child) to an earlier body "
-                                         "or the world (parent -1)");
+            throw std::logic_error(who + "joint \"" + j.name + "\" must join one of the robot's bodies (child) to another of its "
+                                         "bodies, a body built before it, or the world (parent -1)");
     }
     if (b.robot.properties.freeBase && b.robot.joints.size() + 1 != b.robot.bodies.size() && b.robot.properties.reducedCoordinates)
         throw std::logic_error(who + "a free-base robot in reduced coordinates has one joint fewer than bodies");

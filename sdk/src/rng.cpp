@@ -1,5 +1,7 @@
 #include "protoplan/rng.h"
 
+#include <stdexcept>
+
 #include <cmath>
 
 namespace protoplan::sdk {
@@ -35,6 +37,7 @@ std::uint64_t Rng::next() {
 double Rng::uniform() { return double(next() >> 11) * 0x1.0p-53; }
 
 std::uint64_t Rng::below(std::uint64_t n) {
+    if (n == 0) throw std::logic_error("Rng::below(0): no integer in [0, 0)");
     const std::uint64_t limit = ~std::uint64_t(0) - (~std::uint64_t(0) % n);
     std::uint64_t x;
     do x = next();

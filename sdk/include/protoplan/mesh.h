@@ -37,8 +37,8 @@ struct Mesh {
 struct MassProperties {
     double volume = 0;       ///< m^3, positive for outward-oriented meshes
     double mass = 0;         ///< kg
-    Vec3 centerOfMass;       ///< in the mesh frame, m
-    Mat3 inertia;            ///< about the centre of mass, mesh-frame axes, kg m^2
+    Vec3 centerOfMass = Vec3::Zero();  ///< in the mesh frame, m
+    Mat3 inertia = Mat3::Zero();       ///< about the centre of mass, mesh-frame axes, kg m^2
 };
 
 /// Bounding box of the vertices in the mesh frame (every vertex, used by a triangle or not);
@@ -58,7 +58,7 @@ bool isClosed(const Mesh& mesh);
 /// What keeps a mesh from bounding a volume, for messages: counts and one place of each defect
 /// (the same tests as isClosed(), on the welded mesh).
 struct SurfaceReport {
-    std::size_t triangles = 0;
+    std::size_t triangles = 0;  ///< in the mesh as given
     /// Edges of the welded mesh used by one triangle only and not covered by collinear edges
     /// running the other way (holes).
     std::size_t boundaryEdges = 0;

@@ -35,7 +35,7 @@ public:
     /// Uniform in [lo, hi) (lo > hi gives (hi, lo]; lo == hi gives lo).
     double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
     /// Uniform integer in [0, n), n > 0, without modulo bias (draws again when a value falls in
-    /// the biased tail). n == 0 is not checked and divides by zero.
+    /// the biased tail). Throws std::logic_error for n == 0.
     std::uint64_t below(std::uint64_t n);
     /// Standard normal deviate (Marsaglia polar method; one deviate per call, the pair's second
     /// is discarded).

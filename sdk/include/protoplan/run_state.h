@@ -53,6 +53,12 @@ struct Contact {
 /// Produced by a Sampler (SamplerResult::path); the host keeps it in RobotState::guide.
 struct GuidingPath {
     std::vector<Vec3> milestones;  ///< world frame, m, in the order they are followed
+    /// Empty, or one orientation per milestone (of the reference frame, world): a path of poses,
+    /// such as a screw motion. A milestone then counts as passed only when the reference frame
+    /// is also within simulation.milestone_angle_tolerance of its orientation, and milestones
+    /// are passed in order only (a later one with the same pose one turn on is not the same).
+    std::vector<Quat> orientations;
+    bool oriented() const { return !orientations.empty(); }
 };
 
 /// Per-robot state. `q` / `qd` are generalised coordinates owned by the dynamics provider

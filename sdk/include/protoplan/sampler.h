@@ -61,10 +61,20 @@ public:
     /// `message` (or, when backtracking, the failure stands). If the sampler also derives from
     /// PlanFigures, the host reads its figures after each plan before the first step.
     SamplerResult plan(SamplerQuery& query);
+    /// What would keep plan() from even starting on `query` — a budget exceeded (too many voxels
+    /// or samples), a box that cannot hold the path — in one line naming the parameter that
+    /// would fix it; empty when nothing does. Cheap (no planning): `protoplan validate` and the
+    /// run's preparation ask it. Checks the query as plan() does.
+    std::string check(SamplerQuery& query);
 
 protected:
     /// Implements plan(): the query is valid (robot index, finite start).
     virtual SamplerResult doPlan(SamplerQuery& query) = 0;
+    /// Implements check(); the default finds nothing.
+    virtual std::string doCheck(SamplerQuery& query) {
+        (void)query;
+        return {};
+    }
 };
 
 /// A sampler ("waypoints", "prm", ...). Created once per process; const and thread-safe.

@@ -111,6 +111,9 @@ struct Body {
     /// Mesh-frame pose in the world at t = 0 (a robot body: in its start configuration).
     Pose initialPose;
     bool solid = true;  ///< false: permeable, never in a collision pair
+    /// A closed mesh whose inside is free space (a vessel, a room): only its surface counts, so a
+    /// body wholly inside it is not in collision with it (obstacle.hollow). Solid by default.
+    bool hollow = false;
     double mass = 1;    ///< kg; 0 for obstacles (kinematic)
     /// Mesh frame, m; for an obstacle the volume centroid (closed mesh) or the box centre.
     Vec3 centerOfMass = Vec3::Zero();
@@ -243,6 +246,14 @@ struct Robot {
     Pose start;
     Goal goal;  ///< where it should get to
     std::vector<Vec3> waypoints;  ///< user waypoints for the reference body, world frame
+    /// Empty, or one per waypoint: the turn of the reference frame from the previous waypoint
+    /// (the start for the first) to this one — about `axis` (world, unit) by `angle` rad, which
+    /// may exceed pi (a screw winds several turns); a zero axis keeps the orientation.
+    struct Turn {
+        Vec3 axis = Vec3::Zero();
+        double angle = 0;
+    };
+    std::vector<Turn> waypointTurns;
     /// Settings of its kind for its dynamics, as its builder writes them (a chain's link count
     /// and free base, a deformable robot's model and material); read by the dynamics provider.
     nlohmann::json options = nlohmann::json::object();
@@ -276,6 +287,9 @@ struct SimulationSettings {
     double stuckProgress = 1e-4;  ///< m
     /// A waypoint counts as passed when the reference body is within this distance, m.
     double milestoneTolerance = 2e-3;
+    /// ... and, on a guiding path of poses (GuidingPath::orientations), within this angle of its
+    /// orientation, rad.
+    double milestoneAngleTolerance = 0.05;
     /// Steps between recorded trajectory states (1 = every step).
     std::int64_t recordEvery = 1;
 };

@@ -50,7 +50,8 @@ void JsonLocator::scanValue(const std::string& pointer) {
             }
             const std::size_t keyStart = i_;
             scanString();
-            // Keys rarely contain escapes; decode the common ones well enough for pointers.
+            // The key as written (escapes are not decoded): a key with escapes is found at its
+            // nearest ancestor's place, which is good enough for a message.
             std::string key(text_.substr(keyStart + 1, i_ - keyStart - 2));
             const std::string child = sdk::childPointer(pointer, key);
             keys_[child] = keyStart;

@@ -33,6 +33,7 @@ public:
     /// surface at that distance or beyond is not found).
     Closest closest(const Vec3& p, double maxDistance = std::numeric_limits<double>::infinity()) const;
 
+    /// The nearest surface point to a segment, and the segment's point nearest it.
     struct SegmentClosest {
         double distance = std::numeric_limits<double>::infinity();  ///< m; inf: nothing within the limit
         Vec3 onSegment = Vec3::Zero();  ///< the segment's point of the closest pair, mesh frame
