@@ -13,14 +13,22 @@
 /// tolerances come from the geometry (the icosphere's facet sagitta) and from floating point,
 /// not from what a particular backend happens to return. Backends that declare Conservative
 /// accuracy may over-report contacts and are exempt from the "separate" cases; every backend
-/// must report every real contact.
+/// must report every real contact. A case a backend's declared capabilities put out of reach
+/// (containment without the containment test, distances without distance support) is skipped
+/// with the reason, never passed silently; an exact backend must declare containment. Refused
+/// calls must throw the documented type with a message that says what was refused. A backend
+/// that refuses to build a world for a case fails that case (with its diagnostics), it does not
+/// crash the suite.
 
 #include "protoplan/collision.h"
 #include "protoplan/mesh.h"
+#include "protoplan/testing/conformance_support.h"
 #include "protoplan/testing/scene_builders.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <set>
@@ -28,6 +36,8 @@
 
 namespace protoplan::testing {
 
+/// One backend to test: a name for the test names, a factory for its provider, and the
+/// parameters (as a study would give them) its worlds are built with.
 struct CollisionBackendUnderTest {
     std::string name;
     std::function<std::unique_ptr<sdk::CollisionProvider>()> make;
@@ -49,14 +59,14 @@ protected:
         caps_ = provider_->capabilities(params_);
     }
 
-    /// Builds the world for `model_` (call after filling it).
-    sdk::CollisionWorld& world() {
+    /// Builds the world for `model_` (call after filling it, through ASSERT_NO_FATAL_FAILURE:
+    /// a backend that refuses the model fails the case here instead of crashing it later).
+    void buildWorld() {
         addAllPairs(model_);
         sdk::Diagnostics d;
         world_ = provider_->createWorld(model_, params_, d);
-        EXPECT_TRUE(world_) << d.format();
+        ASSERT_TRUE(world_) << "backend \"" << GetParam().name << "\" refused the model: " << d.format();
         world_->update(model_.initialPoses());
-        return *world_;
     }
 
     bool collides(int a, int b) {
@@ -80,14 +90,14 @@ TEST_P(CollisionConformance, SeparatedBoxesAreSeparate) {
     if (caps_.accuracy == sdk::CollisionAccuracy::Conservative) GTEST_SKIP() << "conservative backends may over-report";
     model_.bodies.push_back(makeTestBody("a", sdk::makeBox({1, 1, 1}), at(0), true));
     model_.bodies.push_back(makeTestBody("b", sdk::makeBox({1, 1, 1}), at(1.5), false));
-    world();
+    ASSERT_NO_FATAL_FAILURE(buildWorld());
     EXPECT_FALSE(collides(0, 1));
 }
 
 TEST_P(CollisionConformance, OverlappingBoxesCollideWithContactsFromAToB) {
     model_.bodies.push_back(makeTestBody("a", sdk::makeBox({1, 1, 1}), at(0), true));
     model_.bodies.push_back(makeTestBody("b", sdk::makeBox({1, 1, 1}), at(0.9, 0.2, 0.1), false));
-    world();
+    ASSERT_NO_FATAL_FAILURE(buildWorld());
     sdk::CollisionRequest req;
     req.pairs = {{0, 1}};
     sdk::CollisionResult res;
@@ -112,7 +122,7 @@ TEST_P(CollisionConformance, RotatedCornerDecidesContact) {
     model_.bodies.push_back(makeTestBody("a", sdk::makeBox({1, 1, 1}), at(0, 0, 0, M_PI / 4), true));
     model_.bodies.push_back(makeTestBody("b", sdk::makeBox({1, 1, 1}), at(0.5 + reach - 0.01), false));
     model_.bodies.push_back(makeTestBody("c", sdk::makeBox({1, 1, 1}), at(-(0.5 + reach + 0.01)), false));
-    world();
+    ASSERT_NO_FATAL_FAILURE(buildWorld());
     EXPECT_TRUE(collides(0, 1));
     if (exact()) {
         EXPECT_FALSE(collides(0, 2));
@@ -121,13 +131,15 @@ TEST_P(CollisionConformance, RotatedCornerDecidesContact) {
 
 TEST_P(CollisionConformance, ContainmentIsAContact) {
     if (!caps_.containment) {
-        EXPECT_NE(caps_.accuracy, sdk::CollisionAccuracy::Exact)
-            << "an exact backend must detect a body wholly inside another";
-        return;
+        // Without the containment test a body wholly inside another touches no surface, so the
+        // case cannot be asked of the backend; only an exact backend is obliged to have it.
+        ASSERT_NE(caps_.accuracy, sdk::CollisionAccuracy::Exact)
+            << "an exact backend must detect a body wholly inside another (declare containment)";
+        GTEST_SKIP() << "backend declares no containment test: a body wholly inside another is not a contact for it";
     }
     model_.bodies.push_back(makeTestBody("inner", sdk::makeIcosphere(0.1, 2), at(0.05, -0.1, 0.2), true));
     model_.bodies.push_back(makeTestBody("outer", sdk::makeBox({1, 1, 1}), at(0), false));
-    world();
+    ASSERT_NO_FATAL_FAILURE(buildWorld());
     sdk::CollisionRequest req;
     req.pairs = {{0, 1}};
     sdk::CollisionResult res;
@@ -148,7 +160,7 @@ TEST_P(CollisionConformance, DistanceBetweenBoxesAndClosestPoints) {
     if (!caps_.distance) GTEST_SKIP() << "backend declares no distance support";
     model_.bodies.push_back(makeTestBody("a", sdk::makeBox({1, 1, 1}), at(0), true));
     model_.bodies.push_back(makeTestBody("b", sdk::makeBox({1, 1, 1}), at(1.25, 0.3, -0.2), false));
-    world();
+    ASSERT_NO_FATAL_FAILURE(buildWorld());
     sdk::DistanceRequest req;
     req.pairs = {{0, 1}};
     sdk::DistanceResult res;
@@ -173,11 +185,12 @@ TEST_P(CollisionConformance, DistanceBetweenSpheresWithinFacetSagitta) {
     const double sag = r * (1 - std::cos(alpha));
     model_.bodies.push_back(makeTestBody("a", sdk::makeIcosphere(r, sub), at(0), true));
     model_.bodies.push_back(makeTestBody("b", sdk::makeIcosphere(r, sub), at(1.3, 0.4, 0.2), false));
-    world();
+    ASSERT_NO_FATAL_FAILURE(buildWorld());
     sdk::DistanceRequest req;
     req.pairs = {{0, 1}};
     sdk::DistanceResult res;
     world_->distance(req, res);
+    ASSERT_EQ(res.pairs.size(), 1u);
     const double exactDistance = sdk::Vec3(1.3, 0.4, 0.2).norm() - 2 * r;
     EXPECT_GE(res.pairs[0].distance, exactDistance - 1e-9);
     EXPECT_LE(res.pairs[0].distance, exactDistance + 2 * sag);
@@ -187,11 +200,12 @@ TEST_P(CollisionConformance, NearlyTouchingIsSeparateAndMeasured) {
     if (caps_.accuracy == sdk::CollisionAccuracy::Conservative) GTEST_SKIP() << "conservative backends may over-report";
     model_.bodies.push_back(makeTestBody("a", sdk::makeBox({1, 1, 1}), at(0), true));
     model_.bodies.push_back(makeTestBody("b", sdk::makeBox({1, 1, 1}), at(1.0 + 1e-4), false));
-    world();
+    ASSERT_NO_FATAL_FAILURE(buildWorld());
     EXPECT_FALSE(collides(0, 1));
     if (caps_.distance) {
         sdk::DistanceResult res;
         world_->distance({{{0, 1}}, true}, res);
+        ASSERT_EQ(res.pairs.size(), 1u);
         EXPECT_NEAR(res.pairs[0].distance, 1e-4, 1e-9);
     }
 }
@@ -199,7 +213,7 @@ TEST_P(CollisionConformance, NearlyTouchingIsSeparateAndMeasured) {
 TEST_P(CollisionConformance, UpdateMovesBodies) {
     model_.bodies.push_back(makeTestBody("a", sdk::makeBox({1, 1, 1}), at(0), true));
     model_.bodies.push_back(makeTestBody("b", sdk::makeBox({1, 1, 1}), at(3), false));
-    world();
+    ASSERT_NO_FATAL_FAILURE(buildWorld());
     if (exact()) {
         EXPECT_FALSE(collides(0, 1));
     }
@@ -224,7 +238,7 @@ TEST_P(CollisionConformance, BroadPhaseAgreesWithPairwiseTests) {
         name.insert(0, 1, 'b');
         model_.bodies.push_back(makeTestBody(name, sdk::makeBox(e), p, i % 3 == 0));
     }
-    world();
+    ASSERT_NO_FATAL_FAILURE(buildWorld());
     sdk::CollisionRequest all;
     all.computeContacts = false;
     sdk::CollisionResult res;
@@ -243,7 +257,7 @@ TEST_P(CollisionConformance, StopAtFirstReportsOnePair) {
     model_.bodies.push_back(makeTestBody("r", sdk::makeBox({1, 1, 1}), at(0), true));
     model_.bodies.push_back(makeTestBody("o1", sdk::makeBox({1, 1, 1}), at(0.5), false));
     model_.bodies.push_back(makeTestBody("o2", sdk::makeBox({1, 1, 1}), at(-0.5), false));
-    world();
+    ASSERT_NO_FATAL_FAILURE(buildWorld());
     sdk::CollisionRequest req;
     req.pairs = {{0, 1}, {0, 2}};
     req.stopAtFirst = true;
@@ -258,20 +272,22 @@ TEST_P(CollisionConformance, StopAtFirstReportsOnePair) {
 TEST_P(CollisionConformance, RejectsInvalidRequests) {
     model_.bodies.push_back(makeTestBody("a", sdk::makeBox({1, 1, 1}), at(0), true));
     model_.bodies.push_back(makeTestBody("b", sdk::makeBox({1, 1, 1}), at(3), false));
-    world();
+    ASSERT_NO_FATAL_FAILURE(buildWorld());
     sdk::CollisionRequest req;
     req.pairs = {{0, 7}};
     sdk::CollisionResult res;
-    EXPECT_THROW(world_->collide(req, res), std::invalid_argument);
+    PROTOPLAN_EXPECT_THROW_MESSAGE(world_->collide(req, res), std::invalid_argument, "invalid body pair (0, 7)");
     std::vector<sdk::Pose> tooFew(1);
-    EXPECT_THROW(world_->update(tooFew), std::invalid_argument);
+    PROTOPLAN_EXPECT_THROW_MESSAGE(world_->update(tooFew), std::invalid_argument, "1 poses for 2 bodies");
     if (!caps_.distance) {
         sdk::DistanceResult dres;
-        EXPECT_THROW(world_->distance({{{0, 1}}, true}, dres), std::logic_error);
+        PROTOPLAN_EXPECT_THROW_MESSAGE(world_->distance({{{0, 1}}, true}, dres), std::logic_error,
+                                       "does not support distance queries");
     }
     if (!caps_.deformable) {
         std::vector<sdk::Vec3> verts = model_.bodies[0].mesh->vertices;
-        EXPECT_THROW(world_->updateVertices(0, verts), std::logic_error);
+        PROTOPLAN_EXPECT_THROW_MESSAGE(world_->updateVertices(0, verts), std::logic_error,
+                                       "does not support deforming bodies");
     }
 }
 
