@@ -109,6 +109,7 @@ bool UrdfImporter::canImport(const sdk::ImportRequest& request) const {
 
 sdk::ImportResult UrdfImporter::import(const sdk::ImportRequest& request) const {
     sdk::ImportResult result;
+    if (!canImport(request)) return result;  // not a URDF: NotHandled, not an error
     const std::string file = request.file.string();
     const auto text = sdk::readFile(file);
     if (!text) {
