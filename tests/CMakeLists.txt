@@ -1,5 +1,5 @@
-# Test suite: unit tests per module (sdk/, plugins/, app/), the collision conformance suite,
-# deliberately broken plugins for the loader, CLI integration tests on scenes/, the
+# Test suite: unit tests per module (sdk/, app/, and one executable per plugin with its
+# instantiations of the SDK's conformance suites), deliberately broken plugins for the loader, CLI integration tests on scenes/, the
 # out-of-tree plugin build, and the JSON Schema check. Run with `ctest --preset release`.
 include(GoogleTest)
 
@@ -27,59 +27,87 @@ add_executable(test_sdk
 target_link_libraries(test_sdk PRIVATE protoplan::sdk protoplan_sdk_testing GTest::gtest_main)
 gtest_discover_tests(test_sdk DISCOVERY_TIMEOUT 60)
 
-add_executable(test_plugins
-  plugins/test_collision_fcl.cpp
-  plugins/test_importer_assimp.cpp
-  plugins/test_importer_moveit_scene.cpp
-  plugins/importer_sdf_world/test_sdf_claims.cpp
-  plugins/test_dynamics_rigid.cpp
-  plugins/test_constraints.cpp
-  plugins/test_solver.cpp
-  plugins/test_point_constraints.cpp
-  plugins/test_soft_constraints.cpp
-  plugins/test_prm.cpp
-  plugins/test_sampler_raster.cpp
-  plugins/test_sampler_medial_axis.cpp
-  plugins/test_articulated_dynamics.cpp
-  plugins/test_mass_spring.cpp
-  plugins/test_deformable_constraints.cpp
-  plugins/test_procedural_shapes.cpp
-  plugins/test_sampler_prm_contact.cpp)
-target_compile_definitions(test_plugins PRIVATE ${PROTOPLAN_TEST_DEFINES})
-target_link_libraries(test_plugins PRIVATE collision_fcl_core importer_assimp_core dynamics_rigid_core
-  constraints_standard_core solver_gauss_seidel_core sampler_waypoints_core sampler_prm_core sampler_raster_core sampler_medial_axis_core sampler_prm_contact_core importer_procedural_core dynamics_articulated_core dynamics_mass_spring_core
-  importer_urdf_core importer_moveit_scene_core importer_sdf_world_core protoplan_sdk_testing GTest::gtest_main)
-gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60)
+# One test executable per plugin, test_<plugin>, from tests/plugins/<plugin>/: the plugin's
+# core library (and what a test of it truly needs: a collision world, the importer of its
+# meshes), its unit tests and its instantiations of the SDK's conformance suites
+# (sdk/testing/include/protoplan/testing/*_conformance.h).
+function(protoplan_plugin_test plugin)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBRARIES")
+  set(target test_${plugin})
+  add_executable(${target} ${arg_SOURCES})
+  target_compile_definitions(${target} PRIVATE ${PROTOPLAN_TEST_DEFINES})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plugins ${CMAKE_CURRENT_SOURCE_DIR}/plugins/${plugin})
+  target_link_libraries(${target} PRIVATE ${plugin}_core ${arg_LIBRARIES} protoplan_sdk_testing GTest::gtest_main)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+endfunction()
 
-# The URDF and SDF importers, each alone with the assimp importer that reads their meshes, and
-# the programs that time them and dump what they read (docs/importers_libraries.md).
-add_executable(test_importer_urdf plugins/importer_urdf/test_importer_urdf.cpp)
-target_compile_definitions(test_importer_urdf PRIVATE ${PROTOPLAN_TEST_DEFINES})
-target_link_libraries(test_importer_urdf PRIVATE importer_urdf_core importer_assimp_core protoplan_sdk_testing GTest::gtest_main)
-gtest_discover_tests(test_importer_urdf DISCOVERY_TIMEOUT 60)
-add_executable(test_importer_sdf_world plugins/importer_sdf_world/test_importer_sdf_world.cpp)
-target_compile_definitions(test_importer_sdf_world PRIVATE ${PROTOPLAN_TEST_DEFINES})
-target_link_libraries(test_importer_sdf_world PRIVATE importer_sdf_world_core importer_assimp_core protoplan_sdk_testing
-  GTest::gtest_main)
-gtest_discover_tests(test_importer_sdf_world DISCOVERY_TIMEOUT 60)
-add_executable(time_importer_urdf plugins/importer_urdf/time_importer_urdf.cpp)
+set(_p plugins)
+protoplan_plugin_test(importer_assimp SOURCES ${_p}/importer_assimp/test_importer_assimp.cpp ${_p}/importer_assimp/test_conformance.cpp)
+protoplan_plugin_test(importer_procedural SOURCES ${_p}/importer_procedural/test_procedural_shapes.cpp
+  ${_p}/importer_procedural/test_conformance.cpp)
+protoplan_plugin_test(importer_moveit_scene SOURCES ${_p}/importer_moveit_scene/test_importer_moveit_scene.cpp
+  ${_p}/importer_moveit_scene/test_conformance.cpp)
+# The URDF and SDF importers, each with the assimp importer that reads their meshes; their
+# conformance instantiations are in plugins/importers/ beside the check across every importer.
+protoplan_plugin_test(importer_urdf SOURCES ${_p}/importer_urdf/test_importer_urdf.cpp ${_p}/importers/test_urdf_conformance.cpp
+  LIBRARIES importer_assimp_core)
+protoplan_plugin_test(importer_sdf_world SOURCES ${_p}/importer_sdf_world/test_importer_sdf_world.cpp
+  ${_p}/importers/test_sdf_world_conformance.cpp LIBRARIES importer_assimp_core)
+# Across importers: the host's choice by extension (links every importer).
+add_executable(test_importers ${_p}/importer_sdf_world/test_sdf_claims.cpp)
+target_link_libraries(test_importers PRIVATE importer_sdf_world_core importer_assimp_core importer_urdf_core
+  importer_moveit_scene_core importer_procedural_core GTest::gtest_main)
+gtest_discover_tests(test_importers DISCOVERY_TIMEOUT 60)
+# The programs that time the URDF and SDF importers and dump what they read
+# (docs/importers_libraries.md).
+add_executable(time_importer_urdf ${_p}/importer_urdf/time_importer_urdf.cpp)
 target_link_libraries(time_importer_urdf PRIVATE importer_urdf_core importer_assimp_core)
-add_executable(time_importer_sdf_world plugins/importer_sdf_world/time_importer_sdf_world.cpp)
+add_executable(time_importer_sdf_world ${_p}/importer_sdf_world/time_importer_sdf_world.cpp)
 target_link_libraries(time_importer_sdf_world PRIVATE importer_sdf_world_core importer_assimp_core)
 # libsdformat against importer_sdf_world's own reader, for that choice; built only where
 # libsdformat-dev is installed (nothing else uses it).
 find_package(sdformat12 QUIET)
 if(sdformat12_FOUND)
-  add_executable(probe_sdformat plugins/importer_sdf_world/probe_sdformat.cpp)
+  add_executable(probe_sdformat ${_p}/importer_sdf_world/probe_sdformat.cpp)
   target_link_libraries(probe_sdformat PRIVATE importer_sdf_world_core sdformat12::sdformat12)
 endif()
 
+protoplan_plugin_test(collision_fcl SOURCES ${_p}/collision_fcl/test_collision_fcl.cpp ${_p}/collision_fcl/test_conformance.cpp
+  LIBRARIES importer_assimp_core)
 # The "overlap25d" backend (OSMesa occlusion queries) against the "fcl" backend.
-add_executable(test_overlap25d plugins/test_overlap25d.cpp)
-target_compile_definitions(test_overlap25d PRIVATE ${PROTOPLAN_TEST_DEFINES})
-target_link_libraries(test_overlap25d PRIVATE collision_overlap25d_core collision_fcl_core importer_procedural_core
-  protoplan_sdk_testing GTest::gtest_main)
-gtest_discover_tests(test_overlap25d DISCOVERY_TIMEOUT 60)
+protoplan_plugin_test(collision_overlap25d SOURCES ${_p}/collision_overlap25d/test_overlap25d.cpp
+  ${_p}/collision_overlap25d/test_conformance.cpp LIBRARIES collision_fcl_core importer_procedural_core)
+
+protoplan_plugin_test(dynamics_rigid SOURCES ${_p}/dynamics_rigid/test_dynamics_rigid.cpp ${_p}/dynamics_rigid/test_conformance.cpp)
+# The rigid dynamics is the reference a locked chain is compared with (DynamicsAgreement).
+protoplan_plugin_test(dynamics_articulated SOURCES ${_p}/dynamics_articulated/test_dca.cpp
+  ${_p}/dynamics_articulated/test_free_base.cpp ${_p}/dynamics_articulated/test_tree.cpp
+  ${_p}/dynamics_articulated/test_tree_rigid.cpp ${_p}/dynamics_articulated/test_adaptive.cpp
+  ${_p}/dynamics_articulated/test_lock.cpp ${_p}/dynamics_articulated/test_conformance.cpp LIBRARIES dynamics_rigid_core)
+# Its constraint providers run with the solver and a collision world.
+protoplan_plugin_test(dynamics_mass_spring SOURCES ${_p}/dynamics_mass_spring/test_mass_spring.cpp
+  ${_p}/dynamics_mass_spring/test_deformable_constraints.cpp ${_p}/dynamics_mass_spring/test_conformance.cpp
+  LIBRARIES collision_fcl_core solver_gauss_seidel_core)
+# The constraints run in sim_harness.h's loop: rigid dynamics, the solver, an FCL world.
+protoplan_plugin_test(constraints_standard SOURCES ${_p}/constraints_standard/test_constraints.cpp
+  ${_p}/constraints_standard/test_point_constraints.cpp ${_p}/constraints_standard/test_soft_constraints.cpp
+  ${_p}/constraints_standard/test_conformance.cpp LIBRARIES collision_fcl_core dynamics_rigid_core solver_gauss_seidel_core)
+protoplan_plugin_test(solver_gauss_seidel SOURCES ${_p}/solver_gauss_seidel/test_solver.cpp
+  ${_p}/solver_gauss_seidel/test_conformance.cpp)
+
+protoplan_plugin_test(sampler_waypoints SOURCES ${_p}/sampler_waypoints/test_waypoint_sampler.cpp
+  ${_p}/sampler_waypoints/test_conformance.cpp)
+protoplan_plugin_test(sampler_prm SOURCES ${_p}/sampler_prm/test_prm.cpp ${_p}/sampler_prm/test_conformance.cpp)
+protoplan_plugin_test(sampler_raster SOURCES ${_p}/sampler_raster/test_sampler_raster.cpp ${_p}/sampler_raster/test_conformance.cpp)
+protoplan_plugin_test(sampler_medial_axis SOURCES ${_p}/sampler_medial_axis/test_sampler_medial_axis.cpp
+  ${_p}/sampler_medial_axis/test_conformance.cpp LIBRARIES importer_assimp_core)
+protoplan_plugin_test(sampler_prm_contact SOURCES ${_p}/sampler_prm_contact/test_sampler_prm_contact.cpp
+  ${_p}/sampler_prm_contact/test_conformance.cpp)
+
+protoplan_plugin_test(robot_mesh SOURCES ${_p}/robot_mesh/test_conformance.cpp)
+# The urdf builder imports its description through the urdf importer.
+protoplan_plugin_test(robot_urdf SOURCES ${_p}/robot_urdf/test_conformance.cpp LIBRARIES importer_urdf_core)
+protoplan_plugin_test(robot_chain SOURCES ${_p}/robot_chain/test_conformance.cpp)
 
 add_executable(test_app
   app/test_study_loader.cpp

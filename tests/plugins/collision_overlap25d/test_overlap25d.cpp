@@ -1,4 +1,5 @@
-// The "overlap25d" collision backend: the SDK's conformance suite, a property test against the
+// The "overlap25d" collision backend (the SDK's conformance suite: test_conformance.cpp): a
+// property test against the
 // exact "fcl" backend (never "separate" where FCL finds a contact), exact agreement on clear
 // cases, deforming meshes, the GPU culling against no culling, bad parameters, a machine
 // without an OpenGL context, and the EGL context (context "egl") against FCL and against OSMesa.
@@ -14,7 +15,7 @@
 #include "shapes.h"
 #include "tri_tri.h"
 #include "protoplan/rng.h"
-#include "protoplan/testing/collision_conformance.h"
+#include "protoplan/testing/scene_builders.h"
 
 #include <gtest/gtest.h>
 
@@ -25,16 +26,6 @@
 
 namespace o25 = protoplan::plugins::collision_overlap25d;
 namespace shapes = protoplan::plugins::importer_procedural;
-
-PROTOPLAN_COLLISION_CONFORMANCE(Overlap25d,
-                                (CollisionBackendUnderTest{
-                                    "overlap25d (GPU culling on every pair)",
-                                    [] { return std::make_unique<::o25::Overlap25dCollisionProvider>(); },
-                                    {{"cull_min_pairs", 0}, {"leaf_pairs", 1}, {"resolution", 32}}}),
-                                (CollisionBackendUnderTest{
-                                    "overlap25d (defaults)",
-                                    [] { return std::make_unique<::o25::Overlap25dCollisionProvider>(); },
-                                    {}}))
 
 namespace {
 

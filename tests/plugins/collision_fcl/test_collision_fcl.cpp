@@ -1,7 +1,9 @@
 #include "fcl_provider.h"
 #include "fcl_world.h"
 #include "assimp_importer.h"
-#include "protoplan/testing/collision_conformance.h"
+#include "protoplan/testing/scene_builders.h"
+
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,15 +11,7 @@
 namespace {
 
 using namespace protoplan;
-using protoplan::testing::CollisionBackendUnderTest;
 using protoplan::testing::makeTestBody;
-
-}  // namespace
-
-PROTOPLAN_COLLISION_CONFORMANCE(Fcl, (CollisionBackendUnderTest{
-    "fcl", [] { return std::make_unique<::protoplan::plugins::collision_fcl::FclCollisionProvider>(); }, {}}))
-
-namespace {
 
 sdk::Mesh loadSceneMesh(const std::string& name) {
     plugins::importer_assimp::AssimpImporter importer;
