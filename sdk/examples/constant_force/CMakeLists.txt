@@ -19,3 +19,11 @@ protoplan_add_plugin(example_constant_force
   PROVIDER_CLASSES example::ConstantForceProvider
   PROVIDER_HEADERS constant_force.h
   OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Its conformance test: the SDK's soft-constraint suite (protoplan/testing/, installed with the
+# SDK), built when GoogleTest is found. tests/integration/out_of_tree.sh builds and runs it.
+find_package(GTest QUIET)
+if(GTest_FOUND)
+  add_executable(test_constant_force test_constant_force.cpp)
+  target_link_libraries(test_constant_force PRIVATE example_constant_force_core GTest::gtest_main)
+endif()
