@@ -10,6 +10,7 @@
 #include "non_penetration.h"
 #include "path_following.h"
 #include "point_constraints.h"
+#include "pose_following.h"
 #include "surface_repulsion.h"
 #include "torsion_springs.h"
 
@@ -189,6 +190,7 @@ PROTOPLAN_SOFT_CONSTRAINT_CONFORMANCE(
                                         {{"robot", "peg"}, {"threshold", 0.1}, {"method", "exact"}},
                                         pegScene),
     under<cs::PathFollowingProvider>("path_following", {{"robot", "peg"}}, pegScene),
+    under<cs::PoseFollowingProvider>("pose_following", {{"robot", "peg"}}, pegScene),
     under<cs::AimProvider>("aim", {{"robot", "peg"}, {"target", "block"}}, pegScene),
     under<cs::JointAttractionProvider>("joint_attraction", {{"robot", "arm"}},
                                        [] { return armScene(); }),

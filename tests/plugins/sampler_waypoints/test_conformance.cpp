@@ -25,3 +25,24 @@ protoplan::testing::SamplerUnderTest waypoints() {
 }  // namespace
 
 PROTOPLAN_SAMPLER_CONFORMANCE(Waypoints, waypoints())
+
+namespace {
+
+// The "screw" sampler: two turns of 5 cm pitch about z from the start, then the goal.
+protoplan::testing::SamplerUnderTest screw() {
+    return {"screw",
+            [] {
+                return std::make_unique<
+                    protoplan::plugins::sampler_waypoints::ScrewSamplerProvider>();
+            },
+            {{"axis", {0, 0, 1}}, {"pitch", 0.05}, {"turns", 2}},
+            [] {
+                return protoplan::tests::plannerScene(protoplan::sdk::makeBox({0.05, 0.05, 0.05}),
+                                                      {0, 0, 0}, {0, 0, 0.3});
+            },
+            false};
+}
+
+}  // namespace
+
+PROTOPLAN_SAMPLER_CONFORMANCE(Screw, screw())
