@@ -20,6 +20,7 @@ add_library(protoplan_sdk SHARED
   src/util/hash.cpp
   src/util/io.cpp
   src/util/json_locator.cpp
+  src/util/json_text.cpp
   src/util/mesh_query.cpp
   src/util/pose_params.cpp
   src/util/appearance.cpp

@@ -23,6 +23,7 @@ add_executable(test_sdk
   sdk/test_geometry.cpp
   sdk/test_io.cpp
   sdk/test_json_locator.cpp
+  sdk/test_json_text.cpp
   sdk/test_scene_model.cpp)
 target_link_libraries(test_sdk PRIVATE protoplan::sdk protoplan_sdk_testing GTest::gtest_main)
 gtest_discover_tests(test_sdk DISCOVERY_TIMEOUT 60)
