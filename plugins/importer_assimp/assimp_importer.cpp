@@ -95,12 +95,7 @@ sdk::ImportResult AssimpImporter::import(const sdk::ImportRequest& request) cons
     }
     sdk::Mesh mesh;
     collect(scene, scene->mRootNode, aiMatrix4x4(), mesh);
-    mesh = sdk::weldVertices(mesh);
-    if (mesh.triangles.empty()) {
-        result.status = sdk::ImportStatus::Error;
-        result.diagnostics.error("", "mesh file \"" + file + "\" contains no triangles");
-        return result;
-    }
+    // Before welding: a NaN vertex compares equal to every other and would vanish into one.
     for (const auto& v : mesh.vertices)
         if (!v.allFinite()) {
             result.status = sdk::ImportStatus::Error;
@@ -108,6 +103,12 @@ sdk::ImportResult AssimpImporter::import(const sdk::ImportRequest& request) cons
                                              "\" has vertices that are not finite numbers");
             return result;
         }
+    mesh = sdk::weldVertices(mesh);
+    if (mesh.triangles.empty()) {
+        result.status = sdk::ImportStatus::Error;
+        result.diagnostics.error("", "mesh file \"" + file + "\" contains no triangles");
+        return result;
+    }
     sdk::Pose up;
     if (request.upAxis == sdk::UpAxis::Y)
         up.orientation = sdk::Quat(Eigen::AngleAxisd(M_PI / 2, sdk::Vec3::UnitX()));

@@ -396,6 +396,11 @@ Mesh weldVertices(const Mesh& mesh) {
     std::vector<std::int32_t> remap(mesh.vertices.size());
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
         const auto& v = mesh.vertices[i];
+        if (!v.allFinite()) {  // NaN is no key of an ordered map: kept apart, for the caller to refuse
+            remap[i] = std::int32_t(out.vertices.size());
+            out.vertices.push_back(v);
+            continue;
+        }
         const std::array<double, 3> k{v.x() + 0.0, v.y() + 0.0, v.z() + 0.0};  // -0 == +0
         auto [it, inserted] = index.emplace(k, std::int32_t(out.vertices.size()));
         if (inserted) out.vertices.push_back(v);

@@ -92,6 +92,15 @@ void checkValue(const ParamSpec& s, const nlohmann::json& v, const std::string& 
             diag.error(ptr, who + " must be in " + rangeText(s) +
                                 (s.unit.empty() ? "" : " " + s.unit) + ", got " + formatNumber(x));
     };
+    // No number of a study is beyond kMaxParamMagnitude (finite but absurd: 1e155 m overflows
+    // squared distances); declared ranges are tighter where a provider knows better.
+    auto huge = [&](const nlohmann::json& n, const std::string& at) {
+        if (n.is_number() && !(std::abs(n.get<double>()) <= kMaxParamMagnitude)) {
+            diag.error(at, who + " must be at most " + formatNumber(kMaxParamMagnitude) + " in magnitude, got " + formatNumber(n.get<double>()));
+            return true;
+        }
+        return false;
+    };
     switch (s.type) {
         case ParamType::Bool:
             if (!v.is_boolean()) typeError();
@@ -102,6 +111,7 @@ void checkValue(const ParamSpec& s, const nlohmann::json& v, const std::string& 
             break;
         case ParamType::Double:
             if (!v.is_number()) return typeError();
+            if (huge(v, ptr)) return;
             rangeCheck(v.get<double>());
             break;
         case ParamType::String:
@@ -115,19 +125,28 @@ void checkValue(const ParamSpec& s, const nlohmann::json& v, const std::string& 
                                     "\"; valid values: " + joinNames(s.choices));
             break;
         case ParamType::Vec3:
-            if (!vec3FromJson(v)) typeError();
+            if (!vec3FromJson(v)) return typeError();
+            for (std::size_t k = 0; k < 3; ++k)
+                if (huge(v[k], childPointer(ptr, k))) return;
             break;
         case ParamType::Vec4:
             if (!v.is_array() || v.size() != 4 ||
                 !std::all_of(v.begin(), v.end(), [](const auto& e) { return e.is_number(); }))
-                typeError();
+                return typeError();
+            for (std::size_t k = 0; k < 4; ++k)
+                if (huge(v[k], childPointer(ptr, k))) return;
             break;
         case ParamType::Vec3List:
             if (!v.is_array()) return typeError();
-            for (std::size_t i = 0; i < v.size(); ++i)
-                if (!vec3FromJson(v[i]))
+            for (std::size_t i = 0; i < v.size(); ++i) {
+                if (!vec3FromJson(v[i])) {
                     diag.error(childPointer(ptr, i), who + " entries must be [x, y, z], got " +
                                                          shortDump(v[i]));
+                    continue;
+                }
+                for (std::size_t k = 0; k < 3; ++k)
+                    if (huge(v[i][k], childPointer(childPointer(ptr, i), k))) break;
+            }
             break;
         case ParamType::StringList:
             if (!v.is_array()) return typeError();

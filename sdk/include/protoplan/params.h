@@ -187,6 +187,10 @@ ParamValues resolveParams(const std::vector<ParamSpec>& specs, const nlohmann::j
 nlohmann::json describeParams(const std::vector<ParamSpec>& specs);
 
 /// Appends a JSON-pointer reference token to `pointer`, escaping '~' and '/' (RFC 6901):
+/// The largest magnitude of any number a parameter (Double, Vec3, Vec4, Vec3List) may have,
+/// whatever its declared range: finite but absurd values are refused (SDK 3.1).
+inline constexpr double kMaxParamMagnitude = 1e30;
+
 /// childPointer("/scene", "robots") is "/scene/robots".
 std::string childPointer(const std::string& pointer, const std::string& key);
 /// Appends an array index: childPointer("/scene/robots", 2) is "/scene/robots/2".
