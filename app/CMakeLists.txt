@@ -81,6 +81,7 @@ add_library(protoplan_host STATIC
   study/imports.cpp
   study/obstacles.cpp
   study/robots.cpp
+  study/scene_limits.cpp
   study/scene_section.cpp
   study/settings_section.cpp
   study/study_compiler.cpp

@@ -69,6 +69,9 @@ sdk::ComponentSpec readComponent(StudyCompilation& c, const nlohmann::json& j, c
                                  sdk::ProviderKind kind, const std::string& what);               // components_section.cpp
 void readSimulation(StudyCompilation& c, const nlohmann::json& simulation);                       // settings_section.cpp
 void readOutputs(StudyCompilation& c, const nlohmann::json& outputs);                             // settings_section.cpp
+/// The scene against study/limits.h (mesh extents, positions relative to the scene's size,
+/// obstacles' velocities, the study's triangles), once every body exists.
+void checkSceneLimits(StudyCompilation& c);                                                       // scene_limits.cpp
 /// Collision pairs, the initial-contact pairs, the constraints the scene's joints imply, and
 /// the check that the dynamics simulates every robot's type.
 void assemblePairs(StudyCompilation& c);                                                          // collision_pairs.cpp

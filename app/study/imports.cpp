@@ -1,8 +1,11 @@
 #include "study/imports.h"
 
+#include "study/limits.h"
+
 #include "protoplan/mesh.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 namespace protoplan::app {
@@ -11,6 +14,12 @@ namespace {
 using sdk::param;
 using sdk::ParamType;
 namespace fs = std::filesystem;
+
+std::string shortNumber(double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", x);
+    return b;
+}
 
 }  // namespace
 
@@ -22,7 +31,7 @@ std::shared_ptr<const sdk::Mesh> StudyImports::importMesh(const nlohmann::json& 
     } else if (j.is_object()) {
         const std::vector<sdk::ParamSpec> specs = {
             param("file", ParamType::String, "mesh file, relative to the study"),
-            param("scale", ParamType::Double, "file units to metres (0.001 for mm)").withDefault(1.0).above(0),
+            param("scale", ParamType::Double, "file units to metres (0.001 for mm)").withDefault(1.0).range(kMinMeshScale, kMaxMeshScale),
             param("up_axis", ParamType::Enum, "axis that points up in the file").withDefault("z").oneOf({"z", "y"})};
         const int before = diag_.errorCount();
         sdk::ParamValues v = sdk::resolveParams(specs, j, ptr, {}, nullptr, owner + " mesh", diag_);
@@ -42,6 +51,12 @@ std::shared_ptr<const sdk::Mesh> StudyImports::importMesh(const nlohmann::json& 
     req.searchRoots = {fs::path(doc_.dir)};
     const std::string key = p.string() + "|" + std::to_string(req.scale) + "|" + (req.upAxis == sdk::UpAxis::Y ? "y" : "z");
     if (auto it = meshes_.find(key); it != meshes_.end()) return it->second;
+    std::error_code ec;
+    if (const auto bytes = fs::file_size(p, ec); !ec && bytes > kMaxMeshFileBytes) {
+        diag_.error(ptr, owner + ": mesh file \"" + file + "\" is " + std::to_string(bytes) + " bytes; mesh files of at most " +
+                             std::to_string(kMaxMeshFileBytes >> 20) + " MiB are read");
+        return nullptr;
+    }
     std::string importer;
     std::vector<std::string> tried;
     sdk::ImportResult r = importAny(req, importer, tried, {});
@@ -70,10 +85,24 @@ std::shared_ptr<const sdk::Mesh> StudyImports::importMesh(const nlohmann::json& 
 sdk::ImportResult StudyImports::importAny(sdk::ImportRequest req, std::string& importerName, std::vector<std::string>& tried,
                                           const std::string& capability) {
     req.importNested = [this](const sdk::ImportRequest& nested) {
+        // A budget for the whole study: includes that fan out (an SDF world of models that
+        // include two models each, 24 deep) stop here rather than after hours.
+        if (++imports_ > kMaxImports) {
+            sdk::ImportResult refused;
+            refused.status = sdk::ImportStatus::Error;
+            refused.diagnostics.error("", "more than " + std::to_string(kMaxImports) + " nested imports in one study (includes that "
+                                          "fan out?); refused at " + nested.file.string());
+            return refused;
+        }
         std::string name;
         std::vector<std::string> t;
         return importAny(nested, name, t, {});
     };
+    {
+        std::error_code ec;
+        const std::string f = fs::absolute(req.file, ec).lexically_normal().string();
+        if (std::find(files_.begin(), files_.end(), f) == files_.end()) files_.push_back(f);
+    }
     for (const ProviderEntry* e : registry_.all(sdk::ProviderKind::Importer)) {
         auto* provider = dynamic_cast<const sdk::ImporterProvider*>(e->provider);
         if (!provider) continue;
@@ -86,12 +115,43 @@ sdk::ImportResult StudyImports::importAny(sdk::ImportRequest req, std::string& i
         sdk::ImportResult r = importer->import(req);
         if (r.status == sdk::ImportStatus::NotHandled) continue;
         importerName = e->name;
+        if (r.status == sdk::ImportStatus::Loaded) checkImported(r, req);
         return r;
     }
     sdk::ImportResult none;
     std::error_code ec;
     if (!fs::exists(req.file, ec)) none.status = sdk::ImportStatus::NotFound;
     return none;
+}
+
+// What an importer returned, against the limits: triangles per mesh, finite vertices within
+// kMaxMeshExtent, every index in range. A result past them becomes an error of that import.
+void StudyImports::checkImported(sdk::ImportResult& r, const sdk::ImportRequest& req) const {
+    auto refuse = [&](const std::string& why) {
+        r.status = sdk::ImportStatus::Error;
+        r.diagnostics.error("", why);
+    };
+    for (const auto& b : r.scene.bodies) {
+        const std::string what = "\"" + req.file.filename().string() + "\"" + (b.name.empty() ? "" : " (body \"" + b.name + "\")");
+        if (b.mesh.triangles.size() > kMaxMeshTriangles)
+            return refuse(what + " has " + std::to_string(b.mesh.triangles.size()) + " triangles; a mesh has at most " +
+                          std::to_string(kMaxMeshTriangles) + " (simplify it, or use a collision proxy)");
+        for (std::size_t k = 0; k < b.mesh.vertices.size(); ++k) {
+            const auto& v = b.mesh.vertices[k];
+            if (!v.allFinite()) return refuse(what + ": vertex " + std::to_string(k) + " is not a finite number");
+            if (v.cwiseAbs().maxCoeff() > kMaxMeshExtent)
+                return refuse(what + ": vertex " + std::to_string(k) + " lies " + shortNumber(v.cwiseAbs().maxCoeff()) +
+                              " m from the origin; meshes must lie within 1e5 m (check the scale and units)");
+        }
+        for (const auto& t : b.mesh.triangles)
+            for (int k = 0; k < 3; ++k)
+                if (t[k] < 0 || std::size_t(t[k]) >= b.mesh.vertices.size())
+                    return refuse(what + ": a triangle refers to vertex " + std::to_string(t[k]) + " of " +
+                                  std::to_string(b.mesh.vertices.size()));
+        if (!b.pose.position.allFinite() || b.pose.position.cwiseAbs().maxCoeff() > kMaxMeshExtent)
+            return refuse(what + ": placed " + shortNumber(b.pose.position.cwiseAbs().maxCoeff()) +
+                          " m from the origin; at most 1e5 m");
+    }
 }
 
 void StudyImports::reportImport(const sdk::Diagnostics& diagnostics, const std::string& ptr, const std::string& owner,

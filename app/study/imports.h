@@ -36,15 +36,23 @@ public:
     /// by importer name; others are created with their defaults.
     std::map<std::string, sdk::ParamValues> parameters;
 
+    /// Every file an importer was given, absolute and normalised, in the order first read
+    /// (provenance `files_read`: a study may name files anywhere, and a run says which it read).
+    const std::vector<std::string>& filesRead() const { return files_; }
+
 private:
     /// Runs the importers (those with `capability`, when given) until one reads the request.
     sdk::ImportResult importAny(sdk::ImportRequest req, std::string& importerName, std::vector<std::string>& tried,
                                 const std::string& capability);
 
+    void checkImported(sdk::ImportResult& r, const sdk::ImportRequest& req) const;
+
     const StudyDocument& doc_;
     const PluginRegistry& registry_;
     sdk::Diagnostics& diag_;
     std::map<std::string, std::shared_ptr<const sdk::Mesh>> meshes_;
+    std::size_t imports_ = 0;  ///< nested imports so far (kMaxImports)
+    std::vector<std::string> files_;
 };
 
 }  // namespace protoplan::app

@@ -2,6 +2,8 @@
 // outputs (trajectory, clearance metric, pictures, report, coverage, route, sampler comparison).
 
 #include "study/compilation.h"
+#include "study/limits.h"
+#include "report/output_names.h"
 
 #include <cmath>
 #include <set>
@@ -137,7 +139,7 @@ void readOutputs(StudyCompilation& c, const nlohmann::json& j) {
     if (out["video"].is_object()) {
         const auto vv = sdk::resolveParams(
             {param("fps", ParamType::Double, "frames per second").withDefault(30.0).range(1, 240),
-             param("speed", ParamType::Double, "simulated seconds per second of video").withDefault(1.0).above(0),
+             param("speed", ParamType::Double, "simulated seconds per second of video").withDefault(1.0).range(0, 1e6).above(0),
              param("view", ParamType::String, "which view; default the first").optional()},
             out["video"], "/outputs/video", {}, nullptr, "outputs video", c.diag);
         out["video"] = vv.json();
@@ -146,6 +148,15 @@ void readOutputs(StudyCompilation& c, const nlohmann::json& j) {
     if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer() ||
         size[0].get<int>() < 16 || size[1].get<int>() < 16 || size[0].get<int>() > 8192 || size[1].get<int>() > 8192)
         c.diag.error("/outputs/size", "size must be [width, height], whole pixels in 16..8192, got " + size.dump());
+    else if (out["antialiasing"].is_number_integer()) {
+        // The cost of a frame: 4K at 4x anti-aliasing is the most a frame may take.
+        const std::uint64_t samples = size[0].get<std::uint64_t>() * size[1].get<std::uint64_t>() * out["antialiasing"].get<std::uint64_t>();
+        if (samples > kMaxFrameSamples)
+            c.diag.error("/outputs/size", "a frame of " + std::to_string(size[0].get<int>()) + " x " + std::to_string(size[1].get<int>()) +
+                                             " pixels at " + std::to_string(out["antialiasing"].get<int>()) +
+                                             "x anti-aliasing is " + std::to_string(samples) + " samples; at most " +
+                                             std::to_string(kMaxFrameSamples) + " (3840 x 2160 at 4x) are rendered");
+    }
     const auto bg = v.getVec3("background");
     if ((bg.array() < 0).any() || (bg.array() > 1).any())
         c.diag.error("/outputs/background", "colour components must be in [0, 1], got " + v.get("background").dump());
@@ -160,8 +171,9 @@ void readOutputs(StudyCompilation& c, const nlohmann::json& j) {
             views[i], vp, {}, nullptr, "view", c.diag);
         if (cv.has("name") && cv.get("name").is_string()) {
             const std::string n = cv.getString("name");
-            if (n.empty() || n.find_first_of("/\\ ") != std::string::npos)
-                c.diag.error(childPointer(vp, "name"), "a view name is a non-empty word without slashes or spaces, got \"" + n + "\"");
+            if (!isPlainOutputName(n))
+                c.diag.error(childPointer(vp, "name"), "a view name (its folder frames/<name>/) is 1 to 64 letters, digits, '_', '-' "
+                                                       "or '.', not starting with '.', got \"" + n + "\"");
             if (!viewNames.insert(n).second) c.diag.error(childPointer(vp, "name"), "duplicate view name \"" + n + "\"");
         }
     }

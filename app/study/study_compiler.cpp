@@ -41,6 +41,7 @@ void readRoot(StudyCompilation& c) {
     readSimulation(c, j.contains("simulation") ? j["simulation"] : nlohmann::json::object());
     readOutputs(c, j.contains("outputs") ? j["outputs"] : nlohmann::json::object());
     resolveAttachments(c);
+    checkSceneLimits(c);
     assemblePairs(c);
 }
 
@@ -52,9 +53,9 @@ void StudyCompilation::addName(const std::string& name, const std::string& ptr) 
     names.bodies.push_back(name);
 }
 
-LoadedStudy loadStudy(const std::string& path, const PluginRegistry& registry) {
-    LoadedStudy out;
-    auto doc = readStudyDocument(path, out.diagnostics);
+namespace {
+
+LoadedStudy compile(std::optional<StudyDocument> doc, LoadedStudy out, const PluginRegistry& registry) {
     if (!doc) return out;
     StudyCompilation c(*doc, registry, out.diagnostics);
     c.model->studyFile = doc->path;
@@ -66,9 +67,24 @@ LoadedStudy loadStudy(const std::string& path, const PluginRegistry& registry) {
         out.engine = std::move(c.engine);
         out.outputs = std::move(c.outputs);
     }
+    out.filesRead = c.imports.filesRead();
     doc->locate(out.diagnostics);
     if (out.diagnostics.hasErrors()) out.model.reset();
     return out;
+}
+
+}  // namespace
+
+LoadedStudy loadStudy(const std::string& path, const PluginRegistry& registry) {
+    LoadedStudy out;
+    auto doc = readStudyDocument(path, out.diagnostics);
+    return compile(std::move(doc), std::move(out), registry);
+}
+
+LoadedStudy loadStudyText(std::string text, const std::string& path, const PluginRegistry& registry) {
+    LoadedStudy out;
+    auto doc = parseStudyDocument(std::move(text), path, out.diagnostics);
+    return compile(std::move(doc), std::move(out), registry);
 }
 
 }  // namespace protoplan::app

@@ -3,9 +3,6 @@
 #include "protoplan/util/hash.h"
 
 #include <filesystem>
-#include <fstream>
-#include <regex>
-#include <sstream>
 
 namespace protoplan::app {
 
@@ -32,35 +29,45 @@ std::optional<StudyDocument> readStudyDocument(const std::string& path, sdk::Dia
         diag.add({sdk::Severity::Error, path, line, col, "", std::move(msg)});
         return std::nullopt;
     };
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) return fail(0, 0, "study file does not exist");
-    if (std::filesystem::is_directory(path, ec))
-        return fail(0, 0, "is a directory; a study is a JSON file (scenes/<name>/study.json)");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return fail(0, 0, "cannot open the study file for reading");
-    std::ostringstream ss;
-    ss << in.rdbuf();
+    std::string why;
+    auto text = sdk::readRegularFile(path, kStudyMaxBytes, why);
+    if (!text) {
+        if (why == "does not exist") return fail(0, 0, "study file does not exist");
+        if (why.rfind("is a directory", 0) == 0) return fail(0, 0, "is a directory; a study is a JSON file (scenes/<name>/study.json)");
+        return fail(0, 0, "study file " + why + (why.rfind("is ", 0) == 0 && why.find("bytes") != std::string::npos
+                                                      ? " (a study is at most 16 MiB)"
+                                                      : ""));
+    }
+    return parseStudyDocument(std::move(*text), path, diag);
+}
+
+std::optional<StudyDocument> parseStudyDocument(std::string text, const std::string& path, sdk::Diagnostics& diag) {
+    auto fail = [&](int line, int col, std::string msg) {
+        diag.add({sdk::Severity::Error, path, line, col, "", std::move(msg)});
+        return std::nullopt;
+    };
     StudyDocument doc;
     doc.path = path;
     doc.dir = std::filesystem::absolute(std::filesystem::path(path)).parent_path().string();
-    doc.text = ss.str();
+    doc.text = text;
     doc.sha256 = sdk::sha256Hex(doc.text);
     if (doc.text.find_first_not_of(" \t\r\n") == std::string::npos)
         return fail(1, 1, "the study file is empty; a study is a JSON object such as "
                           "{\"protoplan\": 1, \"name\": ..., \"scene\": ..., \"components\": ...}");
-    try {
-        doc.json = nlohmann::json::parse(doc.text);
-    } catch (const nlohmann::json::parse_error& e) {
-        const sdk::SourcePos pos = sdk::JsonLocator::position(doc.text, e.byte > 0 ? e.byte - 1 : 0);
-        // nlohmann's message carries its own prefix and position; keep only the reason.
-        std::string what = e.what();
-        const std::regex prefix(R"(^\[json\.exception\.[a-z_]+\.\d+\] (parse error( at line \d+, column \d+)?: )?)");
-        what = std::regex_replace(what, prefix, "");
-        return fail(pos.line, pos.column, "not valid JSON: " + what);
+    sdk::JsonLimits limits;
+    limits.maxBytes = kStudyMaxBytes;
+    limits.maxDepth = kStudyMaxDepth;
+    limits.what = "a study";
+    auto source = std::make_unique<sdk::JsonText>(std::move(text), limits);
+    if (!source->ok()) {
+        for (const auto& p : source->problems())
+            diag.add({sdk::Severity::Error, path, p.pos.line, p.pos.column, p.pointer, p.message});
+        return std::nullopt;
     }
+    doc.json = std::move(source->json());
     if (!doc.json.is_object())
         return fail(1, 1, std::string("a study must be a JSON object, got ") + doc.json.type_name());
-    doc.locator = std::make_unique<sdk::JsonLocator>(doc.text);
+    doc.locator = std::move(source);
     return doc;
 }
 

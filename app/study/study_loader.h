@@ -45,10 +45,14 @@ struct LoadedStudy {
     /// frames, video, report, coverage, ...), read by the host only.
     nlohmann::json outputs = nlohmann::json::object();
     sdk::Diagnostics diagnostics;            ///< errors and warnings, located
+    /// Every file the study's importers read, absolute (provenance `files_read`).
+    std::vector<std::string> filesRead;
     bool ok() const { return model && !diagnostics.hasErrors(); }
 };
 
 LoadedStudy loadStudy(const std::string& path, const PluginRegistry& registry);
+/// The same for a study's text (`path` names it and places its relative paths).
+LoadedStudy loadStudyText(std::string text, const std::string& path, const PluginRegistry& registry);
 
 /// The study format version this program reads ("protoplan": 1).
 inline constexpr int kStudyFormatVersion = 1;
