@@ -4,6 +4,8 @@
 
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
+
+#include <Eigen/Eigenvalues>
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
@@ -311,6 +313,14 @@ public:
                 geo.kind = UrdfGeometry::Kind::Mesh;
                 geo.filename = mesh.filename;
                 geo.scale = vec(mesh.scale);
+                // Zero flattens the mesh, a negative factor mirrors it (inside out): both refused.
+                if (!geo.scale.allFinite() || (geo.scale.array() < 1e-6).any() || (geo.scale.array() > 1e6).any()) {
+                    std::ostringstream os;
+                    os << "<mesh scale> must be three factors in [1e-6, 1e6] (no zero, no mirroring), got \"" << geo.scale.x() << " "
+                       << geo.scale.y() << " " << geo.scale.z() << "\"";
+                    rd_.error(at_.line(k), os.str());
+                    return std::nullopt;
+                }
                 if (geo.filename.empty()) {
                     rd_.error(at_.line(k), "<mesh> needs attribute \"filename\"");
                     return std::nullopt;
@@ -355,6 +365,16 @@ public:
         }
         in.mass = i.mass;
         in.inertia << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
+        // A physical inertia is symmetric positive semi-definite (its principal moments >= 0).
+        const Eigen::SelfAdjointEigenSolver<sdk::Mat3> eig(in.inertia);
+        const double scale = in.inertia.cwiseAbs().maxCoeff();
+        if (!std::isfinite(i.mass) || !in.inertia.allFinite() || eig.eigenvalues().minCoeff() < -1e-9 * scale) {
+            std::ostringstream os;
+            os << "<inertia> must be positive semi-definite (principal moments >= 0), got ixx " << i.ixx << ", iyy " << i.iyy << ", izz "
+               << i.izz << ", ixy " << i.ixy << ", ixz " << i.ixz << ", iyz " << i.iyz;
+            rd_.error(at_.line(e ? e->FirstChildElement("inertia") : nullptr), os.str());
+            return std::nullopt;
+        }
         return in;
     }
 
@@ -528,6 +548,39 @@ std::optional<UrdfModel> parseUrdf(const std::string& text, const std::string& f
             rd.error(m.links[i].line, "link \"" + m.links[i].name + "\" is on a cycle of joints; a URDF is a tree");
             return std::nullopt;
         }
+    // A link that says it weighs nothing is a frame; it must then ride on a link with mass
+    // (through fixed joints) or on the base. A moving part of zero mass would be given a
+    // guessed one silently.
+    std::vector<int> group(m.links.size());
+    for (std::size_t i = 0; i < group.size(); ++i) group[i] = int(i);
+    auto top = [&](int l) {
+        while (group[std::size_t(l)] != l) l = group[std::size_t(l)];
+        return l;
+    };
+    std::vector<const UrdfJoint*> moving(m.links.size(), nullptr);
+    for (const auto& j : m.joints) {
+        const int p = linkIndex[j.parent], c = linkIndex[j.child];
+        if (j.type == "fixed") group[std::size_t(top(c))] = top(p);
+        else moving[std::size_t(c)] = &j;
+    }
+    std::vector<bool> massive(m.links.size(), false);
+    std::vector<const UrdfJoint*> carrier(m.links.size(), nullptr);
+    for (std::size_t i = 0; i < m.links.size(); ++i) {
+        const std::size_t g = std::size_t(top(int(i)));
+        if (!m.links[i].inertial || m.links[i].inertial->mass > 0) massive[g] = true;  // no inertial: a mass is guessed
+        if (moving[i]) carrier[g] = moving[i];
+    }
+    for (std::size_t i = 0; i < m.links.size(); ++i) {
+        const std::size_t g = std::size_t(top(int(i)));
+        if (m.links[i].inertial && m.links[i].inertial->mass == 0 && !massive[g] && carrier[g]) {
+            const XMLElement* e = at.named("link", m.links[i].name);
+            const XMLElement* in = e ? e->FirstChildElement("inertial") : nullptr;
+            rd.error(at.line(in ? in->FirstChildElement("mass") : e), "link \"" + m.links[i].name + "\" has zero mass and moves on joint \"" +
+                                                          carrier[g]->name + "\"; a moving link needs a mass > 0 (or no <inertial>, "
+                                                          "to have one estimated from its geometry)");
+            return std::nullopt;
+        }
+    }
     return m;
 }
 
