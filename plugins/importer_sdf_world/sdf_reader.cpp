@@ -20,6 +20,9 @@ namespace fs = std::filesystem;
 using tinyxml2::XMLElement;
 
 constexpr int kMaxIncludeDepth = 32;
+// Includes of one world in all: two per model, 24 deep, stays under the depth limit and would
+// read 33 million files.
+constexpr int kMaxIncludes = 2000;
 
 // "XML_ERROR_PARSING_ELEMENT" -> "error parsing element".
 std::string xmlError(const tinyxml2::XMLDocument& doc) {
@@ -372,6 +375,13 @@ private:
             error(src, u->GetLineNum(), "includes nested deeper than " + std::to_string(kMaxIncludeDepth) + " (a model including itself?)");
             return false;
         }
+        if (++includes_ > kMaxIncludes) {
+            if (includes_ == kMaxIncludes + 1)
+                error(src, u->GetLineNum(), "more than " + std::to_string(kMaxIncludes) + " model includes in one world (includes that "
+                                                                                          "fan out?); a world includes at most " +
+                                                 std::to_string(kMaxIncludes));
+            return false;
+        }
         std::vector<fs::path> tried;
         auto dir = modelDir(uri, src, tried);
         std::optional<fs::path> file;
@@ -609,6 +619,7 @@ private:
     sdk::Diagnostics& diag_;
     std::vector<fs::path> roots_;  ///< where model://NAME is looked for, in order
     std::map<std::string, std::optional<sdk::Mesh>> meshes_;
+    int includes_ = 0;  ///< includes read so far (kMaxIncludes)
 };
 
 }  // namespace
