@@ -4,7 +4,7 @@
 #include "thread.h"
 
 #include "protoplan/util/io.h"
-#include "protoplan/util/json_locator.h"
+#include "protoplan/util/json_text.h"
 #include "protoplan/util/pose_params.h"
 
 #include <cmath>
@@ -13,6 +13,9 @@
 
 namespace protoplan::plugins::importer_procedural {
 namespace {
+
+/// The most triangles one shape file makes.
+constexpr std::size_t kMaxShapeTriangles = 1'000'000;
 
 using sdk::ParamType;
 using sdk::param;
@@ -110,6 +113,19 @@ std::optional<sdk::Mesh> part(const std::string& kind, const sdk::ParamValues& v
     return plateWithHole(*size, v.getDouble("thickness"), r, *center, int(v.getInt("segments")));
 }
 
+// About how many triangles a part makes (an upper estimate, from its dimensions alone).
+double estimateTriangles(const std::string& kind, const sdk::ParamValues& v) {
+    auto i = [&](const char* k) { return double(v.getInt(k)); };
+    if (kind == "box") return 12;
+    if (kind == "hex_prism") return 24;
+    if (kind == "cylinder") return i("segments") * (2 * i("rings") + 2);
+    if (kind == "tube") return i("segments") * 8;
+    if (kind == "plate_with_hole") return i("segments") * 8 + 16;
+    if (kind == "sphere") return 20 * std::pow(4.0, i("subdivisions"));
+    // threads: per turn and meridian a few profile points, each two triangles on each surface
+    return (v.getDouble("length") / v.getDouble("pitch") + 2) * i("segments") * 48;
+}
+
 }  // namespace
 
 bool ProceduralImporter::canImport(const sdk::ImportRequest& request) const {
@@ -127,6 +143,7 @@ std::optional<sdk::Mesh> ProceduralImporter::build(const nlohmann::json& j, sdk:
     const auto& parts = root.get("parts");
     if (parts.empty()) diag.error("/parts", "a shape needs at least one part; kinds: " + sdk::joinNames(kindNames()));
     sdk::Mesh mesh;
+    double estimated = 0;
     for (std::size_t i = 0; i < parts.size(); ++i) {
         const std::string ptr = sdk::childPointer("/parts", i);
         const auto& p = parts[i];
@@ -145,6 +162,15 @@ std::optional<sdk::Mesh> ProceduralImporter::build(const nlohmann::json& j, sdk:
         if (diag.errorCount() != pb) continue;
         const sdk::ParamValues dims = sdk::resolveParams(kinds().at(kind), p[kind], ptr + "/" + kind, {}, nullptr, kind, diag);
         if (diag.errorCount() != pb) continue;
+        // The cost before it is paid: a thread of a nanometre pitch, a cylinder of 100,000 rings
+        // of 4,096 sides, are refused rather than built.
+        estimated += estimateTriangles(kind, dims);
+        if (!(estimated <= double(kMaxShapeTriangles))) {
+            diag.error(ptr + "/" + kind, kind + ": the shape would have about " + std::to_string(std::llround(std::min(estimated, 1e18))) +
+                                             " triangles with this part; a shape file makes at most " +
+                                             std::to_string(kMaxShapeTriangles) + " (fewer segments or rings, a coarser pitch)");
+            return std::nullopt;
+        }
         if (auto m = part(kind, dims, ptr + "/" + kind, diag)) sdk::append(mesh, sdk::transformed(*m, pose));
     }
     if (diag.errorCount() != before) return std::nullopt;
@@ -162,22 +188,22 @@ sdk::ImportResult ProceduralImporter::import(const sdk::ImportRequest& request) 
                                          (result.status == sdk::ImportStatus::NotFound ? "does not exist" : "cannot be read"));
         return result;
     }
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(*text);
-    } catch (const nlohmann::json::parse_error& e) {
-        const auto pos = sdk::JsonLocator::position(*text, e.byte > 0 ? e.byte - 1 : 0);
+    sdk::JsonLimits limits;
+    limits.maxBytes = std::size_t(4) << 20;
+    limits.maxDepth = 16;
+    limits.what = "a shape file";
+    const sdk::JsonText source(*text, limits);
+    if (!source.ok()) {
         result.status = sdk::ImportStatus::Error;
-        result.diagnostics.add({sdk::Severity::Error, file, pos.line, pos.column, "", std::string("not valid JSON: ") + e.what()});
+        for (const auto& p : source.problems()) result.diagnostics.add({sdk::Severity::Error, file, p.pos.line, p.pos.column, p.pointer, p.message});
         return result;
     }
     sdk::Diagnostics diag;
-    auto mesh = build(j, diag);
+    auto mesh = build(source.json(), diag);
     if (!mesh) {
         // Place the problems in the shape file itself.
-        const sdk::JsonLocator locator(*text);
         for (auto d : diag.items()) {
-            const auto pos = locator.value(d.pointer);
+            const auto pos = source.value(d.pointer);
             d.file = file;
             d.line = pos.line;
             d.column = pos.column;
