@@ -54,6 +54,8 @@ add_library(protoplan_host STATIC
   cli/run_outputs.cpp
   cli/options.cpp
   cli/saved_run.cpp
+  cli/signals.cpp
+  cli/out_dir.cpp
   engine/components.cpp
   engine/engine.cpp
   engine/force_field.cpp

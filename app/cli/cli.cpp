@@ -4,6 +4,7 @@
 #include "protoplan/abi.h"
 #include "protoplan/version.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace protoplan::app::cli {
@@ -11,6 +12,20 @@ namespace protoplan::app::cli {
 std::string versionLine() {
     return std::string("protoplan ") + PROTOPLAN_PROGRAM_VERSION_STRING + " (SDK " PROTOPLAN_SDK_VERSION_STRING
            ", ABI " PROTOPLAN_ABI_TAG ", git " + kGitRevision + ", " + kBuildType + ")";
+}
+
+std::string formatDiagnostics(const sdk::Diagnostics& diag) {
+    std::string out;
+    const auto& items = diag.items();
+    const std::size_t shown = std::min(items.size(), kMaxShownDiagnostics);
+    for (std::size_t i = 0; i < shown; ++i) out += items[i].format() + "\n";
+    if (shown < items.size()) {
+        std::size_t errors = 0;
+        for (const auto& d : items) errors += d.severity == sdk::Severity::Error;
+        out += "protoplan: " + std::to_string(items.size() - shown) + " more problem(s) not shown (" + std::to_string(errors) +
+               " error(s) in all; the first " + std::to_string(shown) + " are above)\n";
+    }
+    return out;
 }
 
 namespace {

@@ -6,6 +6,8 @@
 //   2  bad input (command line, study file, meshes, trajectory)
 //   3  run: planning ran but failed (reason in metrics.json); verify: violations found
 
+#include "protoplan/diagnostics.h"
+
 #include <QStringList>
 
 #include <string>
@@ -29,5 +31,11 @@ int cmdRender(const QStringList& args);
 int cmdReport(const QStringList& args);
 
 std::string versionLine();
+
+/// The diagnostics as printed (stderr, run.log): every one up to kMaxShownDiagnostics, then one
+/// line saying how many more there are, so that a study with 80,000 unknown keys gives a
+/// readable answer at once.
+inline constexpr std::size_t kMaxShownDiagnostics = 100;
+std::string formatDiagnostics(const sdk::Diagnostics& diag);
 
 }  // namespace protoplan::app::cli

@@ -1,8 +1,11 @@
 #include "cli/cli.h"
 #include "cli/options.h"
+#include "cli/out_dir.h"
 #include "cli/saved_run.h"
+#include "cli/signals.h"
 
 #include "render/render_module.h"
+#include "report/output_names.h"
 
 #include <cstdio>
 
@@ -30,6 +33,11 @@ int cmdRender(const QStringList& args) {
         }
         every = n;
     }
+    const std::string out = o.value("out").toStdString();
+    if (const std::string why = prepareOutputDirectory(out); !why.empty()) {
+        std::fprintf(stderr, "protoplan render: %s\n", why.c_str());
+        return kExitBadInput;
+    }
     SavedRun saved;
     if (!loadSavedRun(o.positional(0), o.positional(1), o.pluginDirs(), saved)) return kExitBadInput;
     const auto& study = saved.study;
@@ -37,15 +45,27 @@ int cmdRender(const QStringList& args) {
     PictureOutputs pictures = pictureOutputs(study.outputs);
     if (every) pictures.frames = true;
     std::optional<std::string> view;
-    if (o.isSet("view")) view = o.value("view").toStdString();
+    if (o.isSet("view")) {
+        view = o.value("view").toStdString();
+        if (!isPlainOutputName(*view)) {
+            std::fprintf(stderr, "protoplan render: --view \"%s\" is not a view name (1 to 64 letters, digits, '_', '-' or '.', not "
+                                 "starting with '.')\n", view->c_str());
+            return kExitBadInput;
+        }
+    }
     if (!pictures.frames && !pictures.video) {
         std::fprintf(stderr, "protoplan render: the study asks for no frames or video; give --every N\n");
         return kExitBadInput;
     }
-    const PictureResult r = renderPicturesInModule({*study.model, *trajectory, pictures, o.value("out").toStdString(), view, every});
+    const PictureResult r = renderPicturesInModule({*study.model, *trajectory, pictures, out, view, every, &stopFlag()});
+    if (r.interrupted) {
+        std::fprintf(stderr, "protoplan render: interrupted by a signal after %zu frames (no video)\n", r.frames.size());
+        return kExitFailed;
+    }
     if (!r.error.empty()) {
         std::fprintf(stderr, "protoplan render: %s\n", r.error.c_str());
-        return r.error.rfind("no view named", 0) == 0 ? kExitBadInput : kExitInternal;
+        const bool bad = r.error.rfind("no view named", 0) == 0 || r.error.rfind("these settings make", 0) == 0;
+        return bad ? kExitBadInput : kExitInternal;
     }
     std::printf("rendered %d images (%zu frames%s) in %.2f s, encoding %.2f s\n", r.rendered, r.frames.size(),
                 r.video.empty() ? "" : (", " + r.video + ", " + std::to_string(r.videoFrames) + " frames, " + r.codec).c_str(),

@@ -1,6 +1,8 @@
 #include "cli/cli.h"
 #include "cli/options.h"
+#include "cli/out_dir.h"
 #include "cli/run_outputs.h"
+#include "cli/signals.h"
 
 #include "engine/components.h"
 #include "engine/engine.h"
@@ -22,22 +24,10 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 namespace protoplan::app::cli {
 namespace {
-
-std::atomic<bool> gStop{false};
-
-extern "C" void onSignal(int) { gStop.store(true); }
-
-void installSignalHandlers() {
-    struct sigaction sa {};
-    sa.sa_handler = onSignal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESTART;
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
-}
 
 double msSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -48,14 +38,15 @@ std::string joinArgs(const QStringList& args) { return ("protoplan " + args.join
 bool parseUnsigned(const QString& s, std::uint64_t& out) {
     bool ok = false;
     out = s.toULongLong(&ok);
-    return ok;
+    return ok && !s.trimmed().startsWith('-');
 }
 
 // Bad input: the diagnostics go to stderr and into run.log, and nothing else is written.
 int badInput(const sdk::Diagnostics& diag, RunLog& log, const std::string& logPath) {
-    std::fputs(diag.format().c_str(), stderr);
+    const std::string text = formatDiagnostics(diag);
+    std::fputs(text.c_str(), stderr);
     log.line("study: " + std::to_string(diag.errorCount()) + " error(s); nothing was run:");
-    log.line(diag.format());
+    log.line(text);
     log.write(logPath);
     return kExitBadInput;
 }
@@ -71,8 +62,8 @@ bool parseOverrides(const Options& o, RunOptions& ro) {
         ro.seed = n;
     }
     if (o.isSet("max-steps")) {
-        if (!parseUnsigned(o.value("max-steps"), n)) {
-            std::fprintf(stderr, "protoplan run: --max-steps must be a non-negative integer, got \"%s\"\n",
+        if (!parseUnsigned(o.value("max-steps"), n) || n > std::uint64_t(std::numeric_limits<std::int64_t>::max())) {
+            std::fprintf(stderr, "protoplan run: --max-steps must be an integer in [0, 9223372036854775807], got \"%s\"\n",
                          qPrintable(o.value("max-steps")));
             return false;
         }
@@ -114,11 +105,14 @@ bool plan(Engine& engine, RunLog& log, bool quiet, RunResult& result) {
 }  // namespace
 
 int cmdRun(const QStringList& args) {
-    Options o("run STUDY --out DIR [--quiet] [--seed N] [--max-steps N] [--plugin-dir DIR]", {"STUDY"});
+    Options o("run STUDY --out DIR [--quiet] [--seed N] [--max-steps N] [--no-cache] [--plugin-dir DIR]", {"STUDY"});
     o.add({"out", "Directory for metrics.json, trajectory.json/.csv and run.log.", "DIR"});
     o.add({{"q", "quiet"}, "No progress on stderr."});
     o.add({"seed", "Overrides the study's seed.", "N"});
     o.add({"max-steps", "Overrides simulation.max_steps.", "N"});
+    o.add({"no-cache", "Neither read nor write cached distance fields, roadmaps and shaders."});
+    // Ctrl-C from now on stops the run cleanly (a second one at once; cli/signals.h).
+    setGraceful();
     if (!o.parse(args)) return o.helped() ? kExitOk : kExitBadInput;
     if (!o.isSet("out") || o.value("out").isEmpty()) {
         std::fprintf(stderr, "protoplan run: --out DIR is required\n");
@@ -130,6 +124,13 @@ int cmdRun(const QStringList& args) {
     const std::string out = o.value("out").toStdString();
     const std::string studyPath = o.positional(0);
     const std::string logPath = (std::filesystem::path(out) / "run.log").string();
+    const std::string metricsPath = (std::filesystem::path(out) / "metrics.json").string();
+    if (o.isSet("no-cache")) sdk::setCacheEnabled(false);
+    // The run folder before anything is loaded or planned: a bad one is bad input, now.
+    if (const std::string why = prepareOutputDirectory(out); !why.empty()) {
+        std::fprintf(stderr, "protoplan run: %s; nothing was run\n", why.c_str());
+        return kExitBadInput;
+    }
     RunLog log;
     log.line("protoplan: " + versionLine());
     log.line("protoplan: " + joinArgs(args));
@@ -144,7 +145,7 @@ int cmdRun(const QStringList& args) {
     const auto t1 = std::chrono::steady_clock::now();
     LoadedStudy study = loadStudy(studyPath, registry);
     if (!study.ok()) return badInput(study.diagnostics, log, logPath);
-    std::fputs(study.diagnostics.format().c_str(), stderr);  // warnings
+    std::fputs(formatDiagnostics(study.diagnostics).c_str(), stderr);  // warnings
     const sdk::SceneModel& model = *study.model;
     log.line("study: \"" + model.name + "\" from " + studyPath + " (sha256 " + model.studySha256 + "), " +
              std::to_string(model.bodies.size()) + " bodies, " + std::to_string(model.triangleCount()) +
@@ -156,12 +157,10 @@ int cmdRun(const QStringList& args) {
     const double loadMs = msSince(t1);
 
     const auto t2 = std::chrono::steady_clock::now();
-    gStop.store(false);
-    ro.stop = &gStop;
+    ro.stop = &stopFlag();
     ro.maxBacktracks = study.engine.maxBacktracks;
     ro.clearanceEvery = study.engine.clearanceEvery;
     ro.route = study.engine.route;
-    installSignalHandlers();
     Engine engine(model, *components, ro);
     std::vector<std::string> prepLog;
     if (!engine.prepare(diag, prepLog)) {
@@ -175,12 +174,25 @@ int cmdRun(const QStringList& args) {
     const nlohmann::json startup = {{"plugins", pluginsMs}, {"study_load", loadMs}, {"prepare", prepareMs},
                                     {"total", pluginsMs + loadMs + prepareMs}};
     const std::uint64_t seed = ro.seed.value_or(model.seed);
-    const nlohmann::json prov = provenance(model, registry, components->provenance, seed, joinArgs(args));
+    nlohmann::json prov = provenance(model, registry, components->provenance, seed, joinArgs(args));
+    prov["files_read"] = study.filesRead;
 
+    // metrics.json first, as "running" (replaced at the end): whatever happens from here, the
+    // folder holds a metrics.json that says what became of the run. It doubles as the check
+    // that the folder takes files (a full disk is bad input now, not after the planning).
+    if (const std::string e = sdk::writeFileAtomically(metricsPath, runningMetricsJson(model, prov, startup).dump(2) + "\n"); !e.empty()) {
+        std::fprintf(stderr, "protoplan run: %s; nothing was run\n", e.c_str());
+        return kExitBadInput;
+    }
+    setEmergencyExitCode(kExitFailed);
+    armEmergency(metricsPath, interruptedMetricsJson(model, prov, startup,
+                                                     "stopped at once by a second signal during planning; no trajectory or "
+                                                     "other output of this run was written")
+                                      .dump(2) + "\n");
     RunResult result;
     if (!plan(engine, log, quiet, result)) {
-        sdk::writeFileAtomically((std::filesystem::path(out) / "metrics.json").string(),
-                                 metricsJson(model, result, prov, startup).dump(2) + "\n");
+        sdk::writeFileAtomically(metricsPath, metricsJson(model, result, prov, startup).dump(2) + "\n");
+        disarmEmergency();
         log.write(logPath);
         return kExitInternal;
     }
@@ -203,6 +215,7 @@ int cmdRun(const QStringList& args) {
              " s simulated, " + std::to_string(result.wallSeconds) + " s wall");
 
     const int written = writeRunOutputs({model, study, registry, ro, prov, startup, out, logPath, quiet, log}, result);
+    disarmEmergency();
     if (written != kExitOk) return written;
     if (!quiet || result.status != "reached_goal")
         std::fprintf(stderr, "%s: %s (%lld steps, %.3f s simulated, %.2f s wall)\n", result.status.c_str(),

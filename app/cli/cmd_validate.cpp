@@ -33,7 +33,7 @@ int cmdValidate(const QStringList& args) {
         locateInStudy(path, diag);
         study.diagnostics.append(diag);
     }
-    std::fputs(study.diagnostics.format().c_str(), stderr);
+    std::fputs(formatDiagnostics(study.diagnostics).c_str(), stderr);
     if (study.diagnostics.hasErrors()) {
         std::fprintf(stderr, "%s: %d error(s)\n", path.c_str(), study.diagnostics.errorCount());
         return kExitBadInput;

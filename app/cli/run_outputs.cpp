@@ -1,6 +1,7 @@
 #include "cli/run_outputs.h"
 
 #include "cli/cli.h"
+#include "cli/signals.h"
 #include "engine/sampler_comparison.h"
 #include "protoplan/util/io.h"
 #include "render/render_module.h"
@@ -18,16 +19,26 @@ namespace protoplan::app::cli {
 int writeRunOutputs(const RunWrite& w, const RunResult& result) {
     namespace fs = std::filesystem;
     std::string err;
+    bool interrupted = false;
     auto write = [&](const std::string& name, const std::string& content) {
         if (!err.empty()) return;
-        err = sdk::writeFileAtomically((fs::path(w.out) / name).string(), content);
+        err = sdk::writeFileInside(w.out, name, content);
     };
+    const std::string metricsPath = (fs::path(w.out) / "metrics.json").string();
     write("trajectory.json", trajectoryJson(result.trajectory));
     if (w.study.outputs.value("trajectory_csv", true)) write("trajectory.csv", trajectoryCsv(result.trajectory));
     write("series.json", seriesJson(result).dump() + "\n");
     // Pictures after planning, from the recorded trajectory (never from the physics state).
     const PictureOutputs pictures = pictureOutputs(w.study.outputs);
     nlohmann::json metrics = metricsJson(w.model, result, w.provenance, w.startup);
+    // A second Ctrl-C from here on leaves the planning's figures, as interrupted.
+    auto arm = [&](const std::string& why) {
+        nlohmann::json m = metrics;
+        m["status"] = "interrupted";
+        m["reason"] = why + "; planning had ended: " + result.status + ": " + result.reason;
+        armEmergency(metricsPath, m.dump(2) + "\n");
+    };
+    if (err.empty()) arm("stopped at once by a second signal after trajectory.json and series.json were written");
     if (!w.study.engine.compareSamplers.empty() && result.status != "interrupted") {
         if (!w.quiet) std::fprintf(stderr, "comparing samplers (%zu more)...\n", w.study.engine.compareSamplers.size());
         std::vector<std::string> lines;
@@ -40,8 +51,19 @@ int writeRunOutputs(const RunWrite& w, const RunResult& result) {
     }
     if (err.empty() && (pictures.frames || pictures.video)) {
         if (!w.quiet) std::fprintf(stderr, "rendering frames and video...\n");
-        const PictureResult pr = renderPicturesInModule({w.model, result.trajectory, pictures, w.out, std::nullopt, std::nullopt});
+        arm("stopped at once by a second signal while rendering: frames made so far are on disk, no video");
+        const PictureResult pr =
+            renderPicturesInModule({w.model, result.trajectory, pictures, w.out, std::nullopt, std::nullopt, w.options.stop});
         metrics["outputs"] = pictureJson(pr);
+        if (pr.interrupted) {
+            // Truthful: the run did not finish what it was asked for.
+            interrupted = true;
+            metrics["status"] = "interrupted";
+            metrics["reason"] = "interrupted by a signal while rendering (" + std::to_string(pr.frames.size()) +
+                                " frames made, no video); planning had ended: " + result.status + ": " + result.reason;
+            metrics["outputs"]["render_error"] = "interrupted by a signal";
+            w.log.line("render: interrupted by a signal after " + std::to_string(pr.frames.size()) + " frames");
+        }
         w.log.line("render: " + std::to_string(pr.rendered) + " images in " + std::to_string(pr.renderSeconds) + " s, encoding " +
                  std::to_string(pr.encodeSeconds) + " s" + (pr.video.empty() ? "" : ", video " + pr.video + " (" + pr.codec + ")"));
         if (!pr.error.empty()) {
@@ -49,6 +71,8 @@ int writeRunOutputs(const RunWrite& w, const RunResult& result) {
             w.log.line("render: " + pr.error);
         }
     }
+    // The final metrics are what a second signal writes from now on: nothing can undo them.
+    if (err.empty()) armEmergency(metricsPath, metrics.dump(2) + "\n");
     write("metrics.json", metrics.dump(2) + "\n");
     if (err.empty() && w.study.outputs.value("report", false)) {
         if (const std::string e = writeReport(w.out); !e.empty()) {
@@ -69,6 +93,10 @@ int writeRunOutputs(const RunWrite& w, const RunResult& result) {
     if (const std::string e = w.log.write(w.logPath); !e.empty()) {
         std::fprintf(stderr, "protoplan: %s\n", e.c_str());
         return kExitInternal;
+    }
+    if (interrupted) {
+        std::fprintf(stderr, "interrupted: %s\n", metrics["reason"].get<std::string>().c_str());
+        return kExitFailed;
     }
     return kExitOk;
 }

@@ -29,8 +29,9 @@ struct RunWrite {
     RunLog& log;
 };
 
-/// Writes the run's outputs; kExitOk, or kExitInternal when a file could not be written (said
-/// on stderr and in run.log).
+/// Writes the run's outputs; kExitOk, kExitFailed when a signal stopped the rendering (the
+/// outputs then say `interrupted`), or kExitInternal when a file could not be written (said on
+/// stderr and in run.log). Keeps the emergency metrics (cli/signals.h) up to date as it goes.
 int writeRunOutputs(const RunWrite& w, const RunResult& result);
 
 }  // namespace protoplan::app::cli

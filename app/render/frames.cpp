@@ -2,6 +2,8 @@
 
 #include "render/image_io.h"
 #include "render/renderer.h"
+#include "report/output_names.h"
+#include "study/limits.h"
 
 #include <chrono>
 #include <cmath>
@@ -28,9 +30,10 @@ std::vector<Camera> cameras(const RenderSettings& settings, const sdk::Aabb& bou
 
 PictureResult renderPictures(const sdk::SceneModel& model, const Trajectory& t, const PictureOutputs& o,
                              const std::string& outDir, const std::optional<std::string>& view,
-                             std::optional<std::int64_t> everyOverride) {
+                             std::optional<std::int64_t> everyOverride, const std::atomic<bool>* stop) {
     PictureResult r;
     if ((!o.frames && !o.video && !everyOverride) || t.states.empty()) return r;
+    auto stopped = [&] { return stop && stop->load(); };
     std::string error;
     const auto setup = Clock::now();
     auto renderer = Renderer::create(o.settings.width, o.settings.height, o.settings.samples, error);
@@ -48,6 +51,27 @@ PictureResult renderPictures(const sdk::SceneModel& model, const Trajectory& t, 
             return r;
         }
     }
+    for (const auto& cam : cams)
+        if (!isPlainOutputName(cam.name)) {
+            r.error = "view name \"" + cam.name + "\" is not a plain name (frames/<name>/)";
+            return r;
+        }
+    // The cost, before anything is drawn.
+    const std::int64_t every = std::max<std::int64_t>(1, everyOverride.value_or(o.every));
+    const double dt = t.states.size() > 1 ? (t.states.back().time - t.states.front().time) / double(t.states.size() - 1) : 1.0;
+    // One video frame per `stride` recorded states: `speed` simulated seconds a second.
+    const double strideD = std::round(o.speed / (o.fps * std::max(dt, 1e-12)));
+    const std::size_t stride = strideD >= double(t.states.size()) ? t.states.size() : std::max<std::size_t>(1, std::size_t(std::max(strideD, 1.0)));
+    std::uint64_t images = 0;
+    if (o.frames || everyOverride)
+        for (std::size_t i = 0; i < t.states.size(); ++i)
+            if (t.states[i].step % every == 0 || i + 1 == t.states.size()) images += cams.size();
+    if (o.video && !view) images += (t.states.size() + stride - 1) / stride;
+    if (images > kMaxImages) {
+        r.error = "these settings make " + std::to_string(images) + " images; at most " + std::to_string(kMaxImages) +
+                  " are rendered in one go (a larger frames.every, --every N, or a lower video fps)";
+        return r;
+    }
     Image image;
     auto draw = [&](std::size_t index, const Camera& cam) {
         const auto t0 = Clock::now();
@@ -59,11 +83,14 @@ PictureResult renderPictures(const sdk::SceneModel& model, const Trajectory& t, 
     };
     namespace fs = std::filesystem;
     if (o.frames || everyOverride) {
-        const std::int64_t every = std::max<std::int64_t>(1, everyOverride.value_or(o.every));
-        for (std::size_t i = 0; i < t.states.size(); ++i) {
+        for (std::size_t i = 0; i < t.states.size() && !r.interrupted; ++i) {
             const bool last = i + 1 == t.states.size();
             if (t.states[i].step % every != 0 && !last) continue;
             for (const auto& cam : cams) {
+                if (stopped()) {
+                    r.interrupted = true;
+                    break;
+                }
                 if (!draw(i, cam)) {
                     r.error = error;
                     return r;
@@ -72,7 +99,7 @@ PictureResult renderPictures(const sdk::SceneModel& model, const Trajectory& t, 
                 std::snprintf(name, sizeof name, "step_%06lld.png", (long long)t.states[i].step);
                 const std::string rel = "frames/" + cam.name + "/" + name;
                 const auto t0 = Clock::now();
-                if (const std::string e = writePng((fs::path(outDir) / rel).string(), image); !e.empty()) {
+                if (const std::string e = writePngInside(outDir, rel, image); !e.empty()) {
                     r.error = e;
                     return r;
                 }
@@ -90,13 +117,10 @@ PictureResult renderPictures(const sdk::SceneModel& model, const Trajectory& t, 
             r.keyframes.push_back(r.frames[idx]);
         }
     }
-    if (o.video && !view) {
+    if (o.video && !view && !r.interrupted) {
         const Camera* cam = &cams.front();
         for (const auto& c : cams)
             if (c.name == o.videoView) cam = &c;
-        const double dt = t.states.size() > 1 ? (t.states.back().time - t.states.front().time) / double(t.states.size() - 1) : 1.0;
-        // One video frame per `stride` recorded states: `speed` simulated seconds a second.
-        const std::size_t stride = std::max<std::size_t>(1, std::size_t(std::llround(o.speed / (o.fps * std::max(dt, 1e-12)))));
         r.video = "video.mp4";
         VideoWriter writer((fs::path(outDir) / r.video).string(), o.settings.width, o.settings.height, o.fps);
         if (!writer.ok()) {
@@ -106,6 +130,12 @@ PictureResult renderPictures(const sdk::SceneModel& model, const Trajectory& t, 
         }
         r.codec = writer.codec();
         for (std::size_t i = 0; i < t.states.size(); i += stride) {
+            if (stopped()) {  // the writer's destructor removes the unfinished file
+                r.interrupted = true;
+                r.video.clear();
+                r.codec.clear();
+                return r;
+            }
             if (!draw(i, *cam)) {
                 r.error = error;
                 r.video.clear();

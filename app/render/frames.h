@@ -9,6 +9,7 @@
 #include "report/trajectory.h"
 #include "protoplan/scene_model.h"
 
+#include <atomic>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,9 +17,12 @@
 namespace protoplan::app {
 
 /// Renders into `outDir`; `view` restricts frames to one view, `every` overrides the stride.
+/// Polls `stop` before every image: once it is raised no more are made (the result says
+/// `interrupted`; frames written so far are listed, the unfinished video is removed). More than
+/// kMaxImages images (study/limits.h) are refused before any is drawn.
 PictureResult renderPictures(const sdk::SceneModel& model, const Trajectory& trajectory, const PictureOutputs& outputs,
                              const std::string& outDir, const std::optional<std::string>& view = std::nullopt,
-                             std::optional<std::int64_t> every = std::nullopt);
+                             std::optional<std::int64_t> every = std::nullopt, const std::atomic<bool>* stop = nullptr);
 
 /// The cameras a study's settings give for `bounds` (its views, or one framed automatically).
 std::vector<Camera> cameras(const RenderSettings& settings, const sdk::Aabb& bounds);

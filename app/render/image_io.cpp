@@ -7,6 +7,9 @@
 #include <opencv2/videoio.hpp>
 
 #include <cstdio>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 
 namespace protoplan::app {
@@ -29,6 +32,10 @@ std::string encodePng(const Image& image) {
 
 std::string writePng(const std::string& path, const Image& image) { return sdk::writeFileAtomically(path, encodePng(image)); }
 
+std::string writePngInside(const std::string& root, const std::string& relative, const Image& image) {
+    return sdk::writeFileInside(root, relative, encodePng(image));
+}
+
 bool readImage(const std::string& path, Image& out) {
     const cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
     if (bgr.empty()) return false;
@@ -48,8 +55,17 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
     : impl_(std::make_unique<Impl>()), path_(path) {
     namespace fs = std::filesystem;
     std::error_code ec;
-    fs::create_directories(fs::path(path).parent_path(), ec);
-    tmp_ = (fs::path(path).parent_path() / ("." + fs::path(path).filename().string() + ".tmp.mp4")).string();
+    const fs::path parent = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
+    fs::create_directories(parent, ec);
+    // OpenCV opens the file by name and follows links: it writes into a folder of its own that
+    // mkdtemp has just made (mode 0700; nothing can be planted in it), renamed out when done.
+    std::string dir = (parent / ("." + fs::path(path).filename().string() + ".tmp-XXXXXX")).string();
+    if (!::mkdtemp(dir.data())) {
+        error_ = "cannot create a temporary folder beside " + path + ": " + std::strerror(errno);
+        return;
+    }
+    tmpDir_ = dir;
+    tmp_ = (fs::path(dir) / fs::path(path).filename()).string();
     const cv::Size size(width, height);
     for (const auto& [fourcc, name] : {std::pair{cv::VideoWriter::fourcc('a', 'v', 'c', '1'), "h264 (avc1)"},
                                        std::pair{cv::VideoWriter::fourcc('m', 'p', '4', 'v'), "mpeg-4 part 2 (mp4v)"}}) {
@@ -62,9 +78,10 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
 }
 
 VideoWriter::~VideoWriter() {
-    if (impl_->writer.isOpened()) {
-        impl_->writer.release();
-        std::remove(tmp_.c_str());
+    if (impl_->writer.isOpened()) impl_->writer.release();
+    if (!tmpDir_.empty()) {
+        std::error_code ec;
+        std::filesystem::remove_all(tmpDir_, ec);
     }
 }
 
@@ -77,7 +94,8 @@ void VideoWriter::write(const Image& frame) {
 std::string VideoWriter::close() {
     if (!ok()) return error_;
     impl_->writer.release();
-    if (std::rename(tmp_.c_str(), path_.c_str()) != 0) return "cannot move the video into place at " + path_;
+    // rename() replaces a link at the final name; it never writes through one.
+    if (std::rename(tmp_.c_str(), path_.c_str()) != 0) return "cannot move the video into place at " + path_ + ": " + std::strerror(errno);
     return {};
 }
 

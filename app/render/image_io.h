@@ -13,6 +13,8 @@ namespace protoplan::app {
 
 /// Encodes `image` as PNG into `path` atomically; returns an error text or empty.
 std::string writePng(const std::string& path, const Image& image);
+/// The same at `root`/`relative`, never through a symbolic link below `root` (sdk::writeFileInside).
+std::string writePngInside(const std::string& root, const std::string& relative, const Image& image);
 /// PNG bytes of an image (for embedding in a report).
 std::string encodePng(const Image& image);
 /// Reads a PNG (or any format OpenCV reads); false when it cannot.
@@ -35,7 +37,7 @@ public:
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
-    std::string path_, tmp_, error_, codec_;
+    std::string path_, tmpDir_, tmp_, error_, codec_;
     int frames_ = 0;
 };
 

@@ -38,6 +38,7 @@ struct PictureResult {
     double setupSeconds = 0;  ///< loading the module and creating the renderer
     int rendered = 0;  ///< images rendered (frames and video)
     std::string error;  ///< why pictures are missing, empty when all were made
+    bool interrupted = false;  ///< stopped by a signal: the frames listed were made, no video
 };
 
 /// The result as the "outputs" entry of metrics.json.

@@ -4,7 +4,13 @@
 #include <QFileInfo>
 #include <QLibrary>
 
+#include "protoplan/util/io.h"
+
+#include <cerrno>
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <sys/stat.h>
 
 namespace protoplan::app {
 
@@ -21,6 +27,29 @@ std::vector<std::string> renderModuleCandidates() {
     return out;
 }
 
+namespace {
+
+// Mesa keeps compiled shaders in a disk cache, by default under HOME: here it goes into the
+// user's protoplan cache folder (capped at 64 MB), or is off when caching is off. What the user
+// set for Mesa is left alone.
+void placeShaderCache() {
+    if (std::getenv("MESA_SHADER_CACHE_DIR") || std::getenv("MESA_GLSL_CACHE_DIR") || std::getenv("MESA_SHADER_CACHE_DISABLE")) return;
+    const std::string root = sdk::cacheDirectory();
+    const std::string dir = root + "/mesa_shader";
+    std::error_code ec;
+    if (!root.empty()) std::filesystem::create_directories(root, ec);
+    if (root.empty() || ec || (::mkdir(dir.c_str(), 0700) != 0 && errno != EEXIST)) {
+        ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
+        ::setenv("MESA_GLSL_CACHE_DISABLE", "true", 1);
+        return;
+    }
+    ::setenv("MESA_SHADER_CACHE_DIR", dir.c_str(), 1);
+    ::setenv("MESA_GLSL_CACHE_DIR", dir.c_str(), 1);
+    if (!std::getenv("MESA_SHADER_CACHE_MAX_SIZE")) ::setenv("MESA_SHADER_CACHE_MAX_SIZE", "64M", 1);
+}
+
+}  // namespace
+
 PictureResult renderPicturesInModule(const RenderRequest& request) {
     // Loaded once per process and never unloaded (the QLibrary is left alive on purpose):
     // OSMesa and the codecs stay mapped until exit.
@@ -29,6 +58,7 @@ PictureResult renderPicturesInModule(const RenderRequest& request) {
     PictureResult result;
     const auto start = std::chrono::steady_clock::now();
     if (!render && loadError.empty()) {
+        placeShaderCache();
         std::string tried;
         for (const auto& path : renderModuleCandidates()) {
             if (!QFileInfo::exists(QString::fromStdString(path))) {

@@ -12,6 +12,7 @@
 #include "protoplan/version.h"
 #include "build_info.h"
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -26,6 +27,7 @@ struct RenderRequest {
     std::string outDir;
     std::optional<std::string> view;
     std::optional<std::int64_t> every;
+    const std::atomic<bool>* stop = nullptr;  ///< raised by a signal: stop after the current image
 };
 
 /// The module's entry points (extern "C"): its build identity, and renderPictures().

@@ -14,7 +14,7 @@ __attribute__((visibility("default"))) const char* protoplan_render_build() {
 __attribute__((visibility("default"))) void protoplan_render_pictures(const protoplan::app::RenderRequest& q,
                                                                       protoplan::app::PictureResult& out) {
     try {
-        out = protoplan::app::renderPictures(q.model, q.trajectory, q.outputs, q.outDir, q.view, q.every);
+        out = protoplan::app::renderPictures(q.model, q.trajectory, q.outputs, q.outDir, q.view, q.every, q.stop);
     } catch (const std::exception& e) {
         out = {};
         out.error = std::string("rendering failed: ") + e.what();

@@ -21,6 +21,7 @@ nlohmann::json verificationJson(const VerifyReport& v, bool complete, double wai
             case Violation::Kind::Exemption: return "initial_contact_deepened";
             case Violation::Kind::JointLimit: return "joint_limit";
             case Violation::Kind::Strain: return "material_limit";
+            case Violation::Kind::Unsampled: return "motion_too_long";
         }
         return "?";
     };
@@ -147,6 +148,25 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
         out["backtracks"] = std::move(bt);
     }
     return out;
+}
+
+nlohmann::json runningMetricsJson(const sdk::SceneModel& model, const nlohmann::json& provenance, const nlohmann::json& startup) {
+    return {{"status", "running"},
+            {"reason", "planning; this file is replaced when the run ends"},
+            {"study", model.name},
+            {"polygons", model.triangleCount()},
+            {"bodies", model.bodies.size()},
+            {"constraints", model.constraints.size()},
+            {"startup_ms", startup},
+            {"provenance", provenance}};
+}
+
+nlohmann::json interruptedMetricsJson(const sdk::SceneModel& model, const nlohmann::json& provenance, const nlohmann::json& startup,
+                                      const std::string& reason) {
+    nlohmann::json j = runningMetricsJson(model, provenance, startup);
+    j["status"] = "interrupted";
+    j["reason"] = reason;
+    return j;
 }
 
 }  // namespace protoplan::app

@@ -12,6 +12,14 @@ namespace protoplan::app {
 nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& result,
                            const nlohmann::json& provenance, const nlohmann::json& startup);
 
+/// metrics.json while the run is planning: status "running" (replaced when the run ends), the
+/// study, its size, provenance and start-up times; `protoplan report` reads it like any other.
+nlohmann::json runningMetricsJson(const sdk::SceneModel& model, const nlohmann::json& provenance, const nlohmann::json& startup);
+
+/// The same with status "interrupted" and `reason`: what a second Ctrl-C leaves.
+nlohmann::json interruptedMetricsJson(const sdk::SceneModel& model, const nlohmann::json& provenance, const nlohmann::json& startup,
+                                      const std::string& reason);
+
 /// metrics.json "verification": the run's own check of its trajectory (docs/cli.md).
 nlohmann::json verificationJson(const VerifyReport& report, bool complete, double waitSeconds);
 
