@@ -5,15 +5,18 @@
 #include "verify/verifier.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace protoplan::app::cli {
 
 int cmdVerify(const QStringList& args) {
-    Options o("verify STUDY TRAJECTORY [--fraction F] [--resolution M] [--plugin-dir DIR]", {"STUDY", "TRAJECTORY"});
+    Options o("verify STUDY TRAJECTORY [--fraction F] [--resolution M] [--joint-tolerance RAD] [--force] [--plugin-dir DIR]",
+              {"STUDY", "TRAJECTORY"});
     o.add({"fraction", "Largest vertex motion between checks, as a fraction of the smallest feature (default 0.1).", "F"});
     o.add({"resolution", "Largest vertex motion between checks in metres (overrides --fraction).", "M"});
     o.add({"joint-tolerance", "Radians beyond a joint limit still accepted (default 1e-4).", "RAD"});
+    o.add({"force", "Check a trajectory recorded from another version of the study file (or with no record of it)."});
     if (!o.parse(args)) return o.helped() ? kExitOk : kExitBadInput;
     VerifyOptions vo;
     bool ok = true;
@@ -23,24 +26,24 @@ int cmdVerify(const QStringList& args) {
         return kExitBadInput;
     }
     if (o.isSet("resolution")) vo.resolution = o.value("resolution").toDouble(&ok);
-    if (!ok || vo.resolution < 0) {
+    if (!ok || !(vo.resolution >= 0) || !std::isfinite(vo.resolution)) {
         std::fprintf(stderr, "protoplan verify: --resolution must be a positive length in metres\n");
         return kExitBadInput;
     }
     if (o.isSet("joint-tolerance")) vo.jointTolerance = o.value("joint-tolerance").toDouble(&ok);
-    if (!ok || vo.jointTolerance < 0) {
+    if (!ok || !(vo.jointTolerance >= 0) || !std::isfinite(vo.jointTolerance)) {
         std::fprintf(stderr, "protoplan verify: --joint-tolerance must be a non-negative angle in radians\n");
         return kExitBadInput;
     }
     SavedRun saved;
-    if (!loadSavedRun(o.positional(0), o.positional(1), o.pluginDirs(), saved)) return kExitBadInput;
+    if (!loadSavedRun(o.positional(0), o.positional(1), o.pluginDirs(), saved, {true, o.isSet("force")})) return kExitBadInput;
     const auto& trajectory = saved.trajectory;
     sdk::Diagnostics diag;
     const auto& model = *saved.study.model;
     auto* provider = saved.registry.get<sdk::CollisionProvider>(sdk::ProviderKind::Collision, model.collision.name);
     auto world = provider ? provider->createWorld(model, model.collision.params, diag) : nullptr;
     if (!world) {
-        std::fputs(diag.format().c_str(), stderr);
+        std::fputs(formatDiagnostics(diag).c_str(), stderr);
         return kExitBadInput;
     }
     const VerifyReport rep = verifyTrajectory(model, *trajectory, *world, vo);

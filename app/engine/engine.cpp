@@ -213,6 +213,7 @@ void Engine::begin() {
     result_.seed = options_.seed.value_or(model_.seed);
     result_.plans = plans_;
     result_.trajectory.study = model_.name;
+    result_.trajectory.studySha256 = model_.studySha256;
     result_.trajectory.seed = result_.seed;
     result_.trajectory.timeStep = model_.simulation.timeStep;
     for (const auto& b : model_.bodies) result_.trajectory.bodies.push_back(b.name);

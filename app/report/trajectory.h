@@ -29,6 +29,9 @@ struct TrajectoryState {
 
 struct Trajectory {
     std::string study;  ///< study name
+    /// SHA-256 of the study file the run read (hex); `verify` refuses a trajectory of another
+    /// study file unless forced. Empty in trajectories written before it was recorded.
+    std::string studySha256;
     std::uint64_t seed = 0;
     double timeStep = 0;
     std::vector<std::string> bodies;
@@ -44,8 +47,17 @@ inline constexpr int kTrajectoryFormatVersion = 1;
 
 std::string trajectoryJson(const Trajectory& t);
 std::string trajectoryCsv(const Trajectory& t);
+/// The largest trajectory file read (bytes), and its deepest nesting.
+inline constexpr std::size_t kTrajectoryMaxBytes = std::size_t(2) << 30;
+
 /// Reads trajectory.json; on failure returns nothing and adds a diagnostic naming the file
-/// and place.
+/// and place (a JSON pointer). Besides the format, everything `verify` and `render` rely on is
+/// checked here, so that nothing is taken for granted: at least one state; steps and times
+/// strictly increasing; every number finite (|x| <= 1e9); poses of 7 numbers with a unit
+/// quaternion (norm within 1e-6 of 1); as many poses as bodies, unique body names; joints and
+/// vertices matching their lists.
 std::optional<Trajectory> readTrajectory(const std::string& path, sdk::Diagnostics& diag);
+/// The same from text (the fuzz target's entry); `path` only names it in diagnostics.
+std::optional<Trajectory> parseTrajectory(std::string text, const std::string& path, sdk::Diagnostics& diag);
 
 }  // namespace protoplan::app
