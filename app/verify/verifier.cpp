@@ -366,7 +366,23 @@ struct TrajectoryVerifier::Impl {
             for (std::size_t i = 0; i < model.bodies.size(); ++i)
                 if (!deformables->deforms(int(i))) motion = std::max(motion, vertexMotion(reach[i], prev.poses[i], s.poses[i]));
             motion = std::max(motion, deformables->motion(prev, s));
-            const int n = std::max(1, int(std::ceil(motion / rep.resolution)));
+            // Bounded: a motion that needs more than kMaxMotionSamples samples at the resolution
+            // (a state far away, a jump through a wall) cannot be checked, and is a violation,
+            // never a motion skipped (nor an int overflowed into no samples at all).
+            const double needed = std::ceil(motion / rep.resolution);
+            int n = 1;
+            if (!(needed <= double(kMaxMotionSamples))) {
+                Violation x;
+                x.kind = Violation::Kind::Unsampled;
+                x.step = s.step, x.time = s.time, x.fraction = 0;
+                std::ostringstream w;
+                w << "between steps " << prev.step << " and " << s.step << ": a vertex moves " << motion << " m, more than "
+                  << kMaxMotionSamples << " samples at the resolution " << rep.resolution << " m; the motion cannot be checked";
+                x.text = w.str();
+                record(std::move(x));
+            } else {
+                n = std::max(1, int(needed));
+            }
             for (int j = 1; j < n; ++j) {
                 const double u = double(j) / n;
                 for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = sdk::interpolate(prev.poses[i], s.poses[i], u);

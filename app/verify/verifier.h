@@ -30,6 +30,9 @@
 
 namespace protoplan::app {
 
+/// The most collision checks one motion between two recorded states is sampled with.
+inline constexpr std::int64_t kMaxMotionSamples = 1'000'000;
+
 struct VerifyOptions {
     double fraction = 0.1;  ///< of the smallest feature
     double resolution = 0;  ///< m; overrides the rule when > 0
@@ -39,7 +42,8 @@ struct VerifyOptions {
 
 /// One violation, as found (the first of each motion; every state's).
 struct Violation {
-    enum class Kind { Collision, Exemption, JointLimit, Strain } kind = Kind::Collision;
+    /// Unsampled: a motion too long to sample at the resolution (more than kMaxMotionSamples).
+    enum class Kind { Collision, Exemption, JointLimit, Strain, Unsampled } kind = Kind::Collision;
     std::int64_t step = 0;  ///< the state's step, or the step the motion ends at
     double time = 0;        ///< s
     double fraction = 1;    ///< along the motion into `step` (1: the state itself)
