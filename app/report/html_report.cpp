@@ -3,6 +3,7 @@
 #include "report/report_sections.h"
 #include "report/svg_chart.h"
 #include "protoplan/util/io.h"
+#include "protoplan/util/json_text.h"
 
 #include <nlohmann/json.hpp>
 
@@ -53,37 +54,105 @@ std::string base64(const std::string& in) {
     return out;
 }
 
+namespace {
+
+// A JSON file of the run folder, read under limits; "" or why not.
+std::string readRunJson(const std::string& path, bool required, nlohmann::json& out) {
+    std::string why;
+    auto text = sdk::readRegularFile(path, std::size_t(256) << 20, why);
+    if (!text) {
+        if (!required && why == "does not exist") return {};
+        return path + ": " + (why == "does not exist" ? "cannot read (is this a run directory?)" : why);
+    }
+    sdk::JsonLimits limits;
+    limits.maxBytes = std::size_t(256) << 20;
+    limits.what = "a run's JSON file";
+    limits.positions = false;
+    sdk::JsonText source(std::move(*text), limits);
+    if (!source.ok()) {
+        const auto& p = source.problems().front();
+        return path + ":" + std::to_string(p.pos.line) + ":" + std::to_string(p.pos.column) + ": " +
+               (p.pointer.empty() ? "" : p.pointer + ": ") + p.message;
+    }
+    out = std::move(source.json());
+    if (!out.is_object()) return path + ": must be a JSON object, got " + std::string(out.type_name());
+    return {};
+}
+
+// The keys the report reads, with the type each must have; a metrics.json that breaks them is
+// refused at the key (the report never guesses).
+std::string checkMetricsShape(const nlohmann::json& m, const std::string& path) {
+    using T = nlohmann::json::value_t;
+    auto kind = [](const nlohmann::json& v) -> std::string {
+        if (v.is_number()) return "number";
+        return v.type_name();
+    };
+    const std::vector<std::pair<const char*, const char*>> want = {
+        {"status", "string"}, {"reason", "string"}, {"study", "string"}, {"steps", "number"}, {"sim_time_s", "number"},
+        {"wall_time_s", "number"}, {"step_ms", "object"}, {"startup_ms", "object"}, {"phase_ms", "object"},
+        {"subphase_ms_per_step", "object"}, {"robots", "array"}, {"outputs", "object"}, {"provenance", "object"},
+        {"verification", "object"}, {"backtracks", "array"}, {"sampler_comparison", "array"}};
+    if (!m.contains("status")) return path + ": /status: missing; not the metrics.json of a protoplan run";
+    for (const auto& [key, type] : want) {
+        if (!m.contains(key) || m[key].is_null()) continue;
+        const std::string k = kind(m[key]);
+        if (k != type) return path + ": /" + key + ": must be a" + (type[0] == 'a' || type[0] == 'o' ? "n " : " ") + type + ", got " + k;
+    }
+    for (const char* obj : {"phase_ms", "subphase_ms_per_step"})
+        if (m.contains(obj) && m[obj].is_object())
+            for (auto it = m[obj].begin(); it != m[obj].end(); ++it)
+                if (!it.value().is_number() && !it.value().is_null())
+                    return path + ": /" + obj + "/" + it.key() + ": must be a number, got " + kind(it.value());
+    if (m.contains("outputs") && m["outputs"].is_object()) {
+        const auto& o = m["outputs"];
+        if (o.contains("keyframes")) {
+            if (!o["keyframes"].is_array()) return path + ": /outputs/keyframes: must be an array of file names";
+            for (std::size_t i = 0; i < o["keyframes"].size(); ++i)
+                if (!o["keyframes"][i].is_string())
+                    return path + ": /outputs/keyframes/" + std::to_string(i) + ": must be a file name (a string)";
+        }
+        if (o.contains("video") && !o["video"].is_string() && !o["video"].is_null()) return path + ": /outputs/video: must be a file name";
+    }
+    for (const char* arr : {"robots", "backtracks", "sampler_comparison"})
+        if (m.contains(arr) && m[arr].is_array())
+            for (std::size_t i = 0; i < m[arr].size(); ++i)
+                if (!m[arr][i].is_object()) return path + ": /" + arr + "/" + std::to_string(i) + ": must be an object";
+    (void)T::null;
+    return {};
+}
+
+}  // namespace
+
 std::string writeReport(const std::string& runDir) {
     namespace fs = std::filesystem;
     const std::string metricsPath = (fs::path(runDir) / "metrics.json").string();
-    const auto mtext = sdk::readFile(metricsPath);
-    if (!mtext) return metricsPath + ": cannot read (is this a run directory?)";
-    nlohmann::json m, series;
-    try {
-        m = nlohmann::json::parse(*mtext);
-    } catch (const nlohmann::json::exception& e) {
-        return metricsPath + ": not valid JSON: " + e.what();
-    }
+    nlohmann::json m, series = nlohmann::json::object();
+    if (std::string e = readRunJson(metricsPath, true, m); !e.empty()) return e;
+    if (std::string e = checkMetricsShape(m, metricsPath); !e.empty()) return e;
     const std::string seriesPath = (fs::path(runDir) / "series.json").string();
-    if (auto stext = sdk::readFile(seriesPath)) {
-        try {
-            series = nlohmann::json::parse(*stext);
-        } catch (const nlohmann::json::exception& e) {
-            return seriesPath + ": not valid JSON: " + e.what();
-        }
+    if (std::string e = readRunJson(seriesPath, false, series); !e.empty()) return e;
+    if (series.contains("series") && !series["series"].is_object())
+        return seriesPath + ": /series: must be an object of named columns";
+    std::string h;
+    try {
+        h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + escapeHtml(m.value("study", "study")) +
+            " — Protoplan report</title><style>" + kStyle + "</style></head><body>\n";
+        report::addHeader(h, m);
+        report::addNumbers(h, m);
+        report::addVerification(h, m);
+        report::addRoutes(h, m);
+        report::addSamplerComparison(h, m);
+        report::addTiming(h, m);
+        report::addBacktracks(h, m);
+        if (std::string e = report::addPictures(h, m, runDir); !e.empty()) return e;
+        report::addPlots(h, series);
+        report::addProvenance(h, m);
+    } catch (const nlohmann::json::exception& e) {
+        // A deeper value of the wrong type: still bad input, never a crash or a guess.
+        std::string what = e.what();
+        if (const auto k = what.find("] "); k != std::string::npos) what = what.substr(k + 2);
+        return metricsPath + ": malformed (a value of the wrong type: " + what + ")";
     }
-    std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + escapeHtml(m.value("study", "study")) +
-                    " — Protoplan report</title><style>" + kStyle + "</style></head><body>\n";
-    report::addHeader(h, m);
-    report::addNumbers(h, m);
-    report::addVerification(h, m);
-    report::addRoutes(h, m);
-    report::addSamplerComparison(h, m);
-    report::addTiming(h, m);
-    report::addBacktracks(h, m);
-    if (std::string e = report::addPictures(h, m, runDir); !e.empty()) return e;
-    report::addPlots(h, series);
-    report::addProvenance(h, m);
     return sdk::writeFileAtomically((fs::path(runDir) / "report.html").string(), h);
 }
 

@@ -3,10 +3,13 @@
 #include "report/html_report.h"
 #include "report/svg_chart.h"
 #include "protoplan/util/io.h"
+#include "protoplan/util/json_text.h"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
+#include <optional>
 #include <set>
 
 namespace protoplan::app::report {
@@ -31,6 +34,47 @@ std::vector<double> column(const nlohmann::json& series, const char* name) {
 }
 
 }  // namespace
+
+bool insideRunFolder(const std::string& runDir, const std::string& rel, std::string& why) {
+    // Plain names below the folder, and after resolving every link still inside it.
+    const fs::path p(rel);
+    if (rel.empty() || p.is_absolute()) {
+        why = "not a path inside the run folder; the report embeds only the run's own files";
+        return false;
+    }
+    for (const auto& part : p)
+        if (part == ".." || part == "." || part.empty()) {
+            why = "not a path inside the run folder (\"..\"); the report embeds only the run's own files";
+            return false;
+        }
+    std::error_code ec;
+    const fs::path root = fs::canonical(runDir, ec);
+    if (ec) {
+        why = "the run folder cannot be resolved: " + ec.message();
+        return false;
+    }
+    const fs::path full = fs::weakly_canonical(root / p, ec);
+    const auto [r, f] = std::mismatch(root.begin(), root.end(), full.begin(), full.end());
+    if (ec || r != root.end()) {
+        why = "resolves to " + full.string() + ", outside the run folder; the report embeds only the run's own files";
+        return false;
+    }
+    return true;
+}
+
+std::optional<std::string> readRunFile(const std::string& runDir, const std::string& rel, std::string& why) {
+    if (!insideRunFolder(runDir, rel, why)) return std::nullopt;
+    auto bytes = sdk::readRegularFile((fs::path(runDir) / rel).string(), std::size_t(64) << 20, why);
+    if (!bytes) {
+        why = why == "does not exist" ? "key frame missing" : "key frame " + why;
+        return std::nullopt;
+    }
+    if (bytes->compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) {
+        why = "not a PNG image; the report embeds only the run's frames";
+        return std::nullopt;
+    }
+    return bytes;
+}
 
 void addHeader(std::string& h, const nlohmann::json& m) {
     const std::string status = m.value("status", "unknown");
@@ -208,14 +252,17 @@ std::string addPictures(std::string& h, const nlohmann::json& m, const std::stri
     h += "<div class=\"frames\" id=\"keyframes\">";
     for (const auto& k : keyframes) {
         const std::string rel = k.get<std::string>();
-        const auto png = sdk::readFile((fs::path(runDir) / rel).string());
-        if (!png) return (fs::path(runDir) / rel).string() + ": key frame missing";
+        std::string why;
+        const auto png = readRunFile(runDir, rel, why);
+        if (!png) return (fs::path(runDir) / rel).string() + ": " + why;
         h += "<figure><img alt=\"" + escapeHtml(rel) + "\" src=\"data:image/png;base64," + base64(*png) + "\"><figcaption>" + escapeHtml(rel) +
              "</figcaption></figure>";
     }
     h += "</div>\n";
     if (out.contains("video") && out["video"].is_string()) {
         const std::string v = out["video"].get<std::string>();
+        std::string why;
+        if (!insideRunFolder(runDir, v, why)) return (fs::path(runDir) / v).string() + ": " + why;
         h += "<h2>Video</h2><video id=\"video\" src=\"" + escapeHtml(v) + "\" controls width=\"720\"></video><p class=\"muted\">" + escapeHtml(v) +
              " beside this report · " + escapeHtml(out.value("codec", "")) + " · " + fmt(out.value("video_frames", nlohmann::json())) +
              " frames</p>\n";

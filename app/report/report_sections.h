@@ -7,9 +7,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 
 namespace protoplan::app::report {
+
+/// Whether `rel` (from metrics.json) names a file inside the run folder: plain names, no "..",
+/// not absolute, and still inside once every link is resolved; else `why` says why not.
+bool insideRunFolder(const std::string& runDir, const std::string& rel, std::string& why);
+/// A key frame to embed: inside the run folder, a regular file of at most 64 MiB, a PNG.
+std::optional<std::string> readRunFile(const std::string& runDir, const std::string& rel, std::string& why);
 
 void addHeader(std::string& html, const nlohmann::json& metrics);
 void addNumbers(std::string& html, const nlohmann::json& metrics);
