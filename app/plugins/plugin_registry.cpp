@@ -8,6 +8,11 @@
 #include <QPluginLoader>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <dirent.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <set>
 #include <tuple>
 
@@ -43,13 +48,45 @@ std::vector<std::string> PluginRegistry::searchPath(const std::vector<std::strin
     return dirs;
 }
 
+namespace {
+
+// Why a directory entry named *.so cannot be a plugin library, before anything opens it: ""
+// when it is a readable regular file (or a link to one).
+std::string unusable(const std::string& path) {
+    struct stat link {};
+    if (::lstat(path.c_str(), &link) != 0) return std::string("cannot be examined: ") + std::strerror(errno);
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) {
+        if (S_ISLNK(link.st_mode) && errno == ENOENT) return "a dangling symbolic link (its target does not exist)";
+        if (errno == ELOOP) return "a loop of symbolic links";
+        return std::string("cannot be examined: ") + std::strerror(errno);
+    }
+    if (!S_ISREG(st.st_mode))
+        return std::string("not a regular file (") +
+               (S_ISDIR(st.st_mode) ? "a directory" : S_ISFIFO(st.st_mode) ? "a FIFO" : S_ISSOCK(st.st_mode) ? "a socket"
+                : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device" : "not a file") + ")";
+    if (::access(path.c_str(), R_OK) != 0) return std::string("cannot be read: ") + std::strerror(errno);
+    return {};
+}
+
+}  // namespace
+
 void PluginRegistry::loadDirectories(const std::vector<std::string>& dirs) {
     for (const auto& d : dirs) {
         searched_.push_back(d);
-        QDir dir(QString::fromStdString(d));
-        if (!dir.exists()) continue;
-        const QStringList files = dir.entryList({"*.so"}, QDir::Files, QDir::Name);
-        for (const QString& f : files) loadLibrary(dir.absoluteFilePath(f).toStdString());
+        DIR* dir = ::opendir(d.c_str());
+        if (!dir) continue;  // a folder of the search path that does not exist is no error
+        std::vector<std::string> names;
+        while (const dirent* e = ::readdir(dir)) {
+            const std::string n = e->d_name;
+            if (n.size() > 3 && n.compare(n.size() - 3, 3, ".so") == 0) names.push_back(n);
+        }
+        ::closedir(dir);
+        std::sort(names.begin(), names.end());
+        for (const auto& n : names) {
+            const std::string path = QDir(QString::fromStdString(d)).absoluteFilePath(QString::fromStdString(n)).toStdString();
+            loadLibrary(path);  // every entry is accounted for: loaded, or a rejection with its reason
+        }
     }
 }
 
@@ -74,6 +111,11 @@ std::string joinSet(const std::set<std::string>& s) {
 bool PluginRegistry::loadLibrary(const std::string& pathIn) {
     const QString path = QFileInfo(QString::fromStdString(pathIn)).absoluteFilePath();
     const std::string p = path.toStdString();
+    // A FIFO would block the reader, an unreadable file would pass for "not a Qt plugin".
+    if (const std::string why = unusable(p); !why.empty()) {
+        reject(p, "skipped: " + why);
+        return false;
+    }
     auto loader = std::make_unique<QPluginLoader>(path);
     // Bind every symbol at load time: a plugin with an undefined symbol fails here, not later.
     loader->setLoadHints(QLibrary::ResolveAllSymbolsHint);
