@@ -110,14 +110,22 @@ DistanceField DistanceField::cached(const sdk::Mesh& mesh, const std::string& me
                                     bool* fromCache) {
     char key[160];
     std::snprintf(key, sizeof key, "%s|%.17g|%.17g|v1", meshHash.c_str(), cell, band);
-    const std::string path = sdk::cacheDirectory() + "/distance_fields/" + sdk::sha256Hex(key) + ".sdf";
-    if (auto bytes = sdk::readFile(path))
+    const std::string entry = sdk::sha256Hex(key);
+    // The cache checks the entry's key and content hash; here, that it is the field these inputs
+    // give (grid, origin, spacing and band as build() makes them, distances within the band).
+    if (auto bytes = sdk::cacheRead("distance_fields", entry))
         if (auto f = deserialize(*bytes)) {
-            if (fromCache) *fromCache = true;
-            return *f;
+            const sdk::Aabb box = sdk::bounds(mesh).grown(band + 2 * cell);
+            bool same = f->cell_ == cell && f->band_ == band && f->origin_ == box.min;
+            for (int a = 0; a < 3; ++a) same = same && f->n_[a] == std::max(2, int(std::ceil(box.extents()[a] / cell)) + 1);
+            for (const float v : f->values_) same = same && v >= 0 && v <= float(band);
+            if (same) {
+                if (fromCache) *fromCache = true;
+                return *f;
+            }
         }
     DistanceField f = build(mesh, cell, band);
-    sdk::writeFileAtomically(path, f.serialize());  // a cache that cannot be written costs only time
+    sdk::cacheWrite("distance_fields", entry, f.serialize());  // a cache that cannot be written costs only time
     if (fromCache) *fromCache = false;
     return f;
 }

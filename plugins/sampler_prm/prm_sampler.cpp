@@ -4,6 +4,7 @@
 
 #include "protoplan/util/hash.h"
 #include "protoplan/util/io.h"
+#include "protoplan/util/json_text.h"
 #include "protoplan/util/mesh_query.h"
 
 #include <nlohmann/json.hpp>
@@ -99,21 +100,36 @@ sdk::SamplerResult PrmSampler::doPlan(sdk::SamplerQuery& q) {
                          p.orientation.y(), p.orientation.z()})
             key += "|" + num(x);
     }
-    const std::string cachePath = sdk::cacheDirectory() + "/roadmaps/" + sdk::sha256Hex(key) + ".json";
+    const std::string entry = sdk::sha256Hex(key);
     sdk::SamplerResult result;
+    // The cache checks the entry's key and content hash; the path must also be one this query
+    // could have: finite, free milestones inside the sampling box, ending at the goal.
     if (o_.cache)
-        if (auto text = sdk::readFile(cachePath)) {
-            try {
-                const auto j = nlohmann::json::parse(*text);
-                if (j.value("key", "") == sdk::sha256Hex(key)) {
-                    for (const auto& m : j.at("path")) result.path.milestones.emplace_back(m[0].get<double>(), m[1].get<double>(), m[2].get<double>());
-                    q.rng = sdk::Rng(j.at("rng_after").get<std::uint64_t>());
-                    result.status = sdk::SamplerStatus::Found;
-                    result.message = "roadmap from the cache (" + cachePath + ")";
-                    return result;
-                }
-            } catch (const nlohmann::json::exception&) {
-                // an unreadable cache entry is rebuilt
+        if (auto text = sdk::cacheRead("roadmaps", entry)) {
+            sdk::JsonLimits limits;
+            limits.maxBytes = text->size();
+            limits.positions = false;
+            const sdk::JsonText cached(std::move(*text), limits);
+            const nlohmann::json& j = cached.json();
+            std::vector<sdk::Vec3> path;
+            bool ok = cached.ok() && j.is_object() && j.value("key", "") == entry && j.contains("path") && j["path"].is_array() &&
+                      !j["path"].empty() && j.contains("rng_after") && j["rng_after"].is_number_unsigned();
+            const sdk::Aabb slack = box.grown(ro.resolution + 1e-9);
+            for (std::size_t k = 0; ok && k < j["path"].size(); ++k) {
+                const auto& m = j["path"][k];
+                ok = m.is_array() && m.size() == 3 && m[0].is_number() && m[1].is_number() && m[2].is_number();
+                if (!ok) break;
+                const sdk::Vec3 p(m[0].get<double>(), m[1].get<double>(), m[2].get<double>());
+                ok = p.allFinite() && slack.contains(sdk::Aabb{p, p}) && valid(p);
+                path.push_back(p);
+            }
+            if (ok && (path.back() - robot.goal.position).norm() > 1e-9) ok = false;
+            if (ok) {
+                result.path.milestones = std::move(path);
+                q.rng = sdk::Rng(j["rng_after"].get<std::uint64_t>());
+                result.status = sdk::SamplerStatus::Found;
+                result.message = "roadmap from the cache (entry " + entry.substr(0, 12) + "...)";
+                return result;
             }
         }
     if (!valid(q.start.position)) {
@@ -156,7 +172,7 @@ sdk::SamplerResult PrmSampler::doPlan(sdk::SamplerQuery& q) {
         auto& pj = j["path"] = nlohmann::json::array();
         for (const auto& m : path) pj.push_back({m.x(), m.y(), m.z()});
         j["roadmap"] = nlohmann::json::parse(map->serialize());
-        sdk::writeFileAtomically(cachePath, j.dump() + "\n");
+        sdk::cacheWrite("roadmaps", entry, j.dump() + "\n");
     }
     return result;
 }
