@@ -127,9 +127,12 @@ void GoalTracker::update(sdk::RunState& state, const sdk::RunState& previous, co
         // A milestone is passed within the tolerance; a robot that reaches a later one (a
         // deformable body or a chain's tip cutting a bend of the path) has passed those before it.
         // Not on a path of poses: one turn on, a screw's pose repeats.
+        // Never to a milestone where the robot started (a round trip's goal, a path that comes
+        // back): that one counts only in its turn, so the waypoints before it are still ahead.
+        const sdk::Vec3 startPoint = robot.reference(robot.start).position;
         int reachedLater = -1;
         for (int k = last; k > rs.milestone && !oriented; --k)
-            if (at(k)) {
+            if (at(k) && (rs.guide.milestones[std::size_t(k)] - startPoint).norm() >= sim.milestoneTolerance) {
                 reachedLater = k;
                 break;
             }
