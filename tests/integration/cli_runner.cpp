@@ -11,16 +11,25 @@
 namespace protoplan::tests {
 
 CliResult runCli(const QStringList& args, const std::function<void(QProcess&)>& whileRunning, int timeoutMs) {
+    return runCliWith(kProtoplan, args, {}, whileRunning, timeoutMs);
+}
+
+CliResult runCliWith(const QString& program, const QStringList& args, const EnvChanges& changes,
+                     const std::function<void(QProcess&)>& whileRunning, int timeoutMs) {
     QProcess p;
     // A cache of this test process's own, so results never depend on an earlier run's.
     static const std::string cache = freshDir("cache");
     auto env = QProcessEnvironment::systemEnvironment();
     env.insert("PROTOPLAN_CACHE_DIR", QString::fromStdString(cache));
+    for (const auto& [k, v] : changes) {
+        if (v) env.insert(k, *v);
+        else env.remove(k);
+    }
     p.setProcessEnvironment(env);
-    p.start(PROTOPLAN_EXECUTABLE, args);
+    p.start(program, args);
     CliResult r;
     if (!p.waitForStarted(20000)) {
-        r.err = "could not start " PROTOPLAN_EXECUTABLE;
+        r.err = "could not start " + program.toStdString();
         return r;
     }
     if (whileRunning) whileRunning(p);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,14 @@ struct CliResult {
 /// Runs protoplan with `args`; `whileRunning` (if set) is called once the process started.
 CliResult runCli(const QStringList& args, const std::function<void(QProcess&)>& whileRunning = {},
                  int timeoutMs = 240000);
+
+/// Environment changes for runCliWith(): set (value) or removed (nullopt).
+using EnvChanges = std::vector<std::pair<QString, std::optional<QString>>>;
+/// Runs `program` (protoplan, or a wrapper such as setpriv given protoplan as its first
+/// argument) with `args` and the test's environment changed by `env`.
+CliResult runCliWith(const QString& program, const QStringList& args, const EnvChanges& env,
+                     const std::function<void(QProcess&)>& whileRunning = {}, int timeoutMs = 240000);
+inline const QString kProtoplan = PROTOPLAN_EXECUTABLE;
 
 /// A fresh, empty directory under the system temp directory.
 std::string freshDir(const std::string& name);
