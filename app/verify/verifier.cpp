@@ -214,6 +214,7 @@ struct TrajectoryVerifier::Impl {
     }
 
     bool ready() const { return rep.errors.empty(); }
+    bool containmentAtSamples = true;
 
     Exempt* exemption(const sdk::BodyPair& p) {
         for (auto& e : exempt)
@@ -240,11 +241,14 @@ struct TrajectoryVerifier::Impl {
     }
 
     // One collision check at the world's poses (placed by the caller); a violation is recorded
-    // with `where`. True when there was one.
+    // with `where`. True when there was one. Containment is tested at the first state only: after
+    // it, samples are finer than any body, so a body getting inside another meets its surface at
+    // a sample first.
     bool check(const std::string& where, std::int64_t step, double time, double fraction) {
         ++rep.samples;
         sdk::CollisionRequest req;
         req.computeContacts = false;
+        req.containment = rep.samples == 1 || containmentAtSamples;
         world.collide(req, res);
         std::vector<sdk::BodyPair> bad;
         bool found = false;
@@ -350,6 +354,9 @@ struct TrajectoryVerifier::Impl {
             }
         }
         rep.resolutionRule = rule.str();
+        // A resolution given coarser than half the smallest feature could step a body wholly
+        // into another between samples: test containment at every sample then.
+        containmentAtSamples = !(rep.resolution <= 0.5 * feature);
     }
 
     void add(const TrajectoryState& s) {

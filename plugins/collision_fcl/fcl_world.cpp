@@ -324,7 +324,7 @@ private:
                 }
             return true;
         }
-        if (!options_.containment) return false;
+        if (!options_.containment || !request.containment) return false;
         sdk::Contact c;
         if (containedContact(a, b, c)) {
             result.collidingPairs.emplace_back(a, b);

@@ -408,7 +408,7 @@ private:
             }
             if (!ta_.empty() && !tb_.empty() && surfaceContacts(ia, ib, eps, request, result)) return true;
         }
-        if (!options_.containment) return false;
+        if (!options_.containment || !request.containment) return false;
         sdk::Contact c;
         const auto t0 = Clock::now();
         const bool contained = containedContact(ia, ib, wa, wb, c);

@@ -375,20 +375,28 @@ void ChainDynamics::findContacts(ChainRobot& c, const sdk::RunState& state, doub
                 const sdk::Vec3& surface = cl.point;
                 // The side of the surface the point is on, kept from step to step (obstacle frame):
                 // a point whose nearest-surface direction has turned against the side it was last
-                // on has gone through the surface (a triangle soup has no inside to tell it), and is
-                // pushed back out the side it came from, as deep as it went.
+                // on, having moved against that side's normal by more than its distance then, has
+                // gone through the surface (a triangle soup has no inside to tell it); it is pushed
+                // back out the side it came from, as deep as it went, until it is out. A turn with
+                // no such move (the point crossed the middle of a slot, the nearest wall changed)
+                // is no crossing.
                 sdk::Vec3 out = (p - surface) / cl.distance;
                 double gap = cl.distance - c.shell[i];
                 const std::uint64_t key = (std::uint64_t(i) << 32) | (std::uint64_t(k) << 8) | std::uint64_t(s);
                 const sdk::Vec3 local = os.pose.orientation.conjugate() * out;
-                if (const auto was = c.side.find(key); was != c.side.end() && local.dot(was->second) < 0) {
-                    out = os.pose.orientation * was->second;
-                    gap = -cl.distance - c.shell[i];
-                    c.sideNext[key] = was->second;
-                    ++crossings_;
-                } else {
-                    c.sideNext[key] = local;
+                const sdk::Vec3 localPoint = os.pose.inverseTransformPoint(p);
+                SampleSide next{local, localPoint, cl.distance, false};
+                if (const auto was = c.side.find(key); was != c.side.end() && local.dot(was->second.out) < 0) {
+                    const SampleSide& w = was->second;
+                    const bool through = w.crossed || (localPoint - w.point).dot(w.out) < -w.distance;
+                    if (through) {
+                        out = os.pose.orientation * w.out;
+                        gap = -cl.distance - c.shell[i];
+                        next = {w.out, localPoint, -cl.distance, true};
+                        ++crossings_;
+                    }
                 }
+                c.sideNext[key] = next;
                 ContactPoint cp;
                 cp.link = i;
                 cp.obstacle = ob.body;

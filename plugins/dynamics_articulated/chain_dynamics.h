@@ -95,12 +95,21 @@ struct ChainDynamicsOptions {
     bool feedAlwaysActive = true;  ///< adaptive modes keep prismatic joints active  ///< soft forces' -dF/dv per link, taken as added inertia h D
 };
 
+/// Where a contact sample near a surface was at the last step (obstacle frame): the direction
+/// from its nearest surface point, the sample's position, its distance (negative once it has
+/// gone through), and whether it had gone through and is being pushed back.
+struct SampleSide {
+    sdk::Vec3 out, point;
+    double distance = 0;
+    bool crossed = false;
+};
+
 /// One chain robot's model and scratch.
 struct ChainRobot {
     int robot = -1;
-    /// Per (link, obstacle, sample) near a surface: the side of it the sample was last on,
-    /// obstacle frame (findContacts keeps contacts on it); and the next step's, being built.
-    std::unordered_map<std::uint64_t, sdk::Vec3> side, sideNext;
+    /// Per (link, obstacle, sample) near a surface: the side of it the sample was last on
+    /// (findContacts keeps contacts on it); and the next step's, being built.
+    std::unordered_map<std::uint64_t, SampleSide> side, sideNext;
     std::vector<int> bodies;  ///< link i's body
     std::vector<int> joints;  ///< SceneModel joint of dof j (= of link j, or of link j+1 with a free base)
     sdk::Pose base;           ///< world pose of the model frame (joint 0's origin; a free head's starting pose)

@@ -64,8 +64,8 @@ sdk::Vec3 point(double theta, double r, double z) { return {r * std::cos(theta),
 // unless `inward`.
 void threadSurface(sdk::Mesh& mesh, const Profile& pr, double length, int segments, bool inward, std::vector<int>& bottom,
                    std::vector<int>& top) {
-    std::vector<std::vector<Knot>> cols(std::size_t(segments));
-    std::vector<std::vector<int>> ids(std::size_t(segments));
+    std::vector<std::vector<Knot>> cols(static_cast<std::size_t>(segments));
+    std::vector<std::vector<int>> ids(static_cast<std::size_t>(segments));
     for (int i = 0; i < segments; ++i) {
         const double theta = 2 * M_PI * i / segments;
         cols[std::size_t(i)] = meridian(pr, theta, length);

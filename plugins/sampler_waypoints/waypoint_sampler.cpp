@@ -116,7 +116,7 @@ std::unique_ptr<sdk::Sampler> ScrewSamplerProvider::create(const sdk::SceneModel
     ScrewOptions o;
     o.axis = params.getVec3("axis");
     if (o.axis.norm() < 1e-12) {
-        diag.error("/axis", "the screw's axis must be a non-zero direction");
+        diag.error("/axis", "sampler \"screw\": \"axis\" must be a non-zero direction, got a zero-length vector");
         return nullptr;
     }
     if (params.has("point")) {
@@ -125,11 +125,11 @@ std::unique_ptr<sdk::Sampler> ScrewSamplerProvider::create(const sdk::SceneModel
     }
     o.pitch = params.getDouble("pitch");
     if (o.pitch == 0) {
-        diag.error("/pitch", "a screw's pitch is not zero (a turn in place is a waypoint with a turn)");
+        diag.error("/pitch", "sampler \"screw\": \"pitch\" must not be 0 (> 0 a right-handed thread, < 0 a left-handed one; a turn in place is a waypoint with a turn)");
         return nullptr;
     }
     if (params.has("turns") == params.has("length")) {
-        diag.error("", "give exactly one of \"turns\" and \"length\"");
+        diag.error("", "sampler \"screw\": give exactly one of \"turns\" (how many turns) and \"length\" (m along the axis)");
         return nullptr;
     }
     o.turns = params.has("turns") ? params.getDouble("turns") : params.getDouble("length") / std::abs(o.pitch);

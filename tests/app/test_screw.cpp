@@ -121,7 +121,8 @@ TEST_F(Screw, ANutIsUnscrewedAlongAHelicalPathOfPoses) {
 // nut pulled straight up deepens into the threads and does not verify; unscrewed, it does.
 TEST_F(Screw, AnExemptPairMaySeparateButNeverDeepen) {
     threads(-4e-5);
-    const nlohmann::json exempt = {{"allow_initial_contact", {{"nut", "bolt"}}}, {"initial_contact_tolerance", 5e-5}};
+    const nlohmann::json exempt = {{"allow_initial_contact", nlohmann::json::array({nlohmann::json::array({"nut", "bolt"})})},
+                                   {"initial_contact_tolerance", 5e-5}};
     const nlohmann::json pull = {{"type", "goal_attraction"}, {"robot", "nut"}, {"stiffness", 200}, {"damping", 30}, {"max_acceleration", 2}};
     {
         const auto s = load(study("waypoints", pull, exempt));

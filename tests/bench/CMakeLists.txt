@@ -43,3 +43,15 @@ if(DART_FOUND)
 else()
   message(STATUS "libdart-dev not found: bench_dart, bench_cable_dart (DCA vs DART) are not built")
 endif()
+
+# scenes/nut_unscrewing's pair under OMPL's RRTConnect (issue 17's side-by-side): only where
+# Debian's libompl-dev is installed; a benchmark-only dependency.
+find_package(ompl CONFIG QUIET)
+if(OMPL_FOUND)
+  add_executable(bench_nut_ompl bench_nut_ompl.cpp)
+  target_compile_definitions(bench_nut_ompl PRIVATE PROTOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(bench_nut_ompl PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(bench_nut_ompl PRIVATE importer_procedural_core ${OMPL_LIBRARIES} fcl)
+else()
+  message(STATUS "libompl-dev not found: bench_nut_ompl (the nut under RRTConnect) is not built")
+endif()

@@ -48,6 +48,12 @@ struct CollisionRequest {
     int maxContactsPerPair = 4;
     /// Stop at the first colliding pair.
     bool stopAtFirst = false;
+    /// Also report containment (one body wholly inside another, closed one) where the backend
+    /// tests it (Capabilities::containment). false: surface intersections only — all a caller
+    /// needs that follows a continuous motion sampled finer than its bodies after one full check
+    /// at its start (a body cannot get inside another without their surfaces meeting at a
+    /// sample); the verifier does so, saving a parity ray per body and check.
+    bool containment = true;
 };
 
 /// What collide() found; cleared by collide() before the backend fills it, so one object can
