@@ -226,10 +226,15 @@ TEST(BadStudyGenerated, SdfIncludesThatFanOutStopAtTheirBudget) {
 }
 
 TEST(BadCommandLine, UsageErrorsExitWithTwo) {
-    EXPECT_EQ(runCli({"run", QString::fromStdString(kPegStudy)}).exitCode, 2);  // no --out
-    EXPECT_EQ(runCli({"frobnicate"}).exitCode, 2);
-    EXPECT_EQ(runCli({"run", QString::fromStdString(kPegStudy), "--out", "/tmp/x", "--seed", "-4"}).exitCode, 2);
-    EXPECT_EQ(runCli({"validate", "a.json", "b.json"}).exitCode, 2);
+    const auto expect = [](const CliResult& r, const std::string& message) {
+        EXPECT_EQ(r.exitCode, 2) << r.err;
+        EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    };
+    expect(runCli({"run", QString::fromStdString(kPegStudy)}), "protoplan run: --out DIR is required");
+    expect(runCli({"frobnicate"}), "protoplan: unknown command \"frobnicate\"; commands: run, validate, verify, render, report, plugins");
+    expect(runCli({"run", QString::fromStdString(kPegStudy), "--out", "/tmp/x", "--seed", "-4"}),
+           "protoplan run: --seed must be a non-negative integer, got \"-4\"");
+    expect(runCli({"validate", "a.json", "b.json"}), "protoplan: expected 1 argument(s) after the subcommand, got 2");
     const auto missing = runCli({"validate", "/nonexistent/study.json"});
     EXPECT_EQ(missing.exitCode, 2);
     EXPECT_NE(missing.err.find("/nonexistent/study.json: error: study file does not exist"), std::string::npos) << missing.err;
