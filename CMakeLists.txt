@@ -9,6 +9,11 @@ set(PROTOPLAN_SDK_VERSION_MINOR 0)
 
 option(PROTOPLAN_BUILD_TESTS "Build the test suite" ON)
 option(PROTOPLAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# The `asan` preset: AddressSanitizer and UndefinedBehaviorSanitizer on everything, fatal at the
+# first report; with PROTOPLAN_FUZZ also libFuzzer's coverage and the fuzz targets
+# (tests/fuzz/). Needs clang (Debian's clang and libclang-rt-14-dev).
+option(PROTOPLAN_SANITIZE "Build with -fsanitize=address,undefined -fno-sanitize-recover=all" OFF)
+option(PROTOPLAN_FUZZ "Build the libFuzzer targets of tests/fuzz (clang, with PROTOPLAN_SANITIZE)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -21,6 +26,21 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # No -march=native: FCL's Eigen types cross into Debian's libfcl (TOOLCHAIN.md, trap 5).
 add_compile_options(-Wall -Wextra)
+
+if(PROTOPLAN_SANITIZE)
+  set(_san "-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer")
+  if(PROTOPLAN_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+      message(FATAL_ERROR "PROTOPLAN_FUZZ needs clang (cmake --preset asan sets it)")
+    endif()
+    string(APPEND _san " -fsanitize=fuzzer-no-link")
+  endif()
+  string(APPEND CMAKE_CXX_FLAGS " ${_san}")
+  string(APPEND CMAKE_C_FLAGS " ${_san}")
+  foreach(kind EXE SHARED MODULE)
+    string(APPEND CMAKE_${kind}_LINKER_FLAGS " -fsanitize=address,undefined")
+  endforeach()
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -72,4 +92,7 @@ if(PROTOPLAN_BUILD_TESTS)
 endif()
 if(PROTOPLAN_BUILD_BENCHMARKS)
   add_subdirectory(tests/bench)
+endif()
+if(PROTOPLAN_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

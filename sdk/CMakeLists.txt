@@ -37,7 +37,9 @@ target_include_directories(protoplan_sdk PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(protoplan_sdk PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_features(protoplan_sdk PUBLIC cxx_std_20)
-target_link_options(protoplan_sdk PRIVATE "LINKER:-z,defs")
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")  # see ProtoplanPlugin.cmake
+  target_link_options(protoplan_sdk PRIVATE "LINKER:-z,defs")
+endif()
 
 # Qt behind an interface target of its own: only a plugin's generated factory (and the host)
 # include protoplan/qt_plugin.h and so need Qt; algorithm code links protoplan::sdk alone.

@@ -160,7 +160,9 @@ ${providers_json}
     target_link_libraries(${name} PRIVATE ${name}_core)
   endif()
   target_link_libraries(${name} PRIVATE protoplan::sdk_qt ${arg_LIBRARIES})
-  if(NOT arg_TESTING_NO_DEFS)
+  # Not under sanitizers: their runtime is linked into the executable, so a shared library
+  # leaves its symbols undefined until it is loaded there.
+  if(NOT arg_TESTING_NO_DEFS AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
     target_link_options(${name} PRIVATE "LINKER:-z,defs")
   endif()
   if(NOT arg_NO_INSTALL AND DEFINED PROTOPLAN_PLUGIN_INSTALL_DIR)
