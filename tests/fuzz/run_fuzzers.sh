@@ -16,6 +16,10 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$src/tests/sanitizers/lsan.supp:print_suppressions=0}"
 export PROTOPLAN_CACHE_DIR="$work/cache"
+# The targets write their inputs into a scratch folder under TMPDIR: keep it in the build.
+export TMPDIR="$work/tmp"
+rm -rf "$TMPDIR"
+mkdir -p "$TMPDIR"
 for t in "${targets[@]}"; do
   dir="$work/$t"
   mkdir -p "$dir/corpus" "$dir/artifacts"
