@@ -15,14 +15,17 @@ std::atomic<bool> gGraceful{false};
 std::atomic<int> gExitCode{3};
 
 // An emergency file, prepared by the main thread and never freed once published (the handler
-// may read it at any time); at most a few are made per process.
+// may read it at any time); at most a few are made per process. Every one made stays reachable
+// from gMade (newest first), so it is kept on purpose, not leaked (LeakSanitizer agrees).
 struct Emergency {
     char* path;
     char* tmp;
     char* data;
     std::size_t size;
+    const Emergency* older;
 };
 std::atomic<const Emergency*> gEmergency{nullptr};
+std::atomic<const Emergency*> gMade{nullptr};
 
 char* copy(const std::string& s) {
     char* p = new char[s.size() + 1];
@@ -95,7 +98,8 @@ void setGraceful() {
 void armEmergency(const std::string& path, const std::string& content) {
     const std::string dir = path.substr(0, path.find_last_of('/') + 1);
     const std::string name = path.substr(path.find_last_of('/') + 1);
-    auto* e = new Emergency{copy(path), copy(dir + "." + name + ".tmp-signal"), copy(content), content.size()};
+    auto* e = new Emergency{copy(path), copy(dir + "." + name + ".tmp-signal"), copy(content), content.size(), nullptr};
+    e->older = gMade.exchange(e);
     gEmergency.store(e);  // the one before stays allocated: the handler may be reading it
 }
 
