@@ -48,6 +48,9 @@ void placeShaderCache() {
     if (!std::getenv("MESA_SHADER_CACHE_MAX_SIZE")) ::setenv("MESA_SHADER_CACHE_MAX_SIZE", "64M", 1);
 }
 
+// The loaded rendering module, alive until exit on purpose (kept reachable: not a leak).
+QLibrary* gRenderModule = nullptr;
+
 }  // namespace
 
 PictureResult renderPicturesInModule(const RenderRequest& request) {
@@ -81,6 +84,7 @@ PictureResult renderPicturesInModule(const RenderRequest& request) {
                 continue;
             }
             render = fn;
+            gRenderModule = lib;
             break;
         }
         if (!render) loadError = "the rendering module could not be loaded: " + (tried.empty() ? std::string("no candidates") : tried);

@@ -7,6 +7,8 @@
 
 #include <QProcess>
 
+#include <algorithm>
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -105,10 +107,16 @@ bool waitFor(QProcess& p, const char* text) {
 
 TEST(Signals, ACtrlCAtTheVeryStartEndsTheRunTruthfully) {
     const std::string out = freshDir("sigint_start");
-    // 30 ms after the start: the handlers are the first thing main() installs (a signal during
-    // the dynamic loader's work before main, a few ms, is the system's).
+    // As soon as main() can have started: the handlers are the first thing it installs (a signal
+    // during the dynamic loader's work before main is the system's). That work takes a few ms in
+    // a release build and far longer under the sanitizers, so wait as long as a whole
+    // `protoplan --version` takes (the loader's work and a main that prints one line), at
+    // least 30 ms: still before the study is read.
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_EQ(runCli({"--version"}).exitCode, 0);
+    const auto startup = std::max<std::chrono::steady_clock::duration>(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(30));
     const CliResult r = runCli({"run", QString::fromStdString(kSlow), "--out", QString::fromStdString(out), "--quiet"}, [&](QProcess& p) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        std::this_thread::sleep_for(startup);
         ::kill(pid_t(p.processId()), SIGINT);
     });
     EXPECT_EQ(r.exitCode, 3) << r.err;
