@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every fuzz target of an `asan` build for a bounded time each, from fresh seed corpora:
 #   run_fuzzers.sh BUILD_DIR SECONDS_PER_TARGET [TARGET...]
-# Exit 1 at the first target that finds a crash, a leak, undefined behaviour or a timeout (its
+# Exit 1 at the first target that finds a crash, a leak, undefined behaviour or a hang (its
 # reproducer is left in BUILD_DIR/fuzz/<target>/artifacts/). CI runs it with 30 s per target.
 set -euo pipefail
 build=$(cd "$1" && pwd) seconds=$2
@@ -24,7 +24,12 @@ for t in "${targets[@]}"; do
   dir="$work/$t"
   mkdir -p "$dir/corpus" "$dir/artifacts"
   log="$dir/run.log"
-  if ! "$build/bin/$t" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 \
+  # A unit running longer than this is a hang. fuzz_study's seeds are the shipped studies, whose
+  # distance fields take up to 90 s to build under the sanitizers before they are cached (a
+  # second in a release build).
+  limit=20
+  [ "$t" != fuzz_study ] || limit=180
+  if ! "$build/bin/$t" -max_total_time="$seconds" -timeout="$limit" -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 \
         -artifact_prefix="$dir/artifacts/" "$dir/corpus" "$work/seeds/$t" > "$log" 2>&1; then
     echo "$t: FAILED (reproducer in $dir/artifacts/)"; tail -n 60 "$log"; exit 1
   fi
