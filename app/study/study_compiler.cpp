@@ -24,7 +24,8 @@ void readRoot(StudyCompilation& c) {
         param("constraints", ParamType::Array, "soft and hard constraints").withDefault(nlohmann::json::array()),
         param("components", ParamType::Object, "dynamics, collision, solver and sampler providers"),
         param("simulation", ParamType::Object, "time step and limits").withDefault(nlohmann::json::object()),
-        param("outputs", ParamType::Object, "what the run writes").withDefault(nlohmann::json::object())};
+        param("outputs", ParamType::Object, "what the run writes").withDefault(nlohmann::json::object()),
+        param("base_dir", ParamType::String, "directory relative paths resolve against, relative to the study file").optional()};
     const auto& j = c.doc.json;
     sdk::ParamValues v = sdk::resolveParams(specs, j, "", {}, nullptr, "study", c.diag);
     if (j.contains("protoplan") && j["protoplan"].is_number_integer() && j["protoplan"].get<int>() != kStudyFormatVersion)
@@ -52,9 +53,9 @@ void StudyCompilation::addName(const std::string& name, const std::string& ptr) 
     names.bodies.push_back(name);
 }
 
-LoadedStudy loadStudy(const std::string& path, const PluginRegistry& registry) {
-    LoadedStudy out;
-    auto doc = readStudyDocument(path, out.diagnostics);
+namespace {
+
+LoadedStudy compile(std::optional<StudyDocument> doc, const PluginRegistry& registry, LoadedStudy out) {
     if (!doc) return out;
     StudyCompilation c(*doc, registry, out.diagnostics);
     c.model->studyFile = doc->path;
@@ -69,6 +70,20 @@ LoadedStudy loadStudy(const std::string& path, const PluginRegistry& registry) {
     doc->locate(out.diagnostics);
     if (out.diagnostics.hasErrors()) out.model.reset();
     return out;
+}
+
+}  // namespace
+
+LoadedStudy loadStudy(const std::string& path, const PluginRegistry& registry) {
+    LoadedStudy out;
+    auto doc = readStudyDocument(path, out.diagnostics);
+    return compile(std::move(doc), registry, std::move(out));
+}
+
+LoadedStudy loadStudyText(const std::string& path, std::string text, const PluginRegistry& registry) {
+    LoadedStudy out;
+    auto doc = parseStudyDocument(path, std::move(text), out.diagnostics);
+    return compile(std::move(doc), registry, std::move(out));
 }
 
 }  // namespace protoplan::app

@@ -28,22 +28,34 @@ void locateInStudy(const std::string& path, sdk::Diagnostics& diag) {
 }
 
 std::optional<StudyDocument> readStudyDocument(const std::string& path, sdk::Diagnostics& diag) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {
+        diag.add({sdk::Severity::Error, path, 0, 0, "", "study file does not exist"});
+        return std::nullopt;
+    }
+    if (std::filesystem::is_directory(path, ec)) {
+        diag.add({sdk::Severity::Error, path, 0, 0, "", "is a directory; a study is a JSON file (scenes/<name>/study.json)"});
+        return std::nullopt;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        diag.add({sdk::Severity::Error, path, 0, 0, "", "cannot open the study file for reading"});
+        return std::nullopt;
+    }
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return parseStudyDocument(path, ss.str(), diag);
+}
+
+std::optional<StudyDocument> parseStudyDocument(const std::string& path, std::string text, sdk::Diagnostics& diag) {
     auto fail = [&](int line, int col, std::string msg) {
         diag.add({sdk::Severity::Error, path, line, col, "", std::move(msg)});
         return std::nullopt;
     };
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) return fail(0, 0, "study file does not exist");
-    if (std::filesystem::is_directory(path, ec))
-        return fail(0, 0, "is a directory; a study is a JSON file (scenes/<name>/study.json)");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return fail(0, 0, "cannot open the study file for reading");
-    std::ostringstream ss;
-    ss << in.rdbuf();
     StudyDocument doc;
     doc.path = path;
     doc.dir = std::filesystem::absolute(std::filesystem::path(path)).parent_path().string();
-    doc.text = ss.str();
+    doc.text = std::move(text);
     doc.sha256 = sdk::sha256Hex(doc.text);
     if (doc.text.find_first_not_of(" \t\r\n") == std::string::npos)
         return fail(1, 1, "the study file is empty; a study is a JSON object such as "
@@ -61,6 +73,21 @@ std::optional<StudyDocument> readStudyDocument(const std::string& path, sdk::Dia
     if (!doc.json.is_object())
         return fail(1, 1, std::string("a study must be a JSON object, got ") + doc.json.type_name());
     doc.locator = std::make_unique<sdk::JsonLocator>(doc.text);
+    // base_dir: where relative paths resolve (written into the variant studies of a sweep);
+    // its type is checked with the other root keys.
+    if (const auto it = doc.json.find("base_dir"); it != doc.json.end() && it->is_string()) {
+        // Lexically: the study may not be written yet (a sweep checks its variants first).
+        const std::filesystem::path base = (std::filesystem::path(doc.dir) / it->get<std::string>()).lexically_normal();
+        std::error_code ec;
+        if (!std::filesystem::is_directory(base, ec)) {
+            const sdk::SourcePos pos = doc.locator->value("/base_dir");
+            diag.add({sdk::Severity::Error, path, pos.line, pos.column, "/base_dir",
+                      "\"" + it->get<std::string>() + "\" is not a directory (from the study file's folder: " + base.string() + ")"});
+            return std::nullopt;
+        }
+        doc.dir = base.string();
+        if (doc.dir.size() > 1 && doc.dir.back() == '/') doc.dir.pop_back();
+    }
     return doc;
 }
 

@@ -16,7 +16,7 @@ namespace protoplan::app {
 
 struct StudyDocument {
     std::string path;  ///< as given by the user
-    std::string dir;   ///< absolute directory the study's relative paths are resolved against
+    std::string dir;   ///< absolute directory the study's relative paths are resolved against (base_dir)
     std::string text;
     std::string sha256;
     nlohmann::json json;
@@ -29,6 +29,11 @@ struct StudyDocument {
 /// Reads and parses `path`. On failure returns nothing and adds a diagnostic with the file
 /// and place (syntax errors at their line:column).
 std::optional<StudyDocument> readStudyDocument(const std::string& path, sdk::Diagnostics& diag);
+
+/// The same for a study's text already in memory (a sweep's variants before they are written);
+/// `path` is where the text is (or will be): relative paths resolve against its directory, or
+/// against the study's `base_dir`.
+std::optional<StudyDocument> parseStudyDocument(const std::string& path, std::string text, sdk::Diagnostics& diag);
 
 /// For problems found after loading (a provider refusing the model, a robot starting in
 /// collision): the study's file name and the line:column of each problem's pointer.

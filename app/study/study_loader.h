@@ -50,6 +50,9 @@ struct LoadedStudy {
 
 LoadedStudy loadStudy(const std::string& path, const PluginRegistry& registry);
 
+/// The same for a study's text in memory, as if it were the file `path` (study_document.h).
+LoadedStudy loadStudyText(const std::string& path, std::string text, const PluginRegistry& registry);
+
 /// The study format version this program reads ("protoplan": 1).
 inline constexpr int kStudyFormatVersion = 1;
 
