@@ -51,6 +51,10 @@ add_library(protoplan_host STATIC
   cli/cmd_run.cpp
   cli/cmd_validate.cpp
   cli/cmd_verify.cpp
+  cli/cmd_sweep.cpp
+  cli/cmd_collect.cpp
+  cli/cmd_margin.cpp
+  cli/executor_options.cpp
   cli/run_outputs.cpp
   cli/options.cpp
   cli/saved_run.cpp
@@ -62,6 +66,7 @@ add_library(protoplan_host STATIC
   engine/guide_planner.cpp
   engine/run_metrics.cpp
   engine/start_check.cpp
+  engine/study_check.cpp
   engine/route_quality.cpp
   engine/sampler_comparison.cpp
   plugins/plugin_registry.cpp
@@ -85,7 +90,19 @@ add_library(protoplan_host STATIC
   study/settings_section.cpp
   study/study_compiler.cpp
   study/study_document.cpp
-  verify/verifier.cpp)
+  verify/verifier.cpp
+  sweep/axis_values.cpp
+  sweep/batch.cpp
+  sweep/collect.cpp
+  sweep/local_pool.cpp
+  sweep/manifest.cpp
+  sweep/margin_search.cpp
+  sweep/run_folder.cpp
+  sweep/slurm_backend.cpp
+  sweep/study_pointer.cpp
+  sweep/sweep_file.cpp
+  sweep/sweep_page.cpp
+  sweep/variants.cpp)
 target_include_directories(protoplan_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                  ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_package(Threads REQUIRED)

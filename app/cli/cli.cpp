@@ -27,10 +27,15 @@ void usage(std::FILE* out) {
                  "  render STUDY TRAJECTORY --out DIR [--view NAME] [--every N]\n"
                  "                         re-render a saved trajectory into frames and video\n"
                  "  report RUN_DIR         rebuild RUN_DIR/report.html from the run's files\n"
+                 "  sweep SWEEP --out DIR [--backend local|slurm] [--jobs N] [--retries N] [--dry-run]\n"
+                 "                         run every variant of a sweep file (locally or as a Slurm job array)\n"
+                 "  collect DIR            summarise a sweep folder: summary.csv, summary.json, sweep.html\n"
+                 "  margin STUDY --param POINTER --range LO HI [--tolerance T]\n"
+                 "                         the largest (or smallest) value that still succeeds and verifies\n"
                  "  plugins [--json]       list accepted providers and rejected libraries\n"
                  "  --version              print program and SDK versions\n\n"
                  "every command takes --plugin-dir DIR (repeatable) and --help.\n"
-                 "exit codes: 0 ok, 1 internal error, 2 bad input, 3 planning failed / violations.\n");
+                 "exit codes: 0 ok, 1 internal error, 2 bad input, 3 planning failed / violations / runs without a result.\n");
 }
 
 }  // namespace
@@ -56,7 +61,10 @@ int run(const QStringList& args) {
     if (cmd == "verify") return cmdVerify(rest);
     if (cmd == "render") return cmdRender(rest);
     if (cmd == "report") return cmdReport(rest);
-    std::fprintf(stderr, "protoplan: unknown command \"%s\"; commands: run, validate, verify, render, report, plugins, --version\n",
+    if (cmd == "sweep") return cmdSweep(rest);
+    if (cmd == "collect") return cmdCollect(rest);
+    if (cmd == "margin") return cmdMargin(rest);
+    std::fprintf(stderr, "protoplan: unknown command \"%s\"; commands: run, validate, verify, render, report, sweep, collect, margin, plugins, --version\n",
                  qPrintable(cmd));
     return kExitBadInput;
 }

@@ -27,6 +27,9 @@ int cmdRun(const QStringList& args);
 int cmdVerify(const QStringList& args);
 int cmdRender(const QStringList& args);
 int cmdReport(const QStringList& args);
+int cmdSweep(const QStringList& args);
+int cmdCollect(const QStringList& args);
+int cmdMargin(const QStringList& args);
 
 std::string versionLine();
 

@@ -22,6 +22,8 @@ public:
     bool helped() const { return helped_; }
     bool isSet(const QString& name) const { return parser_.isSet(name); }
     QString value(const QString& name) const { return parser_.value(name); }
+    /// Every value of a repeatable option, in order.
+    QStringList values(const QString& name) const { return parser_.values(name); }
     std::string positional(std::size_t i) const;
     std::vector<std::string> pluginDirs() const;
 

@@ -148,20 +148,28 @@ std::string svgLineChart(const LineChart& c) {
          escapeHtml(c.yLabel) + "</text>";
     double legendX = kLeft + 8;
     for (const auto& l : c.lines) {
-        std::vector<double> x, y;
-        reduce(l.x, l.y, x, y);
-        std::string d;
-        bool pen = false;
-        for (std::size_t i = 0; i < x.size(); ++i) {
-            if (std::isnan(y[i]) || (c.logY && y[i] <= 0)) {
-                pen = false;
-                continue;
+        if (l.points) {
+            s += "<g class=\"points\" data-name=\"" + escapeHtml(l.name) + "\" fill=\"" + l.color + "\">";
+            for (std::size_t i = 0; i < std::min(l.x.size(), l.y.size()); ++i)
+                if (!std::isnan(l.y[i]) && !(c.logY && l.y[i] <= 0))
+                    s += "<circle cx=\"" + num(px(l.x[i])) + "\" cy=\"" + num(py(l.y[i])) + "\" r=\"3.5\"/>";
+            s += "</g>";
+        } else {
+            std::vector<double> x, y;
+            reduce(l.x, l.y, x, y);
+            std::string d;
+            bool pen = false;
+            for (std::size_t i = 0; i < x.size(); ++i) {
+                if (std::isnan(y[i]) || (c.logY && y[i] <= 0)) {
+                    pen = false;
+                    continue;
+                }
+                d += (pen ? "L" : "M") + num(px(x[i])) + " " + num(py(y[i]));
+                pen = true;
             }
-            d += (pen ? "L" : "M") + num(px(x[i])) + " " + num(py(y[i]));
-            pen = true;
+            s += "<path class=\"series\" data-name=\"" + escapeHtml(l.name) + "\" d=\"" + d + "\" fill=\"none\" stroke=\"" + l.color +
+                 "\" stroke-width=\"1.6\"/>";
         }
-        s += "<path class=\"series\" data-name=\"" + escapeHtml(l.name) + "\" d=\"" + d + "\" fill=\"none\" stroke=\"" + l.color +
-             "\" stroke-width=\"1.6\"/>";
         if (c.lines.size() > 1) {
             s += "<text x=\"" + num(legendX) + "\" y=\"" + num(kTop + 14) + "\" fill=\"" + l.color + "\" class=\"legend\">" +
                  escapeHtml(l.name) + "</text>";

@@ -13,6 +13,7 @@ struct ChartLine {
     std::string name;
     std::vector<double> x, y;  ///< NaN y values are gaps
     std::string color = "#1f5fbf";
+    bool points = false;  ///< a dot at each point instead of a line through them (scatter)
 };
 
 struct LineChart {
