@@ -181,3 +181,18 @@ add_test(NAME study_schema
 
 # Every public declaration of the SDK's headers has a doc comment (the script says what counts).
 add_test(NAME sdk_docs COMMAND ${PROTOPLAN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sdk/check_sdk_docs.py ${PROJECT_SOURCE_DIR}/sdk/include/protoplan)
+
+# Sweeps, tolerance Monte Carlo and margins (app/sweep/): sweep files, variants, the margin
+# search, the Slurm script and answers (test_sweep); the CLI on a local pool, collect's page in
+# Chromium and margin (test_integration's test_sweep.cpp); the sweep schema; a real
+# single-node Slurm (skipped, with the reason, only when its daemons cannot start).
+add_executable(test_sweep app/test_sweep_file.cpp app/test_sweep_exec.cpp app/qt_main.cpp)
+target_compile_definitions(test_sweep PRIVATE ${PROTOPLAN_TEST_DEFINES})
+target_link_libraries(test_sweep PRIVATE protoplan_host GTest::gtest)
+add_dependencies(test_sweep protoplan_plugins_all)
+gtest_discover_tests(test_sweep DISCOVERY_TIMEOUT 60)
+target_sources(test_integration PRIVATE integration/test_sweep.cpp)
+add_test(NAME sweep_schema
+  COMMAND ${PROTOPLAN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_sweep_schema.py ${PROJECT_SOURCE_DIR} $<TARGET_FILE:protoplan>)
+add_test(NAME slurm_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/slurm_sweep.sh $<TARGET_FILE:protoplan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -7,7 +7,11 @@
 #include "protoplan/util/io.h"
 
 #include <filesystem>
+#include <atomic>
 #include <map>
+#include <optional>
+#include <set>
+#include <thread>
 
 namespace protoplan::app::sweep {
 namespace {
@@ -82,42 +86,103 @@ std::string describe(const SweepFile& f, const Variant& v) {
     return s;
 }
 
+namespace {
+
+// "variant v0003", "variants v0002, v0003", "all 16 variants".
+std::string which(const std::vector<Variant>& variants, const std::vector<std::size_t>& vs) {
+    if (vs.size() == 1) return "variant " + variants[vs[0]].id;
+    if (vs.size() == variants.size()) return "all " + std::to_string(vs.size()) + " variants";
+    std::string s = "variants ";
+    for (std::size_t i = 0; i < vs.size() && i < 8; ++i) s += (i ? ", " : "") + variants[vs[i]].id;
+    return s + (vs.size() > 8 ? ", ..." : "");
+}
+
+// The axis whose values alone tell the variants with a problem from those without it.
+std::optional<std::size_t> explainingAxis(const SweepFile& f, const std::vector<Variant>& variants, const std::vector<std::size_t>& vs) {
+    for (std::size_t a = 0; a < f.axes.size(); ++a) {
+        std::set<std::size_t> values;
+        for (std::size_t v : vs) values.insert(variants[v].valueIndex[a]);
+        std::size_t n = 0;
+        for (const auto& v : variants) n += values.count(v.valueIndex[a]);
+        if (n == vs.size()) return a;
+    }
+    return std::nullopt;
+}
+
+}  // namespace
+
 bool validateVariants(const SweepFile& f, const std::vector<Variant>& variants, const PluginRegistry& registry, sdk::Diagnostics& diag) {
-    // One entry per distinct problem, with the variants that have it.
+    // The checks are independent (providers' const methods are thread-safe, every check has
+    // its own compilation and components): one worker per core.
+    std::vector<sdk::Diagnostics> each(variants.size());
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+        for (std::size_t i; (i = next++) < variants.size();)
+            each[i] = checkStudyText(variants[i].studyPath, variants[i].studyText, registry).diagnostics;
+    };
+    std::vector<std::thread> workers;
+    const std::size_t n = std::min<std::size_t>(variants.size(), std::max(1u, std::thread::hardware_concurrency()));
+    for (std::size_t w = 1; w < n; ++w) workers.emplace_back(work);
+    work();
+    for (auto& t : workers) t.join();
+
+    // Each distinct problem once, with the variants that have it. A problem at an axis's (or a
+    // "set" entry's) pointer is placed at that value in the sweep file; one elsewhere that only
+    // some variants have is placed at the values of the axis that sets them apart; the rest
+    // (every variant has it) at its place in the base study.
     struct Found {
         sdk::Diagnostic d;
-        std::vector<std::string> ids;
+        std::vector<std::size_t> vs;
+        bool placed = false;
     };
     std::vector<Found> found;
     std::map<std::string, std::size_t> byKey;
-    const sdk::JsonLocator studyLocator(f.studyText);
     bool ok = true;
-    for (const Variant& v : variants) {
-        const LoadedStudy s = checkStudyText(v.studyPath, v.studyText, registry);
-        ok = ok && !s.diagnostics.hasErrors();
-        for (sdk::Diagnostic d : s.diagnostics.items()) {
-            if (d.file == v.studyPath || d.file.empty()) {
-                const Origin o = originOf(f, v, d.pointer);
-                const sdk::SourcePos pos = o.file == f.path ? f.locator->value(o.where) : studyLocator.value(o.where);
-                d.message = o.prefix + (o.prefix.empty() || d.pointer.empty() ? "" : d.pointer + ": ") + d.message;
-                if (!o.prefix.empty()) d.pointer = o.where;
-                d.file = o.file;
-                d.line = pos.line;
-                d.column = pos.column;
+    for (std::size_t i = 0; i < variants.size(); ++i) {
+        ok = ok && !each[i].hasErrors();
+        for (sdk::Diagnostic d : each[i].items()) {
+            bool placed = d.file != variants[i].studyPath && !d.file.empty();  // a mesh's or URDF's own file
+            if (!placed) {
+                const Origin o = originOf(f, variants[i], d.pointer);
+                if (o.file == f.path) {
+                    const sdk::SourcePos pos = f.locator->value(o.where);
+                    d = {d.severity, f.path, pos.line, pos.column, o.where, o.prefix + (d.pointer.empty() ? "" : d.pointer + ": ") + d.message};
+                    placed = true;
+                }
             }
-            const std::string key = d.format();
+            const std::string key = placed ? d.format() : std::to_string(int(d.severity)) + d.pointer + "\n" + d.message;
             const auto [it, fresh] = byKey.emplace(key, found.size());
-            if (fresh) found.push_back({d, {}});
-            found[it->second].ids.push_back(v.id);
+            if (fresh) found.push_back({d, {}, placed});
+            found[it->second].vs.push_back(i);
         }
     }
+    const sdk::JsonLocator studyLocator(f.studyText);
     for (auto& e : found) {
-        const std::size_t n = e.ids.size();
-        std::string which = n == variants.size() && n > 1 ? "all " + std::to_string(n) + " variants" : n == 1 ? "variant " + e.ids[0] : "variants ";
-        if (n > 1 && n < variants.size())
-            for (std::size_t i = 0; i < n && i < 8; ++i) which += (i ? ", " : "") + e.ids[i] + (i == 7 && n > 8 ? ", ..." : "");
-        e.d.message += " (" + which + ")";
-        diag.add(e.d);
+        if (e.placed) {
+            e.d.message += " (" + which(variants, e.vs) + ")";
+            diag.add(e.d);
+            continue;
+        }
+        const auto axis = e.vs.size() < variants.size() ? explainingAxis(f, variants, e.vs) : std::nullopt;
+        if (!axis) {
+            const sdk::SourcePos pos = studyLocator.value(e.d.pointer);
+            sdk::Diagnostic d = e.d;
+            d.file = f.studyPath;
+            d.line = pos.line;
+            d.column = pos.column;
+            d.message += " (" + which(variants, e.vs) + (e.vs.size() < variants.size() ? ": " + describe(f, variants[e.vs[0]]) + ", ..." : "") + ")";
+            diag.add(d);
+            continue;
+        }
+        const Axis& a = f.axes[*axis];
+        std::map<std::size_t, std::vector<std::size_t>> byValue;
+        for (std::size_t v : e.vs) byValue[variants[v].valueIndex[*axis]].push_back(v);
+        for (const auto& [k, vs] : byValue) {
+            const sdk::SourcePos pos = f.locator->value(a.valueWhere[k]);
+            diag.add({e.d.severity, f.path, pos.line, pos.column, a.valueWhere[k],
+                      a.name + " = " + valueText(a.values[k]) + ": " + (e.d.pointer.empty() ? "" : e.d.pointer + ": ") + e.d.message + " (" +
+                          which(variants, vs) + ")"});
+        }
     }
     return ok;
 }
