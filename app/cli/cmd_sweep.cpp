@@ -29,6 +29,14 @@ int refuse(const sdk::Diagnostics& diag, const std::string& what) {
     return kExitBadInput;
 }
 
+// --dry-run runs nothing: nothing to tell.
+class NoObserver : public sweep::TaskObserver {
+public:
+    void started(const sweep::Task&) override {}
+    void ended(const sweep::Task&, const sweep::TaskEnd&) override {}
+    bool stopRequested() const override { return false; }
+};
+
 }  // namespace
 
 int cmdSweep(const QStringList& args) {
@@ -93,14 +101,13 @@ int cmdSweep(const QStringList& args) {
             std::vector<sweep::Task> tasks;
             for (const auto& it : items)
                 if (!sweep::readRunFolder(it.task.runDir, it.studySha256, it.wantsReport).complete) tasks.push_back(it.task);
-            if (!tasks.empty()) {
-                auto& slurm = static_cast<sweep::SlurmBackend&>(*choice.executor);
-                if (std::string e = slurm.writeScript(tasks); !e.empty()) {
-                    std::fprintf(stderr, "protoplan sweep: %s\n", e.c_str());
-                    return kExitInternal;
-                }
-                std::printf("wrote %s; submit it with: sbatch %s\n", slurm.lastScript().c_str(), slurm.lastScript().c_str());
+            auto& slurm = static_cast<sweep::SlurmBackend&>(*choice.executor);
+            NoObserver none;
+            if (std::string e = slurm.run(tasks, none); !e.empty()) {
+                std::fprintf(stderr, "protoplan sweep: %s\n", e.c_str());
+                return kExitInternal;
             }
+            for (const auto& script : slurm.scripts()) std::printf("wrote %s; submit it with: sbatch %s\n", script.c_str(), script.c_str());
         }
         return kExitOk;
     }
@@ -130,7 +137,7 @@ int cmdSweep(const QStringList& args) {
             std::fprintf(stderr, "sweep: %s has no result: %s\n", variants[i].id.c_str(),
                          results[i].badInput ? results[i].badInputText.c_str()
                                              : (results[i].lastEnd.empty() ? results[i].folder.why : results[i].lastEnd + "; " + results[i].folder.why).c_str());
-    if (!s.error.empty() && s.ran == 0 && c.complete == 0) return kExitBadInput;  // sbatch refused the job
+    if (s.error.rfind("sbatch ", 0) == 0 && s.ran == 0) return kExitBadInput;  // sbatch refused the job
     return c.complete == variants.size() ? kExitOk : kExitFailed;
 }
 

@@ -156,88 +156,107 @@ std::string SlurmBackend::writeScript(const std::vector<Task>& tasks) {
     while (fs::exists(dir / ("array_" + std::to_string(n) + ".sh"), ec)) ++n;
     lastScript_ = (dir / ("array_" + std::to_string(n) + ".sh")).string();
     if (std::string e = sdk::writeFileAtomically(lastScript_, script(tasks)); !e.empty()) return e;
+    scripts_.push_back(lastScript_);
     fs::permissions(lastScript_, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add, ec);
     return {};
 }
 
 std::string SlurmBackend::run(const std::vector<Task>& tasks, TaskObserver& observer) {
-    if (tasks.empty()) return {};
-    if (std::string e = writeScript(tasks); !e.empty()) return e;
-    if (o_.dryRun) return {};
-    std::error_code ec;
-    for (const auto& t : tasks) fs::remove(fs::path(t.runDir) / "slurm_task.json", ec);  // an earlier attempt's
-    const Command c = command("sbatch", {"--parsable", QString::fromStdString(lastScript_)});
-    if (!c.ran || c.code != 0)
-        return "sbatch refused " + lastScript_ + (c.ran ? " (exit " + std::to_string(c.code) + ")" : "") + ": " +
-               (c.err.empty() ? c.out : c.err);
-    const std::string job = c.out.substr(0, c.out.find_first_of(";\n"));
-    if (job.empty() || job.find_first_not_of("0123456789") != std::string::npos)
-        return "sbatch answered \"" + c.out + "\", not a job id";
+    // One array per at most o_.maxArrayTasks (Slurm's MaxArraySize is 1001 by default).
+    std::vector<Submission> subs;
+    for (std::size_t from = 0; from < tasks.size(); from += o_.maxArrayTasks) {
+        const std::vector<Task> chunk(tasks.begin() + long(from), tasks.begin() + long(std::min(tasks.size(), from + o_.maxArrayTasks)));
+        if (std::string e = writeScript(chunk); !e.empty()) return e;
+        if (o_.dryRun) continue;
+        std::error_code ec;
+        for (const auto& t : chunk) fs::remove(fs::path(t.runDir) / "slurm_task.json", ec);  // an earlier attempt's
+        const Command c = command("sbatch", {"--parsable", QString::fromStdString(lastScript_)});
+        if (!c.ran || c.code != 0) {
+            const std::string e = "sbatch refused " + lastScript_ + (c.ran ? " (exit " + std::to_string(c.code) + ")" : "") + ": " +
+                                  (c.err.empty() ? c.out : c.err);
+            if (subs.empty()) return e;
+            std::fprintf(stderr, "sweep: %s\n", e.c_str());  // follow what was submitted
+            break;
+        }
+        const std::string job = c.out.substr(0, c.out.find_first_of(";\n"));
+        if (job.empty() || job.find_first_not_of("0123456789") != std::string::npos)
+            return "sbatch answered \"" + c.out + "\", not a job id";
+        nlohmann::json jobs = readJobs(o_);
+        nlohmann::json dirs = nlohmann::json::array();
+        for (const auto& t : chunk) dirs.push_back(t.runDir);
+        jobs.push_back({{"job", job}, {"script", lastScript_}, {"submitted", utcNow()}, {"run_dirs", dirs}});
+        if (std::string e = sdk::writeFileAtomically(jobsFile(o_), jobs.dump(2) + "\n"); !e.empty()) return e;
+        std::fprintf(stderr, "sweep: submitted job %s (%zu tasks, script %s)\n", job.c_str(), chunk.size(), lastScript_.c_str());
+        subs.push_back({job, chunk, {}, {}});
+    }
     submittedTasks_ = int(tasks.size());
-    nlohmann::json jobs = readJobs(o_);
-    nlohmann::json dirs = nlohmann::json::array();
-    for (const auto& t : tasks) dirs.push_back(t.runDir);
-    jobs.push_back({{"job", job}, {"script", lastScript_}, {"submitted", utcNow()}, {"run_dirs", dirs}});
-    if (std::string e = sdk::writeFileAtomically(jobsFile(o_), jobs.dump(2) + "\n"); !e.empty()) return e;
-    std::fprintf(stderr, "sweep: submitted job %s (%zu tasks, script %s)\n", job.c_str(), tasks.size(), lastScript_.c_str());
-    return follow(job, tasks, observer);
+    return follow(subs, observer);
 }
 
 std::string SlurmBackend::resume(const std::vector<Task>& tasks, TaskObserver& observer) {
     std::map<std::string, const Task*> byDir;
     for (const auto& t : tasks) byDir[t.runDir] = &t;
+    std::vector<Submission> subs;
     for (const auto& j : readJobs(o_)) {
         const std::string job = j.value("job", "");
         const Command q = command("squeue", {"-h", "-r", "-j", QString::fromStdString(job), "-o", "%i|%T"});
         if (!q.ran || q.code != 0 || q.out.find_first_not_of(" \n") == std::string::npos) continue;  // gone
-        std::vector<Task> own;
+        Submission sub{job, {}, {}, {}};
         for (const auto& d : j.value("run_dirs", nlohmann::json::array())) {
             const auto it = byDir.find(d.get<std::string>());
-            own.push_back(it != byDir.end() ? *it->second : Task{fs::path(d.get<std::string>()).filename().string(), "", d});
+            sub.tasks.push_back(it != byDir.end() ? *it->second : Task{fs::path(d.get<std::string>()).filename().string(), "", d});
         }
         std::fprintf(stderr, "sweep: job %s from an earlier sweep is still in the queue; following it\n", job.c_str());
-        submittedTasks_ = int(own.size());
-        if (std::string e = follow(job, own, observer); !e.empty()) return e;
+        submittedTasks_ += int(sub.tasks.size());
+        subs.push_back(std::move(sub));
     }
-    return {};
+    return follow(subs, observer);
 }
 
-std::string SlurmBackend::follow(const std::string& job, const std::vector<Task>& tasks, TaskObserver& observer) {
-    std::set<std::size_t> started, ended;
+std::string SlurmBackend::follow(std::vector<Submission>& subs, TaskObserver& observer) {
+    auto left = [&] {
+        std::size_t n = 0;
+        for (const auto& s : subs) n += s.tasks.size() - s.ended.size();
+        return n;
+    };
     int failures = 0;
-    while (ended.size() < tasks.size()) {
-        const Command q = command("squeue", {"-h", "-r", "-j", QString::fromStdString(job), "-o", "%i|%T"});
-        // Once every task has left the queue, squeue may call the job id invalid.
-        const bool gone = q.ran && q.code != 0 && q.err.find("Invalid job id") != std::string::npos;
-        if ((!q.ran || q.code != 0) && !gone) {
-            if (++failures >= 12)
-                return "squeue keeps failing (" + (q.err.empty() ? q.out : q.err) + "); job " + job +
-                       " may still run: rerun the same command to follow it";
-            if (!nap(o_.pollSeconds, observer)) break;
-            continue;
-        }
-        failures = 0;
-        std::set<std::size_t> queued;
-        std::istringstream lines(gone ? std::string() : q.out);
-        for (std::string line; std::getline(lines, line);) {
-            std::string id, state;
-            std::size_t index = 0;
-            if (!parseSqueueLine(line, id, index, state) || id != job || index >= tasks.size()) continue;
-            queued.insert(index);
-            if ((state == "RUNNING" || state == "COMPLETING") && started.insert(index).second) observer.started(tasks[index]);
-        }
-        for (std::size_t i = 0; i < tasks.size(); ++i)
-            if (!queued.count(i) && !ended.count(i)) {
-                ended.insert(i);
-                if (started.insert(i).second) observer.started(tasks[i]);
-                observer.ended(tasks[i], endOf(job, i, tasks[i]));
+    while (left() > 0) {
+        for (auto& sub : subs) {
+            if (sub.ended.size() == sub.tasks.size()) continue;
+            const Command q = command("squeue", {"-h", "-r", "-j", QString::fromStdString(sub.job), "-o", "%i|%T"});
+            // Once every task has left the queue, squeue may call the job id invalid.
+            const bool gone = q.ran && q.code != 0 && q.err.find("Invalid job id") != std::string::npos;
+            if ((!q.ran || q.code != 0) && !gone) {
+                if (++failures >= 12)
+                    return "squeue keeps failing (" + (q.err.empty() ? q.out : q.err) + "); job " + sub.job +
+                           " may still run: rerun the same command to follow it";
+                continue;
             }
-        if (ended.size() < tasks.size() && !nap(o_.pollSeconds, observer)) break;
+            failures = 0;
+            std::set<std::size_t> queued;
+            std::istringstream lines(gone ? std::string() : q.out);
+            for (std::string line; std::getline(lines, line);) {
+                std::string id, state;
+                std::size_t index = 0;
+                if (!parseSqueueLine(line, id, index, state) || id != sub.job || index >= sub.tasks.size()) continue;
+                queued.insert(index);
+                if ((state == "RUNNING" || state == "COMPLETING") && sub.started.insert(index).second) observer.started(sub.tasks[index]);
+            }
+            for (std::size_t i = 0; i < sub.tasks.size(); ++i)
+                if (!queued.count(i) && !sub.ended.count(i)) {
+                    sub.ended.insert(i);
+                    if (sub.started.insert(i).second) observer.started(sub.tasks[i]);
+                    observer.ended(sub.tasks[i], endOf(sub.job, i, sub.tasks[i]));
+                }
+        }
+        if (left() > 0 && !nap(o_.pollSeconds, observer)) break;
     }
-    if (ended.size() < tasks.size())
-        return "stopped following job " + job + " with " + std::to_string(tasks.size() - ended.size()) +
-               " tasks left; they go on in Slurm (scancel " + job + " stops them): rerun the same command to follow them";
-    return {};
+    if (left() == 0) return {};
+    std::string jobs;
+    for (const auto& s : subs)
+        if (s.ended.size() < s.tasks.size()) jobs += (jobs.empty() ? "" : ",") + s.job;
+    return "stopped following job " + jobs + " with " + std::to_string(left()) + " tasks left; they go on in Slurm (scancel " + jobs +
+           " stops them): rerun the same command to follow them";
 }
 
 TaskEnd SlurmBackend::endOf(const std::string& job, std::size_t index, const Task& task) const {

@@ -1,7 +1,8 @@
 #pragma once
 
 // The Slurm executor: one sbatch job-array script per batch (one task per study, at most
-// `maxRunning` at once: `#SBATCH --array=0-N%K`), submitted with sbatch and followed with
+// `maxRunning` at once: `#SBATCH --array=0-N%K`; batches over 1000 tasks as several arrays,
+// each throttled so), submitted with sbatch and followed with
 // squeue until every task has left the queue. Each task writes RUN_DIR/slurm_task.json (exit
 // code, start and end, host) when its run ends; a task that died before (killed, out of time,
 // node failure) has none, and its final state comes from sacct, or from scontrol where
@@ -10,6 +11,7 @@
 
 #include "sweep/executor.h"
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,9 @@ struct SlurmOptions {
     std::vector<std::string> setup;       ///< shell lines before the run (module load ...)
     std::vector<std::string> sbatchArgs;  ///< more #SBATCH lines, as given
     double pollSeconds = 5;
+    /// Tasks per job array; more are submitted as several arrays (Slurm's MaxArraySize is 1001
+    /// by default).
+    std::size_t maxArrayTasks = 1000;
     bool dryRun = false;                  ///< write the script only
 };
 
@@ -45,15 +50,22 @@ public:
     std::string script(const std::vector<Task>& tasks) const;
     /// Writes it as OUT/slurm/array_<n>.sh (the next free n); an error text or empty.
     std::string writeScript(const std::vector<Task>& tasks);
-    /// The last script written (for --dry-run's message).
-    const std::string& lastScript() const { return lastScript_; }
+    /// The scripts written so far (for --dry-run's message).
+    const std::vector<std::string>& scripts() const { return scripts_; }
 
 private:
-    std::string follow(const std::string& job, const std::vector<Task>& tasks, TaskObserver& observer);
+    struct Submission {
+        std::string job;
+        std::vector<Task> tasks;
+        std::set<std::size_t> started, ended;
+    };
+    /// Polls squeue for every submission until each task has left the queue.
+    std::string follow(std::vector<Submission>& subs, TaskObserver& observer);
     TaskEnd endOf(const std::string& job, std::size_t index, const Task& task) const;
 
     SlurmOptions o_;
     std::string lastScript_;
+    std::vector<std::string> scripts_;
     int submittedTasks_ = 0;
 };
 

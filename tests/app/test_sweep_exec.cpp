@@ -125,6 +125,32 @@ TEST(Slurm, TheScriptIsOneThrottledArrayWithTheGivenResources) {
     EXPECT_LT(s.rfind("#SBATCH"), s.find("set -u"));
 }
 
+TEST(Slurm, LargeBatchesAreSplitIntoSeveralArrays) {
+    const fs::path d = fs::temp_directory_path() / ("protoplan_slurm_split_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    SlurmOptions o;
+    o.outDir = d.string();
+    o.executable = "protoplan";
+    o.maxArrayTasks = 2;
+    o.maxRunning = 1;
+    o.dryRun = true;
+    SlurmBackend b(o);
+    struct None : TaskObserver {
+        void started(const Task&) override {}
+        void ended(const Task&, const TaskEnd&) override {}
+        bool stopRequested() const override { return false; }
+    } none;
+    ASSERT_EQ(b.run({{"a", "", "/x/a"}, {"b", "", "/x/b"}, {"c", "", "/x/c"}}, none), "");
+    ASSERT_EQ(b.scripts().size(), 2u);
+    std::ifstream one(b.scripts()[0]), two(b.scripts()[1]);
+    const std::string s1((std::istreambuf_iterator<char>(one)), {}), s2((std::istreambuf_iterator<char>(two)), {});
+    EXPECT_NE(s1.find("#SBATCH --array=0-1%1\n"), std::string::npos) << s1;
+    EXPECT_NE(s2.find("#SBATCH --array=0-0%1\n"), std::string::npos) << s2;
+    EXPECT_NE(s2.find("  '/x/c'\n"), std::string::npos) << s2;
+    EXPECT_EQ(b.scripts()[1], (d / "slurm" / "array_2.sh").string());
+    fs::remove_all(d);
+}
+
 TEST(Slurm, QueueAndFinalStatesAreParsed) {
     std::string job, state, code;
     std::size_t index = 0;
