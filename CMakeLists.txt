@@ -64,6 +64,7 @@ if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
 endif()
 
 add_subdirectory(sdk)
+add_subdirectory(resources/viewer)
 add_subdirectory(app)
 add_subdirectory(plugins)
 if(PROTOPLAN_BUILD_TESTS)

@@ -6,10 +6,18 @@ configure_file(build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.
 # go into a module of their own, lib/protoplan/protoplan_render.so, that the host loads only
 # when pictures are asked for: OSMesa (LLVM) and OpenCV's codecs are ~230 shared libraries,
 # 80 ms of dynamic linking that every `protoplan` command would otherwise pay.
-add_library(protoplan_render STATIC render/render_scene.cpp render/frames.cpp render/image_io.cpp)
+# The automatic view (framing) and the snapshot a frame is drawn from: plain geometry, shared by
+# the rendering module and the host (whose replay.glb carries the same view).
+add_library(protoplan_scene_view STATIC render/render_scene.cpp render/framing.cpp)
+set_target_properties(protoplan_scene_view PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(protoplan_scene_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(protoplan_scene_view PUBLIC protoplan::sdk)
+
+add_library(protoplan_render STATIC render/frames.cpp render/image_io.cpp)
 set_target_properties(protoplan_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(protoplan_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(protoplan_render PUBLIC protoplan::sdk PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+find_package(Threads REQUIRED)
+target_link_libraries(protoplan_render PUBLIC protoplan::sdk protoplan_scene_view Threads::Threads PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 
 add_library(protoplan_renderer_none STATIC render/renderer_none.cpp)
 set_target_properties(protoplan_renderer_none PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -45,6 +53,7 @@ install(TARGETS protoplan_render_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBD
 
 add_library(protoplan_host STATIC
   cli/cli.cpp
+  cli/cmd_inspect.cpp
   cli/cmd_plugins.cpp
   cli/cmd_render.cpp
   cli/cmd_report.cpp
@@ -55,6 +64,8 @@ add_library(protoplan_host STATIC
   cli/options.cpp
   cli/saved_run.cpp
   engine/components.cpp
+  inspect/free_space.cpp
+  inspect/mesh_inspection.cpp
   engine/engine.cpp
   engine/force_field.cpp
   engine/goal_tracker.cpp
@@ -66,6 +77,9 @@ add_library(protoplan_host STATIC
   engine/sampler_comparison.cpp
   plugins/plugin_registry.cpp
   report/html_report.cpp
+  report/replay_section.cpp
+  replay/glb_builder.cpp
+  replay/replay_gltf.cpp
   report/report_sections.cpp
   report/metrics.cpp
   report/coverage.cpp
@@ -89,11 +103,11 @@ add_library(protoplan_host STATIC
 target_include_directories(protoplan_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                  ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_package(Threads REQUIRED)
-target_link_libraries(protoplan_host PUBLIC protoplan::sdk_qt Threads::Threads)
+target_link_libraries(protoplan_host PUBLIC protoplan::sdk_qt protoplan_scene_view Threads::Threads)
 target_compile_definitions(protoplan_host PRIVATE PROTOPLAN_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 
 add_executable(protoplan main.cpp)
 target_link_libraries(protoplan PRIVATE protoplan_host)
-add_dependencies(protoplan protoplan_render_module)
+add_dependencies(protoplan protoplan_render_module protoplan_viewer)
 set_target_properties(protoplan PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS protoplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

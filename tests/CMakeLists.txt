@@ -141,12 +141,13 @@ add_executable(test_integration
   integration/test_bad_input.cpp
   integration/test_scenes.cpp
   integration/test_robot_kind.cpp)
-target_compile_definitions(test_integration PRIVATE ${PROTOPLAN_TEST_DEFINES} PROTOPLAN_CHROMIUM="${PROTOPLAN_CHROMIUM}")
+target_compile_definitions(test_integration PRIVATE ${PROTOPLAN_TEST_DEFINES} PROTOPLAN_CHROMIUM="${PROTOPLAN_CHROMIUM}"
+  PROTOPLAN_NODE="${PROTOPLAN_NODE}" PROTOPLAN_VIEWER_MODULES="${PROTOPLAN_VIEWER_MODULES}")
 target_link_libraries(test_integration PRIVATE Qt6::Core nlohmann_json::nlohmann_json GTest::gtest_main opencv_core opencv_imgcodecs)
 add_dependencies(test_integration protoplan protoplan_plugins_all broken_plugins_all test_robot_kind)
 gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
-add_executable(test_render render/test_render.cpp)
+add_executable(test_render render/test_render.cpp render/test_framing.cpp)
 target_compile_definitions(test_render PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_render PRIVATE protoplan_render protoplan_renderer protoplan_sdk_testing GTest::gtest_main
   opencv_core opencv_videoio)

@@ -27,6 +27,9 @@ void usage(std::FILE* out) {
                  "  render STUDY TRAJECTORY --out DIR [--view NAME] [--every N]\n"
                  "                         re-render a saved trajectory into frames and video\n"
                  "  report RUN_DIR         rebuild RUN_DIR/report.html from the run's files\n"
+                 "  inspect MESH|STUDY [--json] [--scale S]\n"
+                 "                         a mesh's units, bounds, defects, volume, thin parts and free space;\n"
+                 "                         a study's bodies and start clearances\n"
                  "  plugins [--json]       list accepted providers and rejected libraries\n"
                  "  --version              print program and SDK versions\n\n"
                  "every command takes --plugin-dir DIR (repeatable) and --help.\n"
@@ -56,6 +59,7 @@ int run(const QStringList& args) {
     if (cmd == "verify") return cmdVerify(rest);
     if (cmd == "render") return cmdRender(rest);
     if (cmd == "report") return cmdReport(rest);
+    if (cmd == "inspect") return cmdInspect(rest);
     std::fprintf(stderr, "protoplan: unknown command \"%s\"; commands: run, validate, verify, render, report, plugins, --version\n",
                  qPrintable(cmd));
     return kExitBadInput;

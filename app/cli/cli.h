@@ -27,6 +27,7 @@ int cmdRun(const QStringList& args);
 int cmdVerify(const QStringList& args);
 int cmdRender(const QStringList& args);
 int cmdReport(const QStringList& args);
+int cmdInspect(const QStringList& args);
 
 std::string versionLine();
 

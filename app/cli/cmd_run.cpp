@@ -162,6 +162,14 @@ int cmdRun(const QStringList& args) {
     ro.clearanceEvery = study.engine.clearanceEvery;
     ro.route = study.engine.route;
     installSignalHandlers();
+    // Pictures are drawn while the run plans, from each state as it is recorded.
+    const PictureOutputs pictureSpec = pictureOutputs(study.outputs);
+    std::unique_ptr<PictureSession> pictures;
+    std::string pictureError;
+    if (pictureSpec.frames || pictureSpec.video) {
+        pictures = startPicturesInModule(model, pictureSpec, out, pictureError);
+        if (pictures) ro.onRecord = [p = pictures.get()](const Trajectory& header, const TrajectoryState& s) { p->push(header, s); };
+    }
     Engine engine(model, *components, ro);
     std::vector<std::string> prepLog;
     if (!engine.prepare(diag, prepLog)) {
@@ -202,7 +210,7 @@ int cmdRun(const QStringList& args) {
     log.line("engine: " + std::to_string(result.steps) + " steps, " + std::to_string(result.simTime) +
              " s simulated, " + std::to_string(result.wallSeconds) + " s wall");
 
-    const int written = writeRunOutputs({model, study, registry, ro, prov, startup, out, logPath, quiet, log}, result);
+    const int written = writeRunOutputs({model, study, registry, ro, prov, startup, out, logPath, quiet, log, pictures.get(), pictureError}, result);
     if (written != kExitOk) return written;
     if (!quiet || result.status != "reached_goal")
         std::fprintf(stderr, "%s: %s (%lld steps, %.3f s simulated, %.2f s wall)\n", result.status.c_str(),

@@ -4,6 +4,7 @@
 #include "engine/sampler_comparison.h"
 #include "protoplan/util/io.h"
 #include "render/render_module.h"
+#include "replay/replay_gltf.h"
 #include "report/coverage.h"
 #include "report/html_report.h"
 #include "report/metrics.h"
@@ -24,10 +25,15 @@ int writeRunOutputs(const RunWrite& w, const RunResult& result) {
     };
     write("trajectory.json", trajectoryJson(result.trajectory));
     if (w.study.outputs.value("trajectory_csv", true)) write("trajectory.csv", trajectoryCsv(result.trajectory));
+    ReplaySummary replay;
+    write("replay.glb", replayGlb(w.model, result.trajectory, replay));
     write("series.json", seriesJson(result).dump() + "\n");
     // Pictures after planning, from the recorded trajectory (never from the physics state).
     const PictureOutputs pictures = pictureOutputs(w.study.outputs);
     nlohmann::json metrics = metricsJson(w.model, result, w.provenance, w.startup);
+    metrics["replay"] = {{"file", "replay.glb"}, {"bytes", replay.bytes}, {"meshes", replay.meshes}, {"triangles", replay.triangles},
+                         {"animated_bodies", replay.animatedBodies}, {"samples", replay.samples}, {"stride", replay.stride},
+                         {"unusable_states", replay.unusable}, {"viewpoint", replay.viewpoint}};
     if (!w.study.engine.compareSamplers.empty() && result.status != "interrupted") {
         if (!w.quiet) std::fprintf(stderr, "comparing samplers (%zu more)...\n", w.study.engine.compareSamplers.size());
         std::vector<std::string> lines;
@@ -39,11 +45,16 @@ int writeRunOutputs(const RunWrite& w, const RunResult& result) {
         w.log.line("report: coverage of " + cov->region + ": " + std::to_string(metrics["coverage"]["fraction"].get<double>()));
     }
     if (err.empty() && (pictures.frames || pictures.video)) {
-        if (!w.quiet) std::fprintf(stderr, "rendering frames and video...\n");
-        const PictureResult pr = renderPicturesInModule({w.model, result.trajectory, pictures, w.out, std::nullopt, std::nullopt});
+        if (!w.quiet) std::fprintf(stderr, "finishing frames and video...\n");
+        PictureResult pr;
+        if (w.pictures) pr = w.pictures->finish(result.trajectory);
+        else pr.error = w.pictureError;
         metrics["outputs"] = pictureJson(pr);
         w.log.line("render: " + std::to_string(pr.rendered) + " images in " + std::to_string(pr.renderSeconds) + " s, encoding " +
-                 std::to_string(pr.encodeSeconds) + " s" + (pr.video.empty() ? "" : ", video " + pr.video + " (" + pr.codec + ")"));
+                   std::to_string(pr.encodeSeconds) + " s, beside the planning; " + std::to_string(pr.waitSeconds) + " s waited after it" +
+                   (pr.reframed ? " (drawn again: the robots left the predicted region)" : "") +
+                   (pr.video.empty() ? "" : ", video " + pr.video + " (" + pr.codec + ", " + std::to_string(pr.videoFrames) + " frames, " +
+                                                std::to_string(pr.videoStillSkipped) + " left out where nothing moved)"));
         if (!pr.error.empty()) {
             std::fprintf(stderr, "protoplan: %s\n", pr.error.c_str());
             w.log.line("render: " + pr.error);

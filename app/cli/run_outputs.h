@@ -1,11 +1,13 @@
 #pragma once
 
 // What `protoplan run` writes after planning, in this order: trajectory.json (and .csv),
-// series.json, the sampler comparison and coverage (into metrics), the pictures (from the
-// recorded trajectory, never from the physics state), metrics.json, report.html, run.log.
+// replay.glb, series.json, the sampler comparison and coverage (into metrics), the pictures
+// (drawn from the recorded states while the run went on, never from the physics state; here
+// the last of them are waited for), metrics.json, report.html, run.log.
 // Each file is written atomically; the first failure stops the writes that follow.
 
 #include "engine/engine.h"
+#include "render/frames.h"
 #include "plugins/plugin_registry.h"
 #include "report/run_log.h"
 #include "study/study_loader.h"
@@ -27,6 +29,10 @@ struct RunWrite {
     const std::string& logPath;  ///< run.log in it
     bool quiet;
     RunLog& log;
+    /// The pictures drawn while the run went on (null when none were asked for or the rendering
+    /// module could not be loaded: `pictureError` then says why).
+    PictureSession* pictures = nullptr;
+    std::string pictureError = {};
 };
 
 /// Writes the run's outputs; kExitOk, or kExitInternal when a file could not be written (said

@@ -167,6 +167,7 @@ void Engine::record(double residual) {
         s.vertices.emplace_back(points.begin(), points.begin() + std::ptrdiff_t(d.vertices));
     }
     if (check_) check_->push(s);
+    if (options_.onRecord) options_.onRecord(result_.trajectory, s);
     result_.trajectory.states.push_back(std::move(s));
 }
 

@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -39,6 +40,9 @@ struct RunOptions {
     /// prepare() makes the checks before the first step and stops there: no guiding path is
     /// planned and nothing may run (`protoplan validate`).
     bool checksOnly = false;
+    /// Called with each state as it is recorded, in order, and the trajectory's header (bodies,
+    /// guiding paths): the pictures drawn while the run goes on. It only reads.
+    std::function<void(const Trajectory&, const TrajectoryState&)> onRecord;
 };
 
 /// The run options a loaded study asks for (its backtracks, clearance interval and route

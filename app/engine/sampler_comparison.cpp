@@ -103,6 +103,7 @@ nlohmann::json compareSamplers(const sdk::SceneModel& model, const EngineSetting
         RunOptions o = options;
         if (!settings.compareSimulate) o.maxSteps = 0;
         o.verify = false;  // auxiliary runs: their routes are compared, the study's own run is the verified one
+        o.onRecord = nullptr;  // and only the study's own run is pictured
         Engine engine(variant, *components, o);
         std::vector<std::string> prep;
         if (!engine.prepare(diag, prep)) {

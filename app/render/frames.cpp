@@ -1,12 +1,17 @@
 #include "render/frames.h"
 
+#include "render/framing.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
+#include <mutex>
+#include <thread>
 
 namespace protoplan::app {
 namespace {
@@ -14,117 +19,341 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+sdk::Aabb startBox(const sdk::SceneModel& model) {
+    sdk::Aabb box;
+    for (const auto& b : model.bodies)
+        if (!b.localBounds.empty()) box.extend(b.localBounds.transformed(b.initialPose));
+    return box;
+}
+
+// One state to draw: as a frame of every view, as a video frame, or both.
+struct Job {
+    TrajectoryState state;
+    std::vector<std::vector<sdk::Vec3>> traces;
+    bool frame = false, video = false;
+};
+
+class Session final : public PictureSession {
+public:
+    Session(const sdk::SceneModel& model, const PictureOutputs& o, std::string outDir, std::optional<std::string> view,
+            std::optional<std::int64_t> every, bool threaded, std::optional<sdk::Aabb> region)
+        : model_(model), o_(o), out_(std::move(outDir)), view_(std::move(view)), threaded_(threaded), forcedRegion_(region) {
+        framesOn_ = o.frames || every.has_value();
+        videoOn_ = o.video && !view_;
+        everyOverride_ = every;
+        every_ = std::max<std::int64_t>(1, every.value_or(o.every));
+    }
+
+    ~Session() override { stopThread(); }
+
+    void push(const Trajectory& header, const TrajectoryState& s) override {
+        if (!framesOn_ && !videoOn_) return;
+        if (!started_) start(header);
+        for (std::size_t r = 0; r < model_.robots.size(); ++r) {
+            const int body = model_.robots[r].referenceBody;
+            if (std::size_t(body) < s.poses.size()) traces_[r].push_back(model_.robots[r].reference(s.poses[body]).position);
+        }
+        Job job;
+        job.frame = framesOn_ && s.step % every_ == 0;
+        job.video = videoOn_ && wantVideo(s);
+        if (job.frame) lastFrameStep_ = s.step;
+        if (!job.frame && !job.video) return;
+        job.state = s;
+        job.traces = traces_;
+        submit(std::move(job));
+    }
+
+    PictureResult finish(const Trajectory& full) override {
+        const auto t0 = Clock::now();
+        if (started_ && !full.states.empty()) {
+            // The last state: always a frame, a video frame when it moved.
+            const TrajectoryState& last = full.states.back();
+            Job job;
+            job.frame = framesOn_ && lastFrameStep_ != last.step;
+            job.video = videoOn_ && lastVideoStep_ != last.step && moved(last);
+            if (job.frame || job.video) {
+                job.state = last;
+                job.traces = traces_;
+                submit(std::move(job));
+            }
+        }
+        stopThread();
+        closeVideo();
+        r_.setupSeconds += setupSeconds_;
+        r_.waitSeconds = since(t0);
+        if (started_ && !forcedRegion_ && !staysInPrediction(model_, full) && r_.error.empty()) {
+            // The robots left the predicted region: everything again, framed on where they went.
+            const auto t1 = Clock::now();
+            Session again(model_, o_, out_, view_, everyOverride_, false, framingRegion(model_, full));
+            for (const auto& s : full.states) again.push(full, s);
+            PictureResult r = again.finish(full);
+            r.reframed = true;
+            r.waitSeconds = r_.waitSeconds + since(t1);
+            r.renderSeconds += r_.renderSeconds;
+            r.encodeSeconds += r_.encodeSeconds;
+            r.rendered += r_.rendered;
+            return r;
+        }
+        // Key frames: the first, the last and up to four between, evenly.
+        const std::size_t n = r_.frames.size();
+        for (std::size_t k = 0; k < std::min<std::size_t>(n, 6); ++k) {
+            const std::size_t idx = n <= 6 ? k : std::size_t(std::llround(double(k) * double(n - 1) / 5.0));
+            r_.keyframes.push_back(r_.frames[idx]);
+        }
+        r_.viewpoint = viewpoint_;
+        r_.videoStillSkipped = stillSkipped_;
+        return r_;
+    }
+
+private:
+    void start(const Trajectory& header) {
+        started_ = true;
+        header_.bodies = header.bodies;
+        header_.deformable = header.deformable;
+        header_.guides = header.guides;
+        traces_.assign(model_.robots.size(), {});
+        region_ = forcedRegion_ ? *forcedRegion_ : predictedRobotRegion(model_, header.guides);
+        sdk::Aabb scene = startBox(model_);
+        scene.extend(region_);
+        cams_ = cameras(model_, o_.settings, region_, scene, &viewpoint_);
+        if (view_) std::erase_if(cams_, [&](const Camera& c) { return c.name != *view_; });
+        if (view_ && cams_.empty()) {
+            r_.error = "no view named \"" + *view_ + "\"";
+            framesOn_ = videoOn_ = false;
+            return;
+        }
+        videoCam_ = 0;
+        for (std::size_t i = 0; i < cams_.size(); ++i)
+            if (cams_[i].name == o_.videoView) videoCam_ = i;
+        grid_ = region_.empty() ? scene : region_;
+        moveTolerance_ = std::max(region_.empty() ? scene.extents().norm() : region_.extents().norm(), 1e-9) / 2000;
+        if (threaded_) worker_ = std::thread([this] { work(); });
+    }
+
+    // Video frames every speed / fps simulated seconds, those where something moved.
+    bool wantVideo(const TrajectoryState& s) {
+        const double period = o_.speed / std::max(o_.fps, 1e-9);
+        if (!videoStarted_) {
+            videoStarted_ = true;
+            nextVideoTime_ = s.time + period;
+            lastVideo_ = s.poses;
+            lastVideoVertices_ = s.vertices;
+            lastVideoStep_ = s.step;
+            return true;
+        }
+        if (s.time + 1e-12 * std::max(1.0, std::abs(s.time)) < nextVideoTime_) return false;
+        while (nextVideoTime_ <= s.time + 1e-12 * std::max(1.0, std::abs(s.time))) nextVideoTime_ += period;
+        if (!moved(s)) {
+            ++stillSkipped_;
+            return false;
+        }
+        lastVideo_ = s.poses;
+        lastVideoVertices_ = s.vertices;
+        lastVideoStep_ = s.step;
+        return true;
+    }
+
+    bool moved(const TrajectoryState& s) const {
+        if (s.poses.size() != lastVideo_.size() || s.vertices.size() != lastVideoVertices_.size()) return true;
+        for (std::size_t i = 0; i < s.poses.size(); ++i) {
+            if ((s.poses[i].position - lastVideo_[i].position).norm() > moveTolerance_) return true;
+            if (s.poses[i].orientation.angularDistance(lastVideo_[i].orientation) > 0.05 * M_PI / 180) return true;
+        }
+        for (std::size_t d = 0; d < s.vertices.size(); ++d) {
+            if (s.vertices[d].size() != lastVideoVertices_[d].size()) return true;
+            for (std::size_t k = 0; k < s.vertices[d].size(); ++k)
+                if ((s.vertices[d][k] - lastVideoVertices_[d][k]).norm() > moveTolerance_) return true;
+        }
+        return false;
+    }
+
+    void submit(Job job) {
+        if (!threaded_) {
+            draw(job);
+            return;
+        }
+        std::lock_guard lock(mutex_);
+        queue_.push_back(std::move(job));
+        ready_.notify_one();
+    }
+
+    void work() {
+        for (;;) {
+            Job job;
+            {
+                std::unique_lock lock(mutex_);
+                ready_.wait(lock, [&] { return done_ || !queue_.empty(); });
+                if (queue_.empty()) return;
+                job = std::move(queue_.front());
+                queue_.pop_front();
+            }
+            try {
+                draw(job);
+            } catch (const std::exception& e) {
+                if (r_.error.empty()) r_.error = std::string("rendering failed: ") + e.what();
+            }
+        }
+    }
+
+    void stopThread() {
+        if (!worker_.joinable()) return;
+        {
+            std::lock_guard lock(mutex_);
+            done_ = true;
+            ready_.notify_one();
+        }
+        worker_.join();
+    }
+
+    bool ensureRenderer() {
+        if (renderer_) return true;
+        if (!r_.error.empty()) return false;
+        const auto t0 = Clock::now();
+        std::string error;
+        renderer_ = Renderer::create(o_.settings.width, o_.settings.height, o_.settings.samples, error);
+        setupSeconds_ += since(t0);
+        if (!renderer_) r_.error = error;
+        return renderer_ != nullptr;
+    }
+
+    // On the session's thread (or the caller's when not threaded): the job's pictures.
+    void draw(const Job& job) {
+        if (!r_.error.empty() || !ensureRenderer()) return;
+        namespace fs = std::filesystem;
+        const auto t0 = Clock::now();
+        const RenderScene scene = snapshot(model_, header_.deformable, job.state, job.traces, header_.guides, o_.settings, grid_);
+        r_.renderSeconds += since(t0);
+        std::string error;
+        bool videoDone = false;
+        if (job.frame) {
+            for (std::size_t c = 0; c < cams_.size(); ++c) {
+                if (!render(scene, cams_[c], error)) return;
+                char name[64];
+                std::snprintf(name, sizeof name, "step_%06lld.png", (long long)job.state.step);
+                const std::string rel = "frames/" + cams_[c].name + "/" + name;
+                const auto t1 = Clock::now();
+                if (const std::string e = writePng((fs::path(out_) / rel).string(), image_); !e.empty()) {
+                    r_.error = e;
+                    return;
+                }
+                r_.encodeSeconds += since(t1);
+                if (c == 0) {
+                    r_.frames.push_back(rel);
+                    r_.frameSteps.push_back(job.state.step);
+                }
+                if (job.video && c == videoCam_) {
+                    writeVideo();
+                    videoDone = true;
+                }
+            }
+        }
+        if (job.video && !videoDone) {
+            if (!render(scene, cams_[videoCam_], error)) return;
+            writeVideo();
+        }
+    }
+
+    bool render(const RenderScene& scene, const Camera& cam, std::string& error) {
+        const auto t0 = Clock::now();
+        const bool ok = renderer_->render(cam.seeThrough.empty() ? scene : seenBy(scene, cam), cam, image_, error);
+        r_.renderSeconds += since(t0);
+        ++r_.rendered;
+        if (!ok) r_.error = error;
+        return ok;
+    }
+
+    void writeVideo() {
+        const auto t0 = Clock::now();
+        if (!writer_) {
+            r_.video = "video.mp4";
+            writer_ = std::make_unique<VideoWriter>((std::filesystem::path(out_) / r_.video).string(), o_.settings.width, o_.settings.height, o_.fps);
+            if (!writer_->ok()) {
+                r_.error = writer_->error();
+                r_.video.clear();
+                return;
+            }
+            r_.codec = writer_->codec();
+        }
+        writer_->write(image_);
+        r_.encodeSeconds += since(t0);
+    }
+
+    void closeVideo() {
+        if (!writer_ || r_.video.empty()) return;
+        const auto t0 = Clock::now();
+        if (const std::string e = writer_->close(); !e.empty()) {
+            r_.error = e;
+            r_.video.clear();
+        }
+        r_.videoFrames = writer_->frames();
+        r_.encodeSeconds += since(t0);
+        writer_.reset();
+    }
+
+    const sdk::SceneModel& model_;
+    const PictureOutputs o_;
+    const std::string out_;
+    const std::optional<std::string> view_;
+    const bool threaded_;
+    const std::optional<sdk::Aabb> forcedRegion_;
+    bool framesOn_ = false, videoOn_ = false;
+    std::int64_t every_ = 1;
+    // The caller's side.
+    bool started_ = false;
+    Trajectory header_;
+    std::vector<std::vector<sdk::Vec3>> traces_;
+    sdk::Aabb region_, grid_;
+    std::vector<Camera> cams_;
+    std::size_t videoCam_ = 0;
+    std::string viewpoint_;
+    std::optional<std::int64_t> everyOverride_;
+    int stillSkipped_ = 0;
+    bool videoStarted_ = false;
+    double nextVideoTime_ = 0, moveTolerance_ = 0;
+    std::vector<sdk::Pose> lastVideo_;
+    std::vector<std::vector<sdk::Vec3>> lastVideoVertices_;
+    std::int64_t lastFrameStep_ = -1, lastVideoStep_ = -1;
+    // The drawing side.
+    std::unique_ptr<Renderer> renderer_;
+    std::unique_ptr<VideoWriter> writer_;
+    Image image_;
+    double setupSeconds_ = 0;
+    PictureResult r_;
+    std::thread worker_;
+    std::mutex mutex_;
+    std::condition_variable ready_;
+    std::deque<Job> queue_;
+    bool done_ = false;
+};
+
 }  // namespace
 
-std::vector<Camera> cameras(const RenderSettings& settings, const sdk::Aabb& bounds) {
+std::vector<Camera> cameras(const sdk::SceneModel& model, const RenderSettings& settings, const sdk::Aabb& region, const sdk::Aabb& scene,
+                            std::string* viewpoint) {
     std::vector<Camera> out = settings.views;
     if (out.empty()) {
-        out.push_back(autoCamera(bounds, double(settings.width) / settings.height));
-        out.back().name = "main";
+        Framing f = autoFraming(model, region, double(settings.width) / settings.height);
+        out.push_back(f.camera);
+        out.back().seeThrough = f.seeThrough;
+        if (viewpoint) *viewpoint = f.viewpoint + (f.seeThrough.empty() ? "" : ", see-through");
     }
-    for (auto& c : out) setClipPlanes(c, bounds);
+    sdk::Aabb clip = scene;
+    clip.extend(region);
+    for (auto& c : out) setClipPlanes(c, clip);
     return out;
 }
 
-PictureResult renderPictures(const sdk::SceneModel& model, const Trajectory& t, const PictureOutputs& o,
-                             const std::string& outDir, const std::optional<std::string>& view,
-                             std::optional<std::int64_t> everyOverride) {
-    PictureResult r;
-    if ((!o.frames && !o.video && !everyOverride) || t.states.empty()) return r;
-    std::string error;
-    const auto setup = Clock::now();
-    auto renderer = Renderer::create(o.settings.width, o.settings.height, o.settings.samples, error);
-    r.setupSeconds = since(setup);
-    if (!renderer) {
-        r.error = error;
-        return r;
-    }
-    const sdk::Aabb bounds = sceneBounds(model, t);
-    std::vector<Camera> cams = cameras(o.settings, bounds);
-    if (view) {
-        std::erase_if(cams, [&](const Camera& c) { return c.name != *view; });
-        if (cams.empty()) {
-            r.error = "no view named \"" + *view + "\"";
-            return r;
-        }
-    }
-    Image image;
-    auto draw = [&](std::size_t index, const Camera& cam) {
-        const auto t0 = Clock::now();
-        const RenderScene scene = snapshot(model, t, index, o.settings, bounds);
-        const bool ok = renderer->render(scene, cam, image, error);
-        r.renderSeconds += since(t0);
-        ++r.rendered;
-        return ok;
-    };
-    namespace fs = std::filesystem;
-    if (o.frames || everyOverride) {
-        const std::int64_t every = std::max<std::int64_t>(1, everyOverride.value_or(o.every));
-        for (std::size_t i = 0; i < t.states.size(); ++i) {
-            const bool last = i + 1 == t.states.size();
-            if (t.states[i].step % every != 0 && !last) continue;
-            for (const auto& cam : cams) {
-                if (!draw(i, cam)) {
-                    r.error = error;
-                    return r;
-                }
-                char name[64];
-                std::snprintf(name, sizeof name, "step_%06lld.png", (long long)t.states[i].step);
-                const std::string rel = "frames/" + cam.name + "/" + name;
-                const auto t0 = Clock::now();
-                if (const std::string e = writePng((fs::path(outDir) / rel).string(), image); !e.empty()) {
-                    r.error = e;
-                    return r;
-                }
-                r.encodeSeconds += since(t0);
-                if (cam.name == cams.front().name) {
-                    r.frames.push_back(rel);
-                    r.frameSteps.push_back(t.states[i].step);
-                }
-            }
-        }
-        // Key frames: the first, the last and up to four between, evenly.
-        const std::size_t n = r.frames.size();
-        for (std::size_t k = 0; k < std::min<std::size_t>(n, 6); ++k) {
-            const std::size_t idx = n <= 6 ? k : std::size_t(std::llround(double(k) * double(n - 1) / 5.0));
-            r.keyframes.push_back(r.frames[idx]);
-        }
-    }
-    if (o.video && !view) {
-        const Camera* cam = &cams.front();
-        for (const auto& c : cams)
-            if (c.name == o.videoView) cam = &c;
-        const double dt = t.states.size() > 1 ? (t.states.back().time - t.states.front().time) / double(t.states.size() - 1) : 1.0;
-        // One video frame per `stride` recorded states: `speed` simulated seconds a second.
-        const std::size_t stride = std::max<std::size_t>(1, std::size_t(std::llround(o.speed / (o.fps * std::max(dt, 1e-12)))));
-        r.video = "video.mp4";
-        VideoWriter writer((fs::path(outDir) / r.video).string(), o.settings.width, o.settings.height, o.fps);
-        if (!writer.ok()) {
-            r.error = writer.error();
-            r.video.clear();
-            return r;
-        }
-        r.codec = writer.codec();
-        for (std::size_t i = 0; i < t.states.size(); i += stride) {
-            if (!draw(i, *cam)) {
-                r.error = error;
-                r.video.clear();
-                return r;
-            }
-            const auto t0 = Clock::now();
-            writer.write(image);
-            r.encodeSeconds += since(t0);
-        }
-        const auto t0 = Clock::now();
-        if (const std::string e = writer.close(); !e.empty()) {
-            r.error = e;
-            r.video.clear();
-            return r;
-        }
-        r.encodeSeconds += since(t0);
-        r.videoFrames = writer.frames();
-    }
-    return r;
+std::unique_ptr<PictureSession> startPictures(const sdk::SceneModel& model, const PictureOutputs& outputs, const std::string& outDir,
+                                              const std::optional<std::string>& view, std::optional<std::int64_t> every, bool threaded) {
+    return std::make_unique<Session>(model, outputs, outDir, view, every, threaded, std::nullopt);
+}
+
+PictureResult renderPictures(const sdk::SceneModel& model, const Trajectory& t, const PictureOutputs& o, const std::string& outDir,
+                             const std::optional<std::string>& view, std::optional<std::int64_t> every) {
+    if ((!o.frames && !o.video && !every) || t.states.empty()) return {};
+    Session s(model, o, outDir, view, every, false, framingRegion(model, t));
+    for (const auto& state : t.states) s.push(t, state);
+    return s.finish(t);
 }
 
 }  // namespace protoplan::app

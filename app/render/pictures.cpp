@@ -52,11 +52,14 @@ PictureOutputs pictureOutputs(const nlohmann::json& o) {
 
 nlohmann::json pictureJson(const PictureResult& r) {
     nlohmann::json j = {{"frames", r.frames}, {"frame_steps", r.frameSteps}, {"keyframes", r.keyframes},
-                        {"setup_ms", r.setupSeconds * 1e3}, {"render_ms", r.renderSeconds * 1e3}, {"encode_ms", r.encodeSeconds * 1e3}, {"images_rendered", r.rendered}};
+                        {"setup_ms", r.setupSeconds * 1e3}, {"render_ms", r.renderSeconds * 1e3}, {"encode_ms", r.encodeSeconds * 1e3}, {"images_rendered", r.rendered},
+                        {"wait_after_planning_ms", r.waitSeconds * 1e3}, {"reframed_after_run", r.reframed}};
+    if (!r.viewpoint.empty()) j["viewpoint"] = r.viewpoint;
     if (!r.video.empty()) {
         j["video"] = r.video;
         j["codec"] = r.codec;
         j["video_frames"] = r.videoFrames;
+        j["video_frames_left_out_still"] = r.videoStillSkipped;
     }
     if (!r.error.empty()) j["render_error"] = r.error;
     return j;

@@ -37,6 +37,11 @@ struct PictureResult {
     double renderSeconds = 0, encodeSeconds = 0;
     double setupSeconds = 0;  ///< loading the module and creating the renderer
     int rendered = 0;  ///< images rendered (frames and video)
+    /// s the run waited for the pictures after planning (they are drawn while it plans).
+    double waitSeconds = 0;
+    bool reframed = false;  ///< the robots left the predicted region: drawn again after the run
+    int videoStillSkipped = 0;  ///< video frames left out because nothing moved
+    std::string viewpoint;  ///< of the automatic view: outside / inside (framing.h), "" with study views
     std::string error;  ///< why pictures are missing, empty when all were made
 };
 

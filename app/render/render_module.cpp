@@ -21,14 +21,19 @@ std::vector<std::string> renderModuleCandidates() {
     return out;
 }
 
-PictureResult renderPicturesInModule(const RenderRequest& request) {
-    // Loaded once per process and never unloaded (the QLibrary is left alive on purpose):
-    // OSMesa and the codecs stay mapped until exit.
-    static RenderPicturesFn render = nullptr;
-    static std::string loadError;
-    PictureResult result;
-    const auto start = std::chrono::steady_clock::now();
-    if (!render && loadError.empty()) {
+namespace {
+
+struct Module {
+    RenderPicturesFn render = nullptr;
+    StartPicturesFn start = nullptr;
+    std::string error;
+};
+
+// Loaded once per process and never unloaded (the QLibrary is left alive on purpose): OSMesa
+// and the codecs stay mapped until exit, and sessions made by the module may outlive a call.
+const Module& module() {
+    static const Module m = [] {
+        Module out;
         std::string tried;
         for (const auto& path : renderModuleCandidates()) {
             if (!QFileInfo::exists(QString::fromStdString(path))) {
@@ -43,26 +48,48 @@ PictureResult renderPicturesInModule(const RenderRequest& request) {
             }
             const auto build = reinterpret_cast<RenderBuildFn>(lib->resolve(kRenderBuildSymbol));
             const auto fn = reinterpret_cast<RenderPicturesFn>(lib->resolve(kRenderPicturesSymbol));
-            if (!build || !fn || build() != renderBuildIdentity()) {
+            const auto start = reinterpret_cast<StartPicturesFn>(lib->resolve(kStartPicturesSymbol));
+            if (!build || !fn || !start || build() != renderBuildIdentity()) {
                 tried += (tried.empty() ? "" : ", ") + path + " (from another build: " + (build ? build() : "no identity") +
                          "; this protoplan is " + renderBuildIdentity() + ")";
                 lib->unload();
                 delete lib;
                 continue;
             }
-            render = fn;
+            out.render = fn;
+            out.start = start;
             break;
         }
-        if (!render) loadError = "the rendering module could not be loaded: " + (tried.empty() ? std::string("no candidates") : tried);
-    }
-    if (!render) {
-        result.error = loadError;
+        if (!out.render) out.error = "the rendering module could not be loaded: " + (tried.empty() ? std::string("no candidates") : tried);
+        return out;
+    }();
+    return m;
+}
+
+}  // namespace
+
+PictureResult renderPicturesInModule(const RenderRequest& request) {
+    PictureResult result;
+    const auto start = std::chrono::steady_clock::now();
+    const Module& m = module();
+    if (!m.render) {
+        result.error = m.error;
         return result;
     }
     const double load = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    render(request, result);
+    m.render(request, result);
     result.setupSeconds += load;
     return result;
+}
+
+std::unique_ptr<PictureSession> startPicturesInModule(const sdk::SceneModel& model, const PictureOutputs& outputs,
+                                                      const std::string& outDir, std::string& error) {
+    const Module& m = module();
+    if (!m.start) {
+        error = m.error;
+        return nullptr;
+    }
+    return std::unique_ptr<PictureSession>(m.start(model, outputs, outDir, error));
 }
 
 }  // namespace protoplan::app

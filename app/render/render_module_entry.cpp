@@ -21,4 +21,14 @@ __attribute__((visibility("default"))) void protoplan_render_pictures(const prot
     }
 }
 
+__attribute__((visibility("default"))) protoplan::app::PictureSession* protoplan_start_pictures(
+    const protoplan::sdk::SceneModel& model, const protoplan::app::PictureOutputs& outputs, const std::string& outDir, std::string& error) {
+    try {
+        return protoplan::app::startPictures(model, outputs, outDir).release();
+    } catch (const std::exception& e) {
+        error = std::string("rendering failed: ") + e.what();
+        return nullptr;
+    }
+}
+
 }  // extern "C"

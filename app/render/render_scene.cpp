@@ -1,5 +1,7 @@
 #include "render/render_scene.h"
 
+#include "render/framing.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -91,17 +93,37 @@ void setClipPlanes(Camera& cam, const sdk::Aabb& bounds) {
 
 RenderScene snapshot(const sdk::SceneModel& model, const Trajectory& t, std::size_t index,
                      const RenderSettings& settings, const sdk::Aabb& bounds) {
+    std::vector<std::vector<sdk::Vec3>> traces(model.robots.size());
+    for (std::size_t r = 0; r < model.robots.size(); ++r) {
+        const int body = model.robots[r].referenceBody;
+        for (std::size_t k = 0; k <= index; ++k) traces[r].push_back(model.robots[r].reference(t.states[k].poses[body]).position);
+    }
+    return snapshot(model, t.deformable, t.states.at(index), traces, t.guides, settings, bounds);
+}
+
+RenderScene seenBy(RenderScene scene, const Camera& camera) {
+    if (camera.seeThrough.empty()) return scene;
+    for (auto& o : scene.objects)
+        if (std::find(camera.seeThrough.begin(), camera.seeThrough.end(), o.body) != camera.seeThrough.end()) {
+            o.color[3] = std::min(o.color[3], kSeeThroughAlpha);
+            o.still = false;
+        }
+    return scene;
+}
+
+RenderScene snapshot(const sdk::SceneModel& model, const std::vector<std::string>& deformable, const TrajectoryState& s,
+                     const std::vector<std::vector<sdk::Vec3>>& traces, const std::vector<std::vector<sdk::Vec3>>& guides,
+                     const RenderSettings& settings, const sdk::Aabb& bounds) {
     RenderScene scene;
     scene.background = settings.background;
     std::map<const sdk::Mesh*, int> meshIds;
-    const TrajectoryState& s = t.states.at(index);
     for (std::size_t i = 0; i < model.bodies.size(); ++i) {
         const auto& b = model.bodies[i];
         std::shared_ptr<const sdk::Mesh> drawn = b.visualMesh ? b.visualMesh : b.mesh;
         // A deforming body is drawn with the vertices recorded for this state.
-        const auto d = std::find(t.deformable.begin(), t.deformable.end(), b.name);
-        if (d != t.deformable.end() && b.mesh && std::size_t(d - t.deformable.begin()) < s.vertices.size()) {
-            const auto& world = s.vertices[std::size_t(d - t.deformable.begin())];
+        const auto d = std::find(deformable.begin(), deformable.end(), b.name);
+        if (d != deformable.end() && b.mesh && std::size_t(d - deformable.begin()) < s.vertices.size()) {
+            const auto& world = s.vertices[std::size_t(d - deformable.begin())];
             if (world.size() == b.mesh->vertices.size()) {
                 auto deformed = std::make_shared<sdk::Mesh>(*b.mesh);
                 for (std::size_t k = 0; k < world.size(); ++k) deformed->vertices[k] = s.poses[i].inverseTransformPoint(world[k]);
@@ -109,11 +131,12 @@ RenderScene snapshot(const sdk::SceneModel& model, const Trajectory& t, std::siz
             }
         }
         if (!drawn || drawn->empty()) continue;
+        if (i >= s.poses.size() || !s.poses[i].position.allFinite() || !s.poses[i].orientation.coeffs().allFinite()) continue;
         auto [it, inserted] = meshIds.emplace(drawn.get(), int(scene.meshes.size()));
         if (inserted) scene.meshes.push_back(drawn);
         if (b.color[3] <= 0) continue;
         const bool still = b.role == sdk::BodyRole::Obstacle && b.motion.isStatic() && b.color[3] >= 1;
-        scene.objects.push_back({it->second, s.poses[i], b.color, b.material.specular, b.material.shininess, still});
+        scene.objects.push_back({it->second, s.poses[i], b.color, b.material.specular, b.material.shininess, still, int(i)});
     }
     if (settings.grid && !bounds.empty()) {
         const GridLayout g = gridLayout(bounds);
@@ -130,20 +153,14 @@ RenderScene snapshot(const sdk::SceneModel& model, const Trajectory& t, std::siz
         scene.lines.push_back(std::move(grid));
     }
     for (std::size_t r = 0; r < model.robots.size(); ++r) {
-        const int body = model.robots[r].referenceBody;
-        if (settings.traces) {
-            Polyline trace;
-            trace.color = {0.85f, 0.15f, 0.1f, 1};
-            for (std::size_t k = 0; k <= index; ++k) trace.points.push_back(model.robots[r].reference(t.states[k].poses[body]).position);
-            if (trace.points.size() >= 2) scene.lines.push_back(std::move(trace));
-        }
-        if (settings.guides && r < t.guides.size() && !t.guides[r].empty()) {
+        if (settings.traces && r < traces.size() && traces[r].size() >= 2) scene.lines.push_back({traces[r], {0.85f, 0.15f, 0.1f, 1}, true});
+        if (settings.guides && r < guides.size() && !guides[r].empty()) {
             Polyline guide;
             guide.color = {0.15f, 0.45f, 0.85f, 1};
             guide.points.push_back(model.robots[r].start.position);
-            for (const auto& m : t.guides[r]) guide.points.push_back(m);
+            for (const auto& m : guides[r]) guide.points.push_back(m);
             scene.lines.push_back(guide);
-            scene.markers.push_back({t.guides[r], {0.15f, 0.45f, 0.85f, 1}, 7});
+            scene.markers.push_back({guides[r], {0.15f, 0.45f, 0.85f, 1}, 7});
         }
     }
     if (settings.contacts && !s.contacts.empty()) scene.markers.push_back({s.contacts, {0.95f, 0.1f, 0.6f, 1}, 8});

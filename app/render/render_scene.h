@@ -26,6 +26,9 @@ struct Camera {
     sdk::Vec3 up = sdk::Vec3::UnitZ();
     double fovDeg = 40;  ///< vertical field of view
     double nearPlane = 0, farPlane = 0;  ///< 0: from the objects of each frame
+    /// Bodies drawn see-through in this view (an automatic view's obstacles that hide a robot,
+    /// framing.h), at kSeeThroughAlpha unless already more transparent.
+    std::vector<int> seeThrough;
 };
 
 struct RenderObject {
@@ -34,6 +37,7 @@ struct RenderObject {
     Rgba color;  ///< alpha < 1: drawn see-through, after the opaque objects
     float specular = 0.18f, shininess = 32;
     bool still = false;  ///< the same in every frame (a static opaque obstacle): drawn once and reused
+    int body = -1;       ///< index into SceneModel::bodies
 };
 
 struct Polyline {
@@ -85,5 +89,12 @@ void setClipPlanes(Camera& camera, const sdk::Aabb& bounds);
 /// to that state and its guiding path; contacts of that state; a ground grid under `bounds`.
 RenderScene snapshot(const sdk::SceneModel& model, const Trajectory& t, std::size_t index,
                      const RenderSettings& settings, const sdk::Aabb& bounds);
+/// The same from one state: `deformable` and `guides` as in Trajectory, `traces` each robot's
+/// reference point at every state up to this one.
+RenderScene snapshot(const sdk::SceneModel& model, const std::vector<std::string>& deformable, const TrajectoryState& s,
+                     const std::vector<std::vector<sdk::Vec3>>& traces, const std::vector<std::vector<sdk::Vec3>>& guides,
+                     const RenderSettings& settings, const sdk::Aabb& bounds);
+/// `scene` as `camera` shows it: its see-through bodies made translucent (and no longer still).
+RenderScene seenBy(RenderScene scene, const Camera& camera);
 
 }  // namespace protoplan::app

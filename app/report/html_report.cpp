@@ -1,5 +1,6 @@
 #include "report/html_report.h"
 
+#include "report/replay_section.h"
 #include "report/report_sections.h"
 #include "report/svg_chart.h"
 #include "protoplan/util/io.h"
@@ -81,6 +82,8 @@ std::string writeReport(const std::string& runDir) {
     report::addSamplerComparison(h, m);
     report::addTiming(h, m);
     report::addBacktracks(h, m);
+    report::addGuides(h, m);
+    report::addReplay(h, m, runDir);
     if (std::string e = report::addPictures(h, m, runDir); !e.empty()) return e;
     report::addPlots(h, series);
     report::addProvenance(h, m);

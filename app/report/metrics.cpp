@@ -127,8 +127,31 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
     for (const auto& p : r.plans) {
         nlohmann::json f = nlohmann::json::object();
         for (const auto& v : p.figures) f[v.name] = v.value;
-        plans.push_back({{"robot", p.robot}, {"sampler", model.sampler.name}, {"found", p.found}, {"seconds", p.seconds},
-                         {"path_milestones", p.milestones}, {"figures", f}});
+        nlohmann::json plan = {{"robot", p.robot}, {"sampler", model.sampler.name}, {"found", p.found}, {"seconds", p.seconds},
+                               {"path_milestones", p.milestones}, {"figures", f}};
+        // The guide as numbers: its milestones (world, m) and, for a jointed robot, the
+        // configurations at its ends.
+        for (std::size_t k = 0; k < model.robots.size(); ++k) {
+            const auto& robot = model.robots[k];
+            if (robot.name != p.robot) continue;
+            nlohmann::json ms = nlohmann::json::array();
+            if (k < r.trajectory.guides.size())
+                for (const auto& m : r.trajectory.guides[k]) ms.push_back({m.x(), m.y(), m.z()});
+            plan["milestones"] = ms;
+            plan["start_position"] = {robot.start.position.x(), robot.start.position.y(), robot.start.position.z()};
+            if (!robot.joints.empty()) {
+                nlohmann::json start = nlohmann::json::object(), goal = nlohmann::json::object();
+                for (int j : robot.joints) {
+                    const auto& joint = model.joints[j];
+                    if (joint.type == sdk::JointType::Fixed) continue;
+                    start[joint.name] = joint.initialPosition;
+                }
+                for (const auto& [j, value] : robot.goal.configuration) goal[model.joints[j].name] = value;
+                plan["start_configuration"] = start;
+                if (!goal.empty()) plan["goal_configuration"] = goal;
+            }
+        }
+        plans.push_back(std::move(plan));
     }
     out["plans"] = plans;
     if (!r.subphaseSeconds.empty()) {

@@ -260,3 +260,51 @@ void addProvenance(std::string& h, const nlohmann::json& m) {
 }
 
 }  // namespace protoplan::app::report
+
+namespace protoplan::app::report {
+
+void addGuides(std::string& h, const nlohmann::json& m) {
+    const auto& plans = m.value("plans", nlohmann::json::array());
+    if (plans.empty()) return;
+    h += "<h2>Guiding paths</h2>\n";
+    for (const auto& p : plans) {
+        h += "<h3 class=\"guide\">" + escapeHtml(p.value("robot", "")) + ": sampler " + escapeHtml(p.value("sampler", "")) + ", " +
+             (p.value("found", false) ? std::string("found") : std::string("not found")) + " in " + fmt(p.value("seconds", nlohmann::json()), "s") +
+             "</h3>\n";
+        const auto& f = p.value("figures", nlohmann::json::object());
+        if (!f.empty()) {
+            h += "<table class=\"plan-figures\"><tr>";
+            for (const auto& [k, v] : f.items()) h += "<th>" + escapeHtml(k) + "</th>";
+            h += "</tr><tr>";
+            for (const auto& [k, v] : f.items()) h += "<td>" + fmt(v) + "</td>";
+            h += "</tr></table>\n";
+        }
+        for (const char* key : {"start_configuration", "goal_configuration"}) {
+            if (!p.contains(key) || p[key].empty()) continue;
+            h += "<p>" + std::string(key[0] == 's' ? "start" : "goal") + " configuration: ";
+            bool first = true;
+            for (const auto& [joint, value] : p[key].items()) {
+                h += (first ? "" : ", ") + escapeHtml(joint) + " " + fmt(value);
+                first = false;
+            }
+            h += "</p>\n";
+        }
+        const auto& ms = p.value("milestones", nlohmann::json::array());
+        h += "<table class=\"milestones\"><tr><th>milestone</th><th>x (m)</th><th>y (m)</th><th>z (m)</th></tr>";
+        if (p.contains("start_position")) {
+            const auto& s = p["start_position"];
+            h += "<tr><td>start</td><td>" + fmt(s[0]) + "</td><td>" + fmt(s[1]) + "</td><td>" + fmt(s[2]) + "</td></tr>";
+        }
+        for (std::size_t i = 0; i < ms.size(); ++i) {
+            if (ms.size() > 60 && i == 30) {
+                h += "<tr><td colspan=\"4\" class=\"muted\">" + std::to_string(ms.size() - 40) + " more in metrics.json</td></tr>";
+                i = ms.size() - 10;
+            }
+            h += "<tr><td>" + (i + 1 == ms.size() ? std::string("goal (") + std::to_string(i + 1) + ")" : std::to_string(i + 1)) + "</td><td>" +
+                 fmt(ms[i][0]) + "</td><td>" + fmt(ms[i][1]) + "</td><td>" + fmt(ms[i][2]) + "</td></tr>";
+        }
+        h += "</table>\n";
+    }
+}
+
+}  // namespace protoplan::app::report

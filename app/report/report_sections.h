@@ -19,6 +19,8 @@ void addRoutes(std::string& html, const nlohmann::json& metrics);
 void addSamplerComparison(std::string& html, const nlohmann::json& metrics);
 void addTiming(std::string& html, const nlohmann::json& metrics);
 void addBacktracks(std::string& html, const nlohmann::json& metrics);
+/// Each guiding path as numbers: the sampler's figures and the milestones (metrics.json "plans").
+void addGuides(std::string& html, const nlohmann::json& metrics);
 /// Key frames (embedded) and the video beside the report; an error when a key frame is missing.
 std::string addPictures(std::string& html, const nlohmann::json& metrics, const std::string& runDir);
 void addPlots(std::string& html, const nlohmann::json& series);

@@ -1,5 +1,7 @@
 #include "contact_roadmap.h"
 
+#include "plane_cache.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -8,6 +10,7 @@
 #include <cstdio>
 #include <limits>
 #include <numeric>
+#include <unordered_map>
 
 namespace protoplan::plugins::sampler_prm_contact {
 namespace {
@@ -21,6 +24,39 @@ struct Group {
     std::vector<int> tris;
     sdk::Vec3 normal() const { return normalSum.normalized(); }
     double offset() const { return offsetSum / area; }
+};
+
+// Groups by the cell of their normal in a grid of the angle tolerance's size (unit normals within
+// that angle are closer than it, so they fall in the same or neighbouring cells).
+class NormalIndex {
+public:
+    explicit NormalIndex(double angle) : size_(std::max(angle, 1e-9)) {}
+    void insert(const sdk::Vec3& n, int g) { cells_[key(cell(n))].push_back(g); }
+    void remove(const sdk::Vec3& n, int g) {
+        auto& v = cells_[key(cell(n))];
+        v.erase(std::find(v.begin(), v.end(), g));
+    }
+    /// The groups in the 27 cells about n's (unordered).
+    void near(const sdk::Vec3& n, std::vector<int>& out) const {
+        out.clear();
+        const Eigen::Vector3i c = cell(n);
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
+                    const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+                    if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
+                }
+    }
+
+private:
+    Eigen::Vector3i cell(const sdk::Vec3& n) const {
+        return Eigen::Vector3i(int(std::floor(n.x() / size_)), int(std::floor(n.y() / size_)), int(std::floor(n.z() / size_)));
+    }
+    static std::int64_t key(const Eigen::Vector3i& c) {
+        return (std::int64_t(c.x() + (1 << 20)) << 42) | (std::int64_t(c.y() + (1 << 20)) << 21) | std::int64_t(c.z() + (1 << 20));
+    }
+    double size_;
+    std::unordered_map<std::int64_t, std::vector<int>> cells_;
 };
 
 bool agrees(const sdk::Vec3& n, double off, const sdk::Vec3& m, double offM, double cosTol, double distTol) {
@@ -82,7 +118,7 @@ std::string queryProblem(const Obstacles& obstacles, const LocalPlannerOptions& 
 
 // ---- planes ---------------------------------------------------------------------------------
 
-std::vector<Plane> extractPlanes(const sdk::Mesh& mesh, const PlaneOptions& o) {
+std::vector<Plane> extractPlanes(const sdk::Mesh& mesh, const PlaneOptions& o, std::vector<std::vector<std::int32_t>>* triangles) {
     const double cosTol = std::cos(o.angleTolerance);
     struct TriInfo {
         sdk::Vec3 n, c;
@@ -99,47 +135,101 @@ std::vector<Plane> extractPlanes(const sdk::Mesh& mesh, const PlaneOptions& o) {
         if (area > 1e-16) order.push_back(int(t));
     }
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return info[a].area > info[b].area; });
+    // First fit as stated above, with the groups indexed by their normal: two normals within the
+    // angle tolerance lie in neighbouring cells of a grid of that size, so only the groups in the
+    // 27 cells about a normal can agree with it. The earliest group that agrees wins, as a scan
+    // of every group in order would find (the same planes, bit for bit), in O(n) instead of O(n^2).
     std::vector<Group> groups;
+    NormalIndex index(o.angleTolerance);
+    std::vector<int> candidates;
     for (int t : order) {
         const auto& ti = info[t];
-        Group* found = nullptr;
-        for (auto& g : groups) {
-            const sdk::Vec3 n = g.normal();
-            if (agrees(n, g.offset(), ti.n, n.dot(ti.c), cosTol, o.distanceTolerance)) {
-                found = &g;
-                break;
-            }
+        int found = -1;
+        index.near(ti.n, candidates);
+        for (int g : candidates) {
+            if (found >= 0 && g > found) continue;
+            const sdk::Vec3 n = groups[g].normal();
+            if (agrees(n, groups[g].offset(), ti.n, n.dot(ti.c), cosTol, o.distanceTolerance)) found = g;
         }
-        if (!found) found = &groups.emplace_back();
-        found->normalSum += ti.area * ti.n;
-        found->offsetSum += ti.area * ti.n.dot(ti.c);
-        found->area += ti.area;
-        found->tris.push_back(t);
+        if (found < 0) {
+            found = int(groups.size());
+            groups.emplace_back();
+        } else {
+            index.remove(groups[found].normal(), found);
+        }
+        Group& g = groups[found];
+        g.normalSum += ti.area * ti.n;
+        g.offsetSum += ti.area * ti.n.dot(ti.c);
+        g.area += ti.area;
+        g.tris.push_back(t);
+        index.insert(g.normal(), found);
     }
-    // Merge groups that agree with each other (their means may have drifted together).
-    for (bool merged = true; merged;) {
-        merged = false;
-        for (std::size_t i = 0; i < groups.size() && !merged; ++i)
-            for (std::size_t j = i + 1; j < groups.size() && !merged; ++j) {
-                const sdk::Vec3 ni = groups[i].normal(), nj = groups[j].normal();
-                // Offsets compared in i's frame: j's offset re-measured along ni at j's centroid.
-                sdk::Vec3 cj = sdk::Vec3::Zero();
-                for (int t : groups[j].tris) cj += info[t].area * info[t].c;
-                cj /= groups[j].area;
-                if (ni.dot(nj) >= cosTol && std::abs(ni.dot(cj) - groups[i].offset()) <= o.distanceTolerance) {
-                    groups[i].normalSum += groups[j].normalSum;
-                    groups[i].offsetSum += groups[j].offsetSum;
-                    groups[i].area += groups[j].area;
-                    groups[i].tris.insert(groups[i].tris.end(), groups[j].tris.begin(), groups[j].tris.end());
-                    groups.erase(groups.begin() + long(j));
-                    merged = true;
-                }
-            }
+    // Merge groups that agree with each other (their means may have drifted together): always the
+    // first agreeing pair (i, j), i < j, in group order, j merged into i, until none agree. Pairs
+    // before i agree with nothing; a merge changes only i, so the next first pair is (h, i) for the
+    // first h < i that now agrees with i, else (i, j) for the first j > i.
+    std::vector<char> alive(groups.size(), 1);
+    auto centroid = [&](const Group& g) {
+        sdk::Vec3 c = sdk::Vec3::Zero();
+        for (int t : g.tris) c += info[t].area * info[t].c;
+        return sdk::Vec3(c / g.area);
+    };
+    auto pairAgrees = [&](int i, int j) {
+        const sdk::Vec3 ni = groups[i].normal(), nj = groups[j].normal();
+        // Offsets compared in i's frame: j's offset re-measured along ni at j's centroid.
+        return ni.dot(nj) >= cosTol && std::abs(ni.dot(centroid(groups[j])) - groups[i].offset()) <= o.distanceTolerance;
+    };
+    auto firstPartner = [&](int i, bool before) {
+        index.near(groups[i].normal(), candidates);
+        std::sort(candidates.begin(), candidates.end());
+        for (int g : candidates) {
+            if (g == i || !alive[g] || (before ? g > i : g < i)) continue;
+            if (before ? pairAgrees(g, i) : pairAgrees(i, g)) return g;
+        }
+        return -1;
+    };
+    for (int i = 0; i < int(groups.size());) {
+        if (!alive[i]) {
+            ++i;
+            continue;
+        }
+        const int j = firstPartner(i, false);
+        if (j < 0) {
+            ++i;
+            continue;
+        }
+        index.remove(groups[i].normal(), i);
+        index.remove(groups[j].normal(), j);
+        groups[i].normalSum += groups[j].normalSum;
+        groups[i].offsetSum += groups[j].offsetSum;
+        groups[i].area += groups[j].area;
+        groups[i].tris.insert(groups[i].tris.end(), groups[j].tris.begin(), groups[j].tris.end());
+        alive[j] = 0;
+        index.insert(groups[i].normal(), i);
+        // The first pair is now (h, i) for the first h < i agreeing with i: merge and go on from h.
+        for (int h = firstPartner(i, true); h >= 0; h = firstPartner(i, true)) {
+            index.remove(groups[h].normal(), h);
+            index.remove(groups[i].normal(), i);
+            groups[h].normalSum += groups[i].normalSum;
+            groups[h].offsetSum += groups[i].offsetSum;
+            groups[h].area += groups[i].area;
+            groups[h].tris.insert(groups[h].tris.end(), groups[i].tris.begin(), groups[i].tris.end());
+            alive[i] = 0;
+            index.insert(groups[h].normal(), h);
+            i = h;
+        }
+    }
+    {
+        std::vector<Group> kept;
+        for (std::size_t g = 0; g < groups.size(); ++g)
+            if (alive[g]) kept.push_back(std::move(groups[g]));
+        groups = std::move(kept);
     }
     double largest = 0;
     for (const auto& g : groups) largest = std::max(largest, g.area);
     const double minArea = o.minArea > 0 ? o.minArea : 1e-3 * largest;
     std::vector<Plane> planes;
+    std::vector<std::vector<std::int32_t>> planeTris;
     for (const auto& g : groups) {
         if (g.area < minArea) continue;
         Plane p;
@@ -148,6 +238,7 @@ std::vector<Plane> extractPlanes(const sdk::Mesh& mesh, const PlaneOptions& o) {
         p.area = g.area;
         std::vector<int> tris = g.tris;
         std::sort(tris.begin(), tris.end());
+        planeTris.emplace_back(tris.begin(), tris.end());
         for (int t : tris) {
             const auto& tr = mesh.triangles[t];
             const auto base = std::int32_t(p.patch.vertices.size());
@@ -159,13 +250,23 @@ std::vector<Plane> extractPlanes(const sdk::Mesh& mesh, const PlaneOptions& o) {
         }
         planes.push_back(std::move(p));
     }
-    std::stable_sort(planes.begin(), planes.end(), [](const Plane& a, const Plane& b) {
+    std::vector<std::size_t> rank(planes.size());
+    std::iota(rank.begin(), rank.end(), 0);
+    std::stable_sort(rank.begin(), rank.end(), [&](std::size_t i, std::size_t j) {
+        const Plane &a = planes[i], &b = planes[j];
         if (a.area != b.area) return a.area > b.area;
         for (int k = 0; k < 3; ++k)
             if (a.normal[k] != b.normal[k]) return a.normal[k] < b.normal[k];
         return a.offset < b.offset;
     });
-    return planes;
+    std::vector<Plane> sorted;
+    sorted.reserve(planes.size());
+    if (triangles) triangles->clear();
+    for (std::size_t i : rank) {
+        sorted.push_back(std::move(planes[i]));
+        if (triangles) triangles->push_back(std::move(planeTris[i]));
+    }
+    return sorted;
 }
 
 PlaneSet::PlaneSet(std::vector<Plane> planes) : planes_(std::move(planes)) {
@@ -369,6 +470,19 @@ void finish(PlanReport& r, int s, int g, const std::string& what, std::chrono::s
                 fmt(r.seconds) + " s";
 }
 
+// Every parameter that can join start and goal, with its value now and which way to turn it.
+std::string notFoundHint(const ContactOptions& o, const PlanReport& r) {
+    const double deg = 180 / M_PI;
+    return "parameters that can fix it: radius (" + fmt(o.local.radius) + " m) larger joins farther milestones; " +
+           "edge_spacing (" + fmt(o.edgeSpacing) + " m) smaller puts more milestones along edges; ray_rounds (" +
+           std::to_string(o.rayRounds) + ") and ray_count (" + std::to_string(o.rayCount) + ") larger shoot more rays; " +
+           "angle_tolerance (" + fmt(o.planes.angleTolerance * deg) + " deg) and distance_tolerance (" + fmt(o.planes.distanceTolerance) +
+           " m) larger merge a finely tessellated wall into fewer, larger planes (" + std::to_string(r.planes) + " found); " +
+           "min_plane_area (" + (o.planes.minArea > 0 ? fmt(o.planes.minArea) + " m^2" : std::string("1/1000 of the largest plane")) +
+           ") smaller keeps small faces; patch_tolerance (" + fmt(o.patchTolerance) + " m) larger keeps corners and edges at seams; " +
+           "offset (" + fmt(o.offset) + " m) and clearance (" + fmt(o.local.clearance) + " m) smaller let milestones into narrow places";
+}
+
 }  // namespace
 
 PlanReport planContact(const Obstacles& obstacles, const sdk::Vec3& start, const sdk::Vec3& goal, const ContactOptions& o,
@@ -380,9 +494,10 @@ PlanReport planContact(const Obstacles& obstacles, const sdk::Vec3& start, const
         return r;
     }
     const LocalPlanner lp(obstacles, o.local);
-    const PlaneSet planes(extractPlanes(obstacles.combined(), o.planes));
+    const PlaneSet planes(cachedPlanes(obstacles.combined(), o.planes, &r.planesCached));
     r.planes = int(planes.size());
     const double tPlanes = seconds(t0);
+    r.planeSeconds = tPlanes;
     const std::string what = "contact-space roadmap, " + std::to_string(r.planes) + " planes";
     auto interrupted = [&] {
         r.status = PlanStatus::Interrupted;
@@ -429,9 +544,10 @@ PlanReport planContact(const Obstacles& obstacles, const sdk::Vec3& start, const
     }
     finish(r, s, g, what, t0);
     if (r.status == PlanStatus::NotFound)
-        r.message += " (after " + std::to_string(r.rayRoundsUsed) + " of " + std::to_string(o.rayRounds) +
-                     " rounds of ray shooting; try a larger radius, a smaller edge_spacing or more ray_rounds)";
-    r.message += " (planes " + fmt(tPlanes) + " s, corners and edges " + fmt(tBuild - tPlanes) + " s, rays and search " +
+        r.message += " (after " + std::to_string(r.rayRoundsUsed) + " of " + std::to_string(o.rayRounds) + " rounds of ray shooting); " +
+                     notFoundHint(o, r);
+    r.message += " (planes " + fmt(tPlanes) + " s" + (r.planesCached ? " from the cache" : "") + ", corners and edges " +
+                 fmt(tBuild - tPlanes) + " s, rays and search " +
                  fmt(r.seconds - tBuild) + " s)";
     return r;
 }

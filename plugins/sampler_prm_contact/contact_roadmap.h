@@ -44,7 +44,9 @@ struct Plane {
 /// centroid agrees within the distance tolerance (triangles taken largest first); then planes
 /// that agree with each other are merged until none do; planes under the minimum area are
 /// dropped. Sorted by decreasing area (ties by normal and offset), so the order is stable.
-std::vector<Plane> extractPlanes(const sdk::Mesh& mesh, const PlaneOptions& o = {});
+/// O(n log n) in the triangles (groups are found through a grid of their normals). `triangles`,
+/// when given, gets each plane's triangle indices into `mesh`, ascending.
+std::vector<Plane> extractPlanes(const sdk::Mesh& mesh, const PlaneOptions& o = {}, std::vector<std::vector<std::int32_t>>* triangles = nullptr);
 
 /// Planes with a distance query on each patch.
 class PlaneSet {
@@ -174,6 +176,8 @@ struct PlanReport {
     std::string message;
     Roadmap roadmap;
     int planes = 0;
+    bool planesCached = false;  ///< the planes came from the on-disk cache (plane_cache.h)
+    double planeSeconds = 0;
     int rayRoundsUsed = 0;
     double seconds = 0;
 };

@@ -136,6 +136,8 @@ sdk::SamplerResult PrmContactSampler::doPlan(sdk::SamplerQuery& q) {
                 {"ray_milestones", "Ray milestones", "", double(m.count(MilestoneKind::Ray))},
                 {"random_milestones", "Random milestones", "", double(m.count(MilestoneKind::Random))},
                 {"planes", "Planes", "", double(r.planes)},
+                {"plane_seconds", "Plane clustering time", "s", r.planeSeconds},
+                {"planes_from_cache", "Planes from the cache (1 yes, 0 no)", "", r.planesCached ? 1.0 : 0.0},
                 {"path_milestones", "Path milestones", "", double(r.path.size())},
                 {"roadmap_seconds", "Roadmap time", "s", r.seconds}};
     return result;

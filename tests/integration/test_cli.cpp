@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <QProcess>
 #include <QThread>
 
 #include <csignal>
@@ -32,7 +33,7 @@ CliResult PegRun::result_;
 
 TEST_F(PegRun, ReachesTheGoalAndWritesEveryOutput) {
     ASSERT_EQ(result_.exitCode, 0) << result_.err;
-    EXPECT_EQ(listDir(out_), (std::vector<std::string>{"frames", "metrics.json", "report.html", "run.log", "series.json",
+    EXPECT_EQ(listDir(out_), (std::vector<std::string>{"frames", "metrics.json", "replay.glb", "report.html", "run.log", "series.json",
                                                         "trajectory.csv", "trajectory.json", "video.mp4"}));
     const auto m = readJson(out_ + "/metrics.json");
     EXPECT_EQ(m["status"], "reached_goal");
@@ -269,6 +270,51 @@ TEST_F(PegRun, ReportOpensInHeadlessChromium) {
     cv::Scalar mean, stddev;
     cv::meanStdDev(img, mean, stddev);
     EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 30.0) << "the screenshot is nearly uniform";
+}
+
+// replay.glb is glTF 2.0 as the Khronos validator reads it: no error, the two bodies, the
+// animation and the guiding path's line.
+TEST_F(PegRun, ReplayGlbPassesTheKhronosValidator) {
+    ASSERT_EQ(result_.exitCode, 0) << result_.err;
+    QProcess p;
+    p.start(PROTOPLAN_NODE, {PROTOPLAN_SOURCE_DIR "/tests/tools/validate_gltf.mjs", QString::fromStdString(out_ + "/replay.glb"),
+                             PROTOPLAN_VIEWER_MODULES});
+    ASSERT_TRUE(p.waitForFinished(120000));
+    const std::string out = p.readAllStandardOutput().toStdString();
+    ASSERT_EQ(p.exitCode(), 0) << out << p.readAllStandardError().toStdString();
+    const auto v = nlohmann::json::parse(out);
+    EXPECT_EQ(v["numErrors"], 0) << out;
+    EXPECT_EQ(v["numWarnings"], 0) << out;
+    EXPECT_EQ(v["info"]["animationCount"], 1) << out;
+    EXPECT_GE(v["info"]["drawCallCount"].get<int>(), 3) << out;  // peg, block, guide, trace
+    const auto m = readJson(out_ + "/metrics.json");
+    EXPECT_EQ(m["replay"]["samples"], m["steps"].get<int>() + 1);  // every recorded state
+    EXPECT_EQ(m["replay"]["bytes"].get<std::size_t>(), std::filesystem::file_size(out_ + "/replay.glb"));
+}
+
+// The report's 3D viewer in headless Chromium: no error on the console or in the page, and the
+// canvas shows the scene at the first and the last state, differently.
+TEST_F(PegRun, ReportReplayDrawsInHeadlessChromium) {
+    ASSERT_EQ(result_.exitCode, 0) << result_.err;
+    const std::string page = out_ + "/report.html#replay-selftest";
+    const CliResult dom = runChromium({"--dump-dom", "--virtual-time-budget=20000", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
+                                       "--enable-logging=stderr", "--v=0"},
+                                      page);
+    ASSERT_EQ(dom.exitCode, 0) << dom.err;
+    const std::string open = "<pre id=\"replay-selftest\">";
+    const auto at = dom.out.find(open);
+    ASSERT_NE(at, std::string::npos) << dom.out.substr(0, 2000) << dom.err;
+    const auto end = dom.out.find("</pre>", at);
+    std::string text = dom.out.substr(at + open.size(), end - at - open.size());
+    for (std::size_t q = text.find("&quot;"); q != std::string::npos; q = text.find("&quot;")) text.replace(q, 6, "\"");
+    const auto r = nlohmann::json::parse(text);
+    EXPECT_TRUE(r["errors"].empty()) << text;
+    const int pixels = r["width"].get<int>() * r["height"].get<int>();
+    EXPECT_GT(r["lit_first"].get<int>(), pixels / 50) << text;
+    EXPECT_GT(r["lit_last"].get<int>(), pixels / 50) << text;
+    EXPECT_GT(r["changed"].get<int>(), 100) << text;  // the peg moved 6 cm
+    EXPECT_EQ(dom.err.find(":ERROR:CONSOLE"), std::string::npos) << dom.err;
+    EXPECT_EQ(dom.err.find("Uncaught"), std::string::npos) << dom.err;
 }
 
 TEST_F(PegRun, ReportRebuildsFromTheRunDirectoryAndRenderReRenders) {
