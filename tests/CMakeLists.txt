@@ -139,6 +139,7 @@ add_executable(test_integration
   integration/cli_runner.cpp
   integration/test_cli.cpp
   integration/test_bad_input.cpp
+  integration/test_inspect.cpp
   integration/test_scenes.cpp
   integration/test_robot_kind.cpp)
 target_compile_definitions(test_integration PRIVATE ${PROTOPLAN_TEST_DEFINES} PROTOPLAN_CHROMIUM="${PROTOPLAN_CHROMIUM}"

@@ -1,6 +1,7 @@
 // The free space inside a mesh on a voxel grid: each cell centre's distance to the surface and
-// whether it lies inside (the majority of three rays' crossing parities: exact for closed
-// meshes, a good guess for a tunnel or a vessel open at its ends), the largest ball, and the
+// whether it lies inside (the majority of three rays' crossing parities, with every opening
+// capped by a fan of triangles for that test only: exact for closed meshes, and a tunnel or a
+// vessel open at its ends counts as closed there), the largest ball, and the
 // widest path between two openings (a maximin path: its narrowest cell is the narrowest
 // passage along the medial axis, which the widest path follows).
 #include "inspect/mesh_inspection.h"
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <queue>
 
 namespace protoplan::app {
@@ -27,6 +29,26 @@ std::optional<FreeSpace> freeSpace(const sdk::Mesh& mesh, const std::vector<Open
         cell *= 1.25;
     }
     const sdk::MeshDistance md(mesh);
+    // Openings capped for the inside test: a fan from each opening's centre over its edges.
+    sdk::Mesh capped = mesh;
+    {
+        std::map<std::pair<int, int>, int> directed;
+        for (const auto& t : mesh.triangles)
+            for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+        std::vector<std::pair<int, int>> boundary;
+        for (const auto& [e, c] : directed)
+            if (!directed.count({e.second, e.first})) boundary.push_back(e);
+        for (const auto& o : openings) capped.vertices.push_back(o.center);
+        // Each boundary edge joins the centre of the opening nearest its midpoint.
+        for (const auto& [a, b] : boundary) {
+            const sdk::Vec3 mid = 0.5 * (mesh.vertices[a] + mesh.vertices[b]);
+            std::size_t best = 0;
+            for (std::size_t k = 1; k < openings.size(); ++k)
+                if ((openings[k].center - mid).squaredNorm() < (openings[best].center - mid).squaredNorm()) best = k;
+            if (!openings.empty()) capped.triangles.push_back({a, b, std::int32_t(mesh.vertices.size() + best)});
+        }
+    }
+    const sdk::MeshDistance insideTest(capped);
     const std::size_t total = std::size_t(n[0]) * n[1] * n[2];
     auto centre = [&](std::size_t v) {
         const int x = int(v % n[0]), y = int((v / n[0]) % n[1]), z = int(v / (std::size_t(n[0]) * n[1]));
@@ -38,7 +60,7 @@ std::optional<FreeSpace> freeSpace(const sdk::Mesh& mesh, const std::vector<Open
     f.cell = cell;
     for (std::size_t v = 0; v < total; ++v) {
         const sdk::Vec3 p = centre(v);
-        if (!md.inside(p)) continue;
+        if (!insideTest.inside(p)) continue;
         const double d = md.closest(p).distance;
         if (!(d > 0.5 * cell)) continue;  // a wall crosses the cell
         inside[v] = 1;

@@ -130,7 +130,7 @@ MeshInspection inspectMesh(const sdk::Mesh& mesh, int cells) {
         i.centerOfMass = sdk::surfaceCentroid(mesh);
         i.centerOfSurface = true;
     }
-    i.openings = openings(welded);
+    if (!i.closed) i.openings = openings(welded);
     if (i.closed) i.thinnest = thinnest(welded);
     i.freeSpace = freeSpace(welded, i.openings, cells);
     return i;
@@ -183,7 +183,7 @@ std::string describeInspection(const MeshInspection& i) {
     if (i.thinnest) line("thinnest wall " + num(i.thinnest->thickness) + " at " + vec(i.thinnest->at));
     if (i.freeSpace) {
         const FreeSpace& f = *i.freeSpace;
-        line("largest free sphere inside: radius " + num(f.largestRadius) + " at " + vec(f.largestAt) + " (voxels of " + num(f.cell) + ")");
+        line(std::string(i.closed ? "largest sphere inside (the solid's; a closed vessel's lumen)" : "largest free sphere inside") + ": radius " + num(f.largestRadius) + " at " + vec(f.largestAt) + " (voxels of " + num(f.cell) + ")");
         if (f.passage)
             line("narrowest passage between the two largest openings: radius " + num(f.narrowestRadius) + " at " + vec(f.narrowestAt) +
                  " (medial path " + num(f.passageLength) + " long)");

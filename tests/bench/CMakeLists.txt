@@ -43,3 +43,7 @@ if(DART_FOUND)
 else()
   message(STATUS "libdart-dev not found: bench_dart, bench_cable_dart (DCA vs DART) are not built")
 endif()
+
+# prm_contact's plane clustering on a mesh file, and its on-disk cache (issue 22).
+add_executable(bench_plane_clustering bench_plane_clustering.cpp)
+target_link_libraries(bench_plane_clustering PRIVATE sampler_prm_contact_core importer_assimp_core)

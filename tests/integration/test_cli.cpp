@@ -310,8 +310,9 @@ TEST_F(PegRun, ReportReplayDrawsInHeadlessChromium) {
     const auto r = nlohmann::json::parse(text);
     EXPECT_TRUE(r["errors"].empty()) << text;
     const int pixels = r["width"].get<int>() * r["height"].get<int>();
-    EXPECT_GT(r["lit_first"].get<int>(), pixels / 50) << text;
-    EXPECT_GT(r["lit_last"].get<int>(), pixels / 50) << text;
+    // The peg and the block fill about 2 % of the canvas.
+    EXPECT_GT(r["lit_first"].get<int>(), pixels / 200) << text;
+    EXPECT_GT(r["lit_last"].get<int>(), pixels / 200) << text;
     EXPECT_GT(r["changed"].get<int>(), 100) << text;  // the peg moved 6 cm
     EXPECT_EQ(dom.err.find(":ERROR:CONSOLE"), std::string::npos) << dom.err;
     EXPECT_EQ(dom.err.find("Uncaught"), std::string::npos) << dom.err;
