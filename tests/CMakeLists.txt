@@ -122,8 +122,10 @@ add_executable(test_app
   app/test_route_quality.cpp
   app/test_truth.cpp
   app/test_screw.cpp
-  app/test_soup_contacts.cpp)
-target_compile_definitions(test_app PRIVATE ${PROTOPLAN_TEST_DEFINES})
+  app/test_soup_contacts.cpp
+  app/test_replay.cpp)
+target_compile_definitions(test_app PRIVATE ${PROTOPLAN_TEST_DEFINES}
+  PROTOPLAN_NODE="${PROTOPLAN_NODE}" PROTOPLAN_VIEWER_MODULES="${PROTOPLAN_VIEWER_MODULES}")
 target_link_libraries(test_app PRIVATE protoplan_host dynamics_articulated_core constraints_standard_core protoplan_sdk_testing GTest::gtest)
 target_sources(test_app PRIVATE app/qt_main.cpp)
 add_dependencies(test_app protoplan_plugins_all broken_plugins_all)

@@ -42,7 +42,7 @@ struct RunOptions {
     bool checksOnly = false;
     /// Called with each state as it is recorded, in order, and the trajectory's header (bodies,
     /// guiding paths): the pictures drawn while the run goes on. It only reads.
-    std::function<void(const Trajectory&, const TrajectoryState&)> onRecord;
+    std::function<void(const Trajectory&, const TrajectoryState&)> onRecord = nullptr;
 };
 
 /// The run options a loaded study asks for (its backtracks, clearance interval and route

@@ -13,6 +13,10 @@
 #include <mutex>
 #include <thread>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 namespace protoplan::app {
 namespace {
 
@@ -44,7 +48,10 @@ public:
         every_ = std::max<std::int64_t>(1, every.value_or(o.every));
     }
 
-    ~Session() override { stopThread(); }
+    ~Session() override {
+        stopThread();
+        stopEncoder();
+    }
 
     void push(const Trajectory& header, const TrajectoryState& s) override {
         if (!framesOn_ && !videoOn_) return;
@@ -178,6 +185,10 @@ private:
     }
 
     void work() {
+        // Below the planner: the pictures take the time the run leaves over, and the run's
+        // step times stay what they are without pictures. The GL context (and llvmpipe's
+        // threads, which inherit it) is made on this thread.
+        setpriority(PRIO_PROCESS, pid_t(syscall(SYS_gettid)), 10);
         for (;;) {
             Job job;
             {
@@ -216,10 +227,11 @@ private:
         return renderer_ != nullptr;
     }
 
-    // On the session's thread (or the caller's when not threaded): the job's pictures.
+    // On the session's thread (or the caller's when not threaded): the job's pictures, drawn
+    // here and handed to the encoder (PNG and video on a thread of their own: after the run
+    // the drawing and the encoding share the two cores).
     void draw(const Job& job) {
         if (!r_.error.empty() || !ensureRenderer()) return;
-        namespace fs = std::filesystem;
         const auto t0 = Clock::now();
         const RenderScene scene = snapshot(model_, header_.deformable, job.state, job.traces, header_.guides, o_.settings, grid_);
         r_.renderSeconds += since(t0);
@@ -231,25 +243,18 @@ private:
                 char name[64];
                 std::snprintf(name, sizeof name, "step_%06lld.png", (long long)job.state.step);
                 const std::string rel = "frames/" + cams_[c].name + "/" + name;
-                const auto t1 = Clock::now();
-                if (const std::string e = writePng((fs::path(out_) / rel).string(), image_); !e.empty()) {
-                    r_.error = e;
-                    return;
-                }
-                r_.encodeSeconds += since(t1);
                 if (c == 0) {
                     r_.frames.push_back(rel);
                     r_.frameSteps.push_back(job.state.step);
                 }
-                if (job.video && c == videoCam_) {
-                    writeVideo();
-                    videoDone = true;
-                }
+                const bool video = job.video && c == videoCam_;
+                videoDone = videoDone || video;
+                encode({image_, rel, video});
             }
         }
         if (job.video && !videoDone) {
             if (!render(scene, cams_[videoCam_], error)) return;
-            writeVideo();
+            encode({image_, "", true});
         }
     }
 
@@ -262,32 +267,86 @@ private:
         return ok;
     }
 
-    void writeVideo() {
-        const auto t0 = Clock::now();
-        if (!writer_) {
-            r_.video = "video.mp4";
-            writer_ = std::make_unique<VideoWriter>((std::filesystem::path(out_) / r_.video).string(), o_.settings.width, o_.settings.height, o_.fps);
-            if (!writer_->ok()) {
-                r_.error = writer_->error();
-                r_.video.clear();
-                return;
-            }
-            r_.codec = writer_->codec();
+    // One image to encode: as a PNG at `png` (relative; empty: none), as a video frame.
+    struct Encoding {
+        Image image;
+        std::string png;
+        bool video = false;
+    };
+
+    void encode(Encoding e) {
+        if (!threaded_) {
+            write(e);
+            return;
         }
-        writer_->write(image_);
-        r_.encodeSeconds += since(t0);
+        std::lock_guard lock(encodeMutex_);
+        if (!encoder_.joinable()) encoder_ = std::thread([this] { encodeLoop(); });
+        encodeQueue_.push_back(std::move(e));
+        encodeReady_.notify_one();
     }
 
-    void closeVideo() {
-        if (!writer_ || r_.video.empty()) return;
-        const auto t0 = Clock::now();
-        if (const std::string e = writer_->close(); !e.empty()) {
-            r_.error = e;
-            r_.video.clear();
+    void encodeLoop() {
+        setpriority(PRIO_PROCESS, pid_t(syscall(SYS_gettid)), 10);
+        for (;;) {
+            Encoding e;
+            {
+                std::unique_lock lock(encodeMutex_);
+                encodeReady_.wait(lock, [&] { return encodeDone_ || !encodeQueue_.empty(); });
+                if (encodeQueue_.empty()) return;
+                e = std::move(encodeQueue_.front());
+                encodeQueue_.pop_front();
+            }
+            try {
+                write(e);
+            } catch (const std::exception& x) {
+                if (encodeError_.empty()) encodeError_ = std::string("encoding failed: ") + x.what();
+            }
         }
-        r_.videoFrames = writer_->frames();
-        r_.encodeSeconds += since(t0);
+    }
+
+    // On the encoder's thread (the caller's when not threaded): its own fields only.
+    void write(const Encoding& e) {
+        if (!encodeError_.empty()) return;
+        const auto t0 = Clock::now();
+        if (!e.png.empty())
+            if (const std::string err = writePng((std::filesystem::path(out_) / e.png).string(), e.image); !err.empty()) encodeError_ = err;
+        if (e.video && encodeError_.empty()) {
+            if (!writer_) {
+                writer_ = std::make_unique<VideoWriter>((std::filesystem::path(out_) / "video.mp4").string(), o_.settings.width, o_.settings.height, o_.fps);
+                if (!writer_->ok()) encodeError_ = writer_->error();
+            }
+            if (encodeError_.empty()) writer_->write(e.image);
+        }
+        encodeSeconds_ += since(t0);
+    }
+
+    void stopEncoder() {
+        if (encoder_.joinable()) {
+            {
+                std::lock_guard lock(encodeMutex_);
+                encodeDone_ = true;
+                encodeReady_.notify_one();
+            }
+            encoder_.join();
+        }
+    }
+
+    // After both threads: the video finished and the encoder's results in r_.
+    void closeVideo() {
+        stopEncoder();
+        const auto t0 = Clock::now();
+        if (writer_ && encodeError_.empty()) {
+            if (const std::string e = writer_->close(); !e.empty()) encodeError_ = e;
+            else {
+                r_.video = "video.mp4";
+                r_.codec = writer_->codec();
+                r_.videoFrames = writer_->frames();
+            }
+        }
         writer_.reset();
+        encodeSeconds_ += since(t0);
+        r_.encodeSeconds += encodeSeconds_;
+        if (r_.error.empty() && !encodeError_.empty()) r_.error = encodeError_;
     }
 
     const sdk::SceneModel& model_;
@@ -320,6 +379,14 @@ private:
     double setupSeconds_ = 0;
     PictureResult r_;
     std::thread worker_;
+    // The encoder's side.
+    std::thread encoder_;
+    std::mutex encodeMutex_;
+    std::condition_variable encodeReady_;
+    std::deque<Encoding> encodeQueue_;
+    bool encodeDone_ = false;
+    std::string encodeError_;
+    double encodeSeconds_ = 0;
     std::mutex mutex_;
     std::condition_variable ready_;
     std::deque<Job> queue_;

@@ -97,6 +97,8 @@ public:
             if (lineVbo_) gl_.DeleteBuffers(1, &lineVbo_);
             if (lineVao_) gl_.DeleteVertexArrays(1, &lineVao_);
             if (fbo_) gl_.DeleteFramebuffers(1, &fbo_);
+            if (resolveFbo_) gl_.DeleteFramebuffers(1, &resolveFbo_);
+            if (resolveColor_) gl_.DeleteRenderbuffers(1, &resolveColor_);
             if (stillFbo_) gl_.DeleteFramebuffers(1, &stillFbo_);
             if (stillColor_) gl_.DeleteRenderbuffers(1, &stillColor_);
             if (stillDepth_) gl_.DeleteRenderbuffers(1, &stillDepth_);
@@ -135,6 +137,17 @@ public:
         // The frame's target and the layer of still objects: colour and depth, multisampled.
         if (!target(fbo_, color_, depth_, "the multisampled framebuffer", error)) return false;
         if (!target(stillFbo_, stillColor_, stillDepth_, "the framebuffer of still objects", error)) return false;
+        // The single-sampled target the samples are resolved into before they are read back.
+        gl_.GenFramebuffers(1, &resolveFbo_);
+        gl_.BindFramebuffer(GL_FRAMEBUFFER, resolveFbo_);
+        gl_.GenRenderbuffers(1, &resolveColor_);
+        gl_.BindRenderbuffer(GL_RENDERBUFFER, resolveColor_);
+        gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w_, h_);
+        gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolveColor_);
+        if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+            error = "the resolve framebuffer is incomplete";
+            return false;
+        }
         gl_.GenVertexArrays(1, &lineVao_);
         gl_.GenBuffers(1, &lineVbo_);
         return true;
@@ -188,29 +201,27 @@ public:
         drawMeshes(scene, viewProj, viewDir, false);
         drawOverlays(scene, viewProj);
         drawTransparent(scene, viewProj, viewDir, cam.eye);
-        // Resolve the samples into OSMesa's buffer and hand it out as RGB.
+        // Resolve the samples into a single-sampled framebuffer and read it back as RGB: a
+        // blit into OSMesa's own buffer took three times as long on llvmpipe (docs/benchmarks.md).
+        // (A renderbuffer made with one sample is still multisampled: it is resolved too.)
         gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
-        gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+        gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFbo_);
         gl_.BlitFramebuffer(0, 0, w_, h_, 0, 0, w_, h_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        gl_.BindFramebuffer(GL_FRAMEBUFFER, resolveFbo_);
+        rows_.resize(std::size_t(w_) * h_ * 3);
+        gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
+        gl_.ReadPixels(0, 0, w_, h_, GL_RGB, GL_UNSIGNED_BYTE, rows_.data());
         gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
-        gl_.Finish();
         if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) {
             error = "OpenGL error " + std::to_string(e) + " while rendering";
             return false;
         }
         out.width = w_;
         out.height = h_;
-        out.rgb.resize(std::size_t(w_) * h_ * 3);
-        // OSMesa's buffer: rows top to bottom (OSMESA_Y_UP = 0) in the blit's target? GL's
-        // default framebuffer is bottom-up; OSMesa stores row 0 at the top with Y_UP = 0.
-        for (int y = 0; y < h_; ++y)
-            for (int x = 0; x < w_; ++x) {
-                const std::uint8_t* src = &buffer_[(std::size_t(y) * w_ + x) * 4];
-                std::uint8_t* dst = &out.rgb[(std::size_t(y) * w_ + x) * 3];
-                dst[0] = src[0];
-                dst[1] = src[1];
-                dst[2] = src[2];
-            }
+        out.rgb.resize(rows_.size());
+        // GL's rows run bottom to top; the image's top to bottom.
+        const std::size_t row = std::size_t(w_) * 3;
+        for (int y = 0; y < h_; ++y) std::memcpy(&out.rgb[std::size_t(y) * row], &rows_[std::size_t(h_ - 1 - y) * row], row);
         return true;
     }
 
@@ -417,7 +428,8 @@ private:
     std::vector<std::uint8_t> buffer_;
     int w_ = 0, h_ = 0, samples_ = 1;
     GLuint meshProgram_ = 0, flatProgram_ = 0, fbo_ = 0, color_ = 0, depth_ = 0, lineVao_ = 0, lineVbo_ = 0;
-    GLuint stillFbo_ = 0, stillColor_ = 0, stillDepth_ = 0;
+    GLuint stillFbo_ = 0, stillColor_ = 0, stillDepth_ = 0, resolveFbo_ = 0, resolveColor_ = 0;
+    std::vector<std::uint8_t> rows_;  ///< read back, bottom row first
     std::size_t stillKey_ = 0;
     std::map<const sdk::Mesh*, MeshBuffers> meshes_;
     std::vector<std::shared_ptr<const sdk::Mesh>> keepAlive_;

@@ -225,7 +225,8 @@ private:
         const int input = g_.addFloats(times, "SCALAR", 1, GlbBuilder::kNoTarget, true);
         Json samplers = Json::array(), channels = Json::array();
         for (std::size_t i : moving) {
-            std::vector<float> tr, rot;
+            std::vector<float> tr;
+            std::vector<std::int16_t> rot;  // unit quaternions as normalised 16-bit integers (glTF allows it for rotations)
             Eigen::Vector4d prev(0, 0, 0, 1);
             for (std::size_t k : kept) {
                 const sdk::Pose& p = t_.states[k].poses[i];
@@ -234,11 +235,12 @@ private:
                 q.normalize();
                 if (q.dot(prev) < 0) q = -q;  // the shorter way between keys
                 prev = q;
-                for (int c = 0; c < 4; ++c) rot.push_back(float(q[c]));
+                for (int c = 0; c < 4; ++c) rot.push_back(std::int16_t(std::lround(std::clamp(q[c], -1.0, 1.0) * 32767.0)));
             }
             samplers.push_back({{"input", input}, {"output", g_.addFloats(tr, "VEC3", 3, GlbBuilder::kNoTarget, false)}});
             channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", bodyNode_[i]}, {"path", "translation"}}}});
-            samplers.push_back({{"input", input}, {"output", g_.addFloats(rot, "VEC4", 4, GlbBuilder::kNoTarget, false)}});
+            const int rotView = g_.addView(rot.data(), rot.size() * sizeof(std::int16_t), GlbBuilder::kNoTarget);
+            samplers.push_back({{"input", input}, {"output", g_.addAccessor(rotView, GlbBuilder::kShort, rot.size() / 4, "VEC4", nullptr, nullptr, true)}});
             channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", bodyNode_[i]}, {"path", "rotation"}}}});
         }
         // Deformable bodies: one shape after the other, blended between their states' times.

@@ -7,9 +7,10 @@
 // recorded times; a deformable body's shape as morph targets), each robot's guiding path and
 // trace as lines. The scene's extras ("protoplan") carry the automatic view (framing.h).
 //
-// Size: meshes are stored as 32-bit floats with 16- or 32-bit indices; the animation keeps at
-// most kReplaySamplesMax body-samples (every Nth recorded state and the last: `stride`), a
-// deformable body at most kReplayShapesMax shapes.
+// Size: meshes are stored as 32-bit floats with 16- or 32-bit indices; the animation's
+// rotations as normalised 16-bit integers (20 bytes a body-sample with the translation); it
+// keeps at most kReplaySamplesMax body-samples (every Nth recorded state and the last:
+// `stride`; 2.4 MB at most), a deformable body at most kReplayShapesMax shapes.
 
 #include "report/trajectory.h"
 #include "protoplan/scene_model.h"
@@ -19,7 +20,7 @@
 
 namespace protoplan::app {
 
-inline constexpr std::size_t kReplaySamplesMax = 250'000;
+inline constexpr std::size_t kReplaySamplesMax = 120'000;
 inline constexpr std::size_t kReplayShapesMax = 24;
 
 struct ReplaySummary {

@@ -69,7 +69,11 @@ std::string fmt(double x) {
     return b;
 }
 
-std::string fmtVec(const sdk::Vec3& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.z()) + ")"; }
+std::string fmtVec(const sdk::Vec3& p) {
+    char b[96];
+    std::snprintf(b, sizeof b, "(%.4g, %.4g, %.4g)", p.x(), p.y(), p.z());
+    return b;
+}
 
 // Clips the line p + t u to the box: [t0, t1], false when it misses.
 bool clipLine(const sdk::Vec3& p, const sdk::Vec3& u, const sdk::Aabb& box, double& t0, double& t1) {
@@ -499,6 +503,15 @@ PlanReport planContact(const Obstacles& obstacles, const sdk::Vec3& start, const
     const double tPlanes = seconds(t0);
     r.planeSeconds = tPlanes;
     const std::string what = "contact-space roadmap, " + std::to_string(r.planes) + " planes";
+    if (r.planes > kMaxPlanes) {
+        // Corners and edges look at every pair of planes (and triples of near ones): a curved,
+        // finely tessellated surface clustered with tight tolerances would take hours.
+        r.seconds = seconds(t0);
+        r.message = what + " in " + fmt(tPlanes) + " s" + (r.planesCached ? " (from the cache)" : "") + ": more than " +
+                    std::to_string(kMaxPlanes) + ", too many for corner and edge candidates (pairs and triples of planes); " +
+                    notFoundHint(o, r);
+        return r;
+    }
     auto interrupted = [&] {
         r.status = PlanStatus::Interrupted;
         r.seconds = seconds(t0);

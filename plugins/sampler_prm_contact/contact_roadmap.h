@@ -182,6 +182,10 @@ struct PlanReport {
     double seconds = 0;
 };
 
+/// More planes than this and the "prm_contact" plan stops after clustering, saying which
+/// parameters give fewer (corner and edge candidates look at pairs and triples of planes).
+inline constexpr int kMaxPlanes = 5000;
+
 /// The "prm_contact" plan: planes, corners, edges, local planner, ray shooting, Dijkstra.
 PlanReport planContact(const Obstacles& obstacles, const sdk::Vec3& start, const sdk::Vec3& goal, const ContactOptions& o,
                        sdk::Rng& rng, const sdk::Termination& termination);

@@ -1,4 +1,5 @@
 #include "contact_roadmap.h"
+#include "plane_cache.h"
 #include "prm_contact_sampler.h"
 
 #include "protoplan/testing/null_world.h"
@@ -6,6 +7,12 @@
 #include "protoplan/testing/scene_builders.h"
 
 #include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <fstream>
+
+#include <filesystem>
 
 #include <cmath>
 
@@ -140,6 +147,165 @@ TEST(PrmContactPlanes, RoomWithPartitionHasTheExpectedCount) {
     PlaneOptions o;
     o.minArea = 0.2;
     EXPECT_LT(extractPlanes(combined(room(true)), o).size(), 17u);
+}
+
+// The clustering as it was first written (every group scanned for each triangle, every pair for
+// each merge: O(n^2) and more) on a bumpy, finely tessellated tube: the grid of normals gives the
+// same planes, bit for bit.
+std::vector<Plane> scanPlanes(const sdk::Mesh& mesh, const PlaneOptions& o) {
+    struct G {
+        sdk::Vec3 ns = sdk::Vec3::Zero();
+        double os = 0, area = 0;
+        std::vector<int> tris;
+        sdk::Vec3 n() const { return ns.normalized(); }
+        double off() const { return os / area; }
+    };
+    const double cosTol = std::cos(o.angleTolerance);
+    std::vector<sdk::Vec3> tn(mesh.triangles.size()), tc(mesh.triangles.size());
+    std::vector<double> ta(mesh.triangles.size());
+    std::vector<int> order;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const auto& tr = mesh.triangles[t];
+        const sdk::Vec3 &a = mesh.vertices[tr[0]], &b = mesh.vertices[tr[1]], &c = mesh.vertices[tr[2]];
+        const sdk::Vec3 cr = (b - a).cross(c - a);
+        ta[t] = 0.5 * cr.norm();
+        tn[t] = ta[t] > 0 ? sdk::Vec3(cr / (2 * ta[t])) : sdk::Vec3::Zero();
+        tc[t] = (a + b + c) / 3;
+        if (ta[t] > 1e-16) order.push_back(int(t));
+    }
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return ta[a] > ta[b]; });
+    std::vector<G> gs;
+    for (int t : order) {
+        G* f = nullptr;
+        for (auto& g : gs)
+            if (g.n().dot(tn[t]) >= cosTol && std::abs(g.off() - g.n().dot(tc[t])) <= o.distanceTolerance) {
+                f = &g;
+                break;
+            }
+        if (!f) f = &gs.emplace_back();
+        f->ns += ta[t] * tn[t];
+        f->os += ta[t] * tn[t].dot(tc[t]);
+        f->area += ta[t];
+        f->tris.push_back(t);
+    }
+    for (bool merged = true; merged;) {
+        merged = false;
+        for (std::size_t i = 0; i < gs.size() && !merged; ++i)
+            for (std::size_t j = i + 1; j < gs.size() && !merged; ++j) {
+                sdk::Vec3 cj = sdk::Vec3::Zero();
+                for (int t : gs[j].tris) cj += ta[t] * tc[t];
+                cj /= gs[j].area;
+                if (gs[i].n().dot(gs[j].n()) >= cosTol && std::abs(gs[i].n().dot(cj) - gs[i].off()) <= o.distanceTolerance) {
+                    gs[i].ns += gs[j].ns;
+                    gs[i].os += gs[j].os;
+                    gs[i].area += gs[j].area;
+                    gs[i].tris.insert(gs[i].tris.end(), gs[j].tris.begin(), gs[j].tris.end());
+                    gs.erase(gs.begin() + long(j));
+                    merged = true;
+                }
+            }
+    }
+    std::vector<Plane> out;
+    for (const auto& g : gs) {
+        Plane p;
+        p.normal = g.n();
+        p.offset = g.off();
+        p.area = g.area;
+        p.patch.triangles.resize(g.tris.size());
+        out.push_back(p);
+    }
+    std::stable_sort(out.begin(), out.end(), [](const Plane& a, const Plane& b) {
+        if (a.area != b.area) return a.area > b.area;
+        for (int k = 0; k < 3; ++k)
+            if (a.normal[k] != b.normal[k]) return a.normal[k] < b.normal[k];
+        return a.offset < b.offset;
+    });
+    return out;
+}
+
+sdk::Mesh bumpyTube(int along, int around) {
+    sdk::Mesh m;
+    for (int i = 0; i <= along; ++i)
+        for (int j = 0; j < around; ++j) {
+            const double a = 2 * M_PI * j / around, r = 0.5 + 0.01 * std::sin(7.0 * i) * std::cos(5.0 * j) + (j % 4 == 0 ? 0.0 : 0.002);
+            m.vertices.push_back({0.05 * i, r * std::cos(a), r * std::sin(a)});
+        }
+    for (int i = 0; i < along; ++i)
+        for (int j = 0; j < around; ++j) {
+            const int a = i * around + j, b = i * around + (j + 1) % around, c = a + around, d = b + around;
+            m.triangles.push_back({a, b, d});
+            m.triangles.push_back({a, d, c});
+        }
+    return m;
+}
+
+TEST(PrmContactPlanes, TheNormalGridFindsTheSamePlanesAsAScanOfEveryGroup) {
+    for (const double angleDeg : {1.0, 4.0, 15.0}) {
+        PlaneOptions o;
+        o.angleTolerance = angleDeg * M_PI / 180;
+        o.distanceTolerance = 0.01;
+        o.minArea = 1e-12;
+        const sdk::Mesh m = bumpyTube(60, 24);
+        const auto fast = extractPlanes(m, o);
+        const auto scan = scanPlanes(m, o);
+        ASSERT_EQ(fast.size(), scan.size()) << angleDeg;
+        for (std::size_t i = 0; i < fast.size(); ++i) {
+            EXPECT_EQ(fast[i].normal, scan[i].normal) << angleDeg << " plane " << i;
+            EXPECT_EQ(fast[i].offset, scan[i].offset) << angleDeg << " plane " << i;
+            EXPECT_EQ(fast[i].area, scan[i].area) << angleDeg << " plane " << i;
+            EXPECT_EQ(fast[i].patch.triangleCount(), scan[i].patch.triangleCount()) << angleDeg << " plane " << i;
+        }
+    }
+}
+
+// A finely tessellated curved surface with tight tolerances gives thousands of planes: the plan
+// stops after the clustering and says which parameters give fewer, rather than pairing them all.
+TEST(PrmContactPlan, TooManyPlanesStopsWithTheParametersThatGiveFewer) {
+    sdk::Mesh tube = bumpyTube(130, 48);
+    Obstacles obs;
+    obs.add(tube, false);
+    ContactOptions o = contactOptions();
+    o.planes.distanceTolerance = 1e-5;
+    sdk::Rng rng(1);
+    const auto r = planContact(obs, {1.0, 0, 0}, {5.0, 0, 0}, o, rng, sdk::NeverTerminate());
+    EXPECT_EQ(r.status, PlanStatus::NotFound);
+    EXPECT_GT(r.planes, kMaxPlanes);
+    EXPECT_NE(r.message.find("too many for corner and edge candidates"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("angle_tolerance ("), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("min_plane_area ("), std::string::npos) << r.message;
+}
+
+// The planes of a mesh are kept on disk: a second plan reads them back, the same; a damaged
+// file is clustered again; other options are another entry.
+TEST(PrmContactPlanes, PlanesAreCachedByMeshAndOptions) {
+    const auto dir = std::filesystem::temp_directory_path() / ("protoplan_planes_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    ::setenv("PROTOPLAN_CACHE_DIR", dir.c_str(), 1);
+    const sdk::Mesh m = combined(room(true));
+    bool cached = true;
+    const auto first = cachedPlanes(m, {}, &cached);
+    EXPECT_FALSE(cached);
+    const auto second = cachedPlanes(m, {}, &cached);
+    EXPECT_TRUE(cached);
+    ASSERT_EQ(first.size(), 17u);
+    ASSERT_EQ(second.size(), first.size());
+    for (std::size_t i = 0; i < first.size(); ++i) {
+        EXPECT_EQ(second[i].normal, first[i].normal);
+        EXPECT_EQ(second[i].offset, first[i].offset);
+        EXPECT_EQ(second[i].area, first[i].area);
+        EXPECT_EQ(second[i].patch.vertices, first[i].patch.vertices);
+        EXPECT_EQ(second[i].bounds.min, first[i].bounds.min);
+    }
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+        if (e.is_regular_file()) std::ofstream(e.path(), std::ios::trunc) << "damaged";
+    EXPECT_EQ(cachedPlanes(m, {}, &cached).size(), 17u);
+    EXPECT_FALSE(cached);
+    PlaneOptions o;
+    o.minArea = 0.2;
+    EXPECT_LT(cachedPlanes(m, o, &cached).size(), 17u);
+    EXPECT_FALSE(cached);
+    ::unsetenv("PROTOPLAN_CACHE_DIR");
+    std::filesystem::remove_all(dir);
 }
 
 TEST(PrmContactCandidates, BoxRoomCornersAreOffsetAlongTheDiagonal) {
@@ -299,6 +465,10 @@ TEST(PrmContactPlan, Failures) {
     EXPECT_EQ(r.status, PlanStatus::NotFound);
     EXPECT_NE(r.message.find("not joined"), std::string::npos) << r.message;
     EXPECT_NE(r.message.find("ray shooting"), std::string::npos) << r.message;
+    // The hint names every parameter that can join them, with its value.
+    for (const char* p : {"radius (", "edge_spacing (", "ray_rounds (1)", "ray_count (", "angle_tolerance (", "distance_tolerance (",
+                          "min_plane_area (", "patch_tolerance (", "offset (", "clearance ("})
+        EXPECT_NE(r.message.find(p), std::string::npos) << p << " in " << r.message;
     RandomOptions ro;
     ro.local = local();
     ro.samples = 50;
