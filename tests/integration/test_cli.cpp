@@ -292,6 +292,20 @@ TEST_F(PegRun, ReplayGlbPassesTheKhronosValidator) {
     EXPECT_EQ(m["replay"]["bytes"].get<std::size_t>(), std::filesystem::file_size(out_ + "/replay.glb"));
 }
 
+// The guide as numbers: the waypoints sampler's milestones in metrics.json and the report.
+TEST_F(PegRun, GuidingPathMilestonesAreListed) {
+    ASSERT_EQ(result_.exitCode, 0) << result_.err;
+    const auto m = readJson(out_ + "/metrics.json");
+    ASSERT_EQ(m["plans"].size(), 1u);
+    const auto& p = m["plans"][0];
+    EXPECT_EQ(p["robot"], "peg");
+    EXPECT_EQ(p["milestones"], (nlohmann::json{{0.0, 0.0, 0.012}, {0.0, 0.0, 0.03}, {0.0, 0.0, 0.06}}));
+    EXPECT_EQ(p["start_position"], (nlohmann::json{0.0, 0.0, 0.0}));
+    const std::string html = readFile(out_ + "/report.html");
+    EXPECT_NE(html.find("<h2>Guiding paths</h2>"), std::string::npos);
+    EXPECT_NE(html.find("<tr><td>goal (3)</td><td>0</td><td>0</td><td>0.06</td></tr>"), std::string::npos);
+}
+
 // The report's 3D viewer in headless Chromium: no error on the console or in the page, and the
 // canvas shows the scene at the first and the last state, differently.
 TEST_F(PegRun, ReportReplayDrawsInHeadlessChromium) {
@@ -305,8 +319,16 @@ TEST_F(PegRun, ReportReplayDrawsInHeadlessChromium) {
     const auto at = dom.out.find(open);
     ASSERT_NE(at, std::string::npos) << dom.out.substr(0, 2000) << dom.err;
     const auto end = dom.out.find("</pre>", at);
-    std::string text = dom.out.substr(at + open.size(), end - at - open.size());
-    for (std::size_t q = text.find("&quot;"); q != std::string::npos; q = text.find("&quot;")) text.replace(q, 6, "\"");
+    const std::string escaped = dom.out.substr(at + open.size(), end - at - open.size());
+    std::string text;  // the DOM dump writes quotes as &quot;
+    for (std::size_t i = 0; i < escaped.size(); ++i) {
+        if (escaped.compare(i, 6, "&quot;") == 0) {
+            text += '"';
+            i += 5;
+        } else {
+            text += escaped[i];
+        }
+    }
     const auto r = nlohmann::json::parse(text);
     EXPECT_TRUE(r["errors"].empty()) << text;
     const int pixels = r["width"].get<int>() * r["height"].get<int>();
