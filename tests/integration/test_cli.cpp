@@ -372,7 +372,9 @@ TEST(Cli, AMissingRenderingModuleCostsOnlyThePictures) {
     const auto m = readJson(out + "/metrics.json");
     EXPECT_EQ(m["status"], "reached_goal");
     EXPECT_EQ(m["outputs"]["render_error"], why);
-    EXPECT_EQ(listDir(out), (std::vector<std::string>{"metrics.json", "report.html", "run.log", "series.json", "trajectory.csv", "trajectory.json"}));
+    // replay.glb is the host's: it is there without the module.
+    EXPECT_EQ(listDir(out), (std::vector<std::string>{"metrics.json", "replay.glb", "report.html", "run.log", "series.json", "trajectory.csv",
+                                                      "trajectory.json"}));
     EXPECT_NE(readFile(out + "/report.html").find(why), std::string::npos);
 }
 
