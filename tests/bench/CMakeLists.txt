@@ -47,3 +47,15 @@ endif()
 # prm_contact's plane clustering on a mesh file, and its on-disk cache (issue 22).
 add_executable(bench_plane_clustering bench_plane_clustering.cpp)
 target_link_libraries(bench_plane_clustering PRIVATE sampler_prm_contact_core importer_assimp_core)
+
+# scenes/nut_unscrewing's pair under OMPL's RRTConnect (issue 17's side-by-side): only where
+# Debian's libompl-dev is installed; a benchmark-only dependency.
+find_package(ompl CONFIG QUIET)
+if(OMPL_FOUND)
+  add_executable(bench_nut_ompl bench_nut_ompl.cpp)
+  target_compile_definitions(bench_nut_ompl PRIVATE PROTOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(bench_nut_ompl PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(bench_nut_ompl PRIVATE importer_procedural_core ${OMPL_LIBRARIES} fcl)
+else()
+  message(STATUS "libompl-dev not found: bench_nut_ompl (the nut under RRTConnect) is not built")
+endif()
