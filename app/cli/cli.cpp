@@ -32,6 +32,10 @@ void usage(std::FILE* out) {
                  "  collect DIR            summarise a sweep folder: summary.csv, summary.json, sweep.html\n"
                  "  margin STUDY --param POINTER --range LO HI [--tolerance T]\n"
                  "                         the largest (or smallest) value that still succeeds and verifies\n"
+
+                 "  inspect MESH|STUDY [--json] [--scale S]\n"
+                 "                         a mesh's units, bounds, defects, volume, thin parts and free space;\n"
+                 "                         a study's bodies and start clearances\n"
                  "  plugins [--json]       list accepted providers and rejected libraries\n"
                  "  --version              print program and SDK versions\n\n"
                  "every command takes --plugin-dir DIR (repeatable) and --help.\n"
@@ -64,7 +68,10 @@ int run(const QStringList& args) {
     if (cmd == "sweep") return cmdSweep(rest);
     if (cmd == "collect") return cmdCollect(rest);
     if (cmd == "margin") return cmdMargin(rest);
-    std::fprintf(stderr, "protoplan: unknown command \"%s\"; commands: run, validate, verify, render, report, sweep, collect, margin, plugins, --version\n",
+    if (cmd == "inspect") return cmdInspect(rest);
+    std::fprintf(stderr,
+                 "protoplan: unknown command \"%s\"; commands: run, validate, verify, render, report, sweep, collect, margin, inspect, plugins, "
+                 "--version\n",
                  qPrintable(cmd));
     return kExitBadInput;
 }

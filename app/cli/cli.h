@@ -31,6 +31,8 @@ int cmdSweep(const QStringList& args);
 int cmdCollect(const QStringList& args);
 int cmdMargin(const QStringList& args);
 
+int cmdInspect(const QStringList& args);
+
 std::string versionLine();
 
 }  // namespace protoplan::app::cli
