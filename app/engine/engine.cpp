@@ -1,6 +1,7 @@
 #include "engine/engine.h"
 
 #include "engine/start_check.h"
+#include "engine/thread_cpu_clock.h"
 #include "protoplan/phase_timing.h"
 #include "protoplan/step_values.h"
 
@@ -227,6 +228,7 @@ void Engine::begin() {
         }
     for (const char* p : {"forces", "dynamics", "constraints", "collision", "metrics", "record"}) result_.phaseSeconds[p] = 0;
     runStart_ = Clock::now();
+    runStartCpu_ = threadCpuSeconds();
     for (const auto& rs : state_.robots) result_.trajectory.guides.push_back(rs.guide.milestones);
     check_.reset();
     if (options_.verify && c_.verification) check_ = std::make_unique<PathCheck>(model_, result_.trajectory, *c_.verification, VerifyOptions{});
@@ -366,6 +368,7 @@ RunResult Engine::finish() {
     result_.steps = state_.step;
     result_.simTime = state_.time;
     result_.wallSeconds = since(runStart_);
+    result_.cpuSeconds = threadCpuSeconds() - runStartCpu_;
     result_.robots = goals_.outcomes(state_);
     if (std::any_of(model_.robots.begin(), model_.robots.end(), [](const sdk::Robot& r) { return r.properties.routeMetrics; }))
         result_.routes = measureRoutes(model_, state_.poses(), options_.route);

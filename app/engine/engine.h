@@ -109,6 +109,7 @@ private:
     sdk::Vec3 sceneCentre_ = sdk::Vec3::Zero();  ///< of the bodies' boxes at the start
     double farAway_ = 1e6;                         ///< m from it: a million times the scene's size
     std::chrono::steady_clock::time_point runStart_;
+    double runStartCpu_ = 0;  ///< the loop thread's CPU seconds at runStart_
 };
 
 }  // namespace protoplan::app

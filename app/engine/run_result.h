@@ -79,6 +79,7 @@ struct RunResult {
     std::int64_t steps = 0;
     double simTime = 0;
     double wallSeconds = 0;
+    double cpuSeconds = 0;  ///< CPU time of the planning loop's thread (not pictures, not the check)
     std::vector<float> stepMs;
     std::map<std::string, double> phaseSeconds;  ///< totals over the run
     /// Phases components time themselves (sdk::PhaseTiming), "<component>.<phase>" -> s.

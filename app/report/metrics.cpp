@@ -34,6 +34,7 @@ nlohmann::json verificationJson(const VerifyReport& v, bool complete, double wai
                         {"max_penetration_m", v.maxPenetration},
                         {"violations", v.violations.size()},
                         {"check_s", v.seconds},
+                        {"check_cpu_s", v.cpuSeconds},
                         {"wait_s", waitSeconds}};
     if (!v.details.empty()) {
         const Violation& f = v.details.front();
@@ -106,6 +107,7 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
             {"steps", r.steps},
             {"sim_time_s", r.simTime},
             {"wall_time_s", r.wallSeconds},
+            {"loop_cpu_s", r.cpuSeconds},
             {"step_ms", {{"median", quantile(r.stepMs, 0.5)}, {"p95", quantile(r.stepMs, 0.95)}, {"max", maxMs}}},
             {"phase_ms", phases},
             {"startup_ms", startup},

@@ -1,4 +1,5 @@
 #include "verify/verifier.h"
+#include "engine/thread_cpu_clock.h"
 
 #include <algorithm>
 #include <chrono>
@@ -362,6 +363,7 @@ struct TrajectoryVerifier::Impl {
     void add(const TrajectoryState& s) {
         if (!ready()) return;
         const auto t0 = std::chrono::steady_clock::now();
+        const double cpu0 = threadCpuSeconds();
         if (!started) {
             start(s);
             started = true;
@@ -445,6 +447,7 @@ struct TrajectoryVerifier::Impl {
         previous = s;
         spent += std::chrono::steady_clock::now() - t0;
         rep.seconds = std::chrono::duration<double>(spent).count();
+        rep.cpuSeconds += threadCpuSeconds() - cpu0;
     }
 };
 

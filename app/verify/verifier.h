@@ -69,6 +69,7 @@ struct VerifyReport {
     double worstStrainRatio = 0;    ///< largest strain / limit over those edges and states
     double maxPenetration = 0;      ///< m, the deepest contact among the collisions found
     double seconds = 0;             ///< wall time of the check
+    double cpuSeconds = 0;          ///< CPU time of the check (its thread)
     std::vector<Violation> details;
     std::vector<std::string> violations;  ///< the details' texts
     std::vector<ExemptionOutcome> exemptions;

@@ -31,8 +31,11 @@ class Chain : public testing_support::StudyTest {
 protected:
     Chain() : StudyTest("chain") {}
 
-    // A chain of `links` along +x from the origin (or `base`), goal far away unless given.
-    static nlohmann::json chain(int links, double bendLimitDeg = 0, const nlohmann::json& goal = {{"position", {50, 0, 0}}}) {
+    // A chain of `links` along +x from the origin (or `base`). Unless given, the goal is straight
+    // above the base at half the chain's reach: within reach (validate and run refuse a goal out
+    // of reach of a fixed base), never reached by a chain that falls or is pushed sideways.
+    static nlohmann::json chain(int links, double bendLimitDeg = 0, nlohmann::json goal = nullptr) {
+        if (goal.is_null()) goal = {{"position", {0, 0, 0.5 * links * kLength}}};
         return {{"name", "snake"},
                 {"chain", {{"links", links}, {"link_length", kLength}, {"radius", kRadius}, {"link_mass", kMass},
                            {"bend_limit_deg", bendLimitDeg}}},

@@ -37,7 +37,8 @@ protected:
         return {{"name", "tree"},
                 {"chain", {{"links", 6}, {"link_length", kLength}, {"radius", kRadius}, {"link_mass", kMass}, {"free_base", freeBase},
                            {"branches", {{{"from", 2}, {"links", 4}, {"angle_deg", 60}}, {{"from", 7}, {"links", 3}, {"angle_deg", -90}}}}}},
-                {"goal", {{"position", {50, 0, 0}}}}};
+                // Within the main chain's reach (0.3 m) when its base is fixed, never reached.
+                {"goal", {{"position", {0, 0, 0.15}}}}};
     }
     static constexpr int kLinks = 13;
 

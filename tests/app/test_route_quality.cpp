@@ -39,7 +39,7 @@ protected:
                  {"chain", {{"links", kLinks}, {"link_length", kLength}, {"radius", kRadius}, {"link_mass", 0.01},
                             {"bend_limit_deg", 30}}},
                  {"base", {{"position", {0, 0, kRadius + 0.002}}}},
-                 {"goal", {{"position", {5, 0, 0}}}}}}},
+                 {"goal", {{"position", {0, 0, 0.5 * kLinks * kLength}}}}}}},  // in reach, never reached
               {"obstacles",
                {{{"name", "floor"}, {"mesh", (dir_ / "floor.shape.json").string()}, {"pose", {{"position", {0, 0, -0.05}}}}}}}}},
             {"components", {{"dynamics", "articulated"}, {"collision", "fcl"}, {"solver", "gauss_seidel"}}},

@@ -58,7 +58,7 @@ struct GuidingPath {
     /// is also within simulation.milestone_angle_tolerance of its orientation, and milestones
     /// are passed in order only (a later one with the same pose one turn on is not the same).
     std::vector<Quat> orientations;
-    bool oriented() const { return !orientations.empty(); }
+    bool oriented() const { return !orientations.empty(); }  ///< a path of poses (orientations given)
 };
 
 /// Per-robot state. `q` / `qd` are generalised coordinates owned by the dynamics provider

@@ -250,10 +250,10 @@ struct Robot {
     /// (the start for the first) to this one — about `axis` (world, unit) by `angle` rad, which
     /// may exceed pi (a screw winds several turns); a zero axis keeps the orientation.
     struct Turn {
-        Vec3 axis = Vec3::Zero();
-        double angle = 0;
+        Vec3 axis = Vec3::Zero();  ///< world frame, unit; zero: no turn
+        double angle = 0;          ///< rad, right-handed about axis, any size
     };
-    std::vector<Turn> waypointTurns;
+    std::vector<Turn> waypointTurns;  ///< empty, or one per entry of `waypoints`
     /// Settings of its kind for its dynamics, as its builder writes them (a chain's link count
     /// and free base, a deformable robot's model and material); read by the dynamics provider.
     nlohmann::json options = nlohmann::json::object();

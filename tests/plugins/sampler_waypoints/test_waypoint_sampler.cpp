@@ -121,9 +121,18 @@ TEST(WaypointSampler, MaxSegmentIsALengthOfAtLeastZero) {
     ASSERT_TRUE(d.hasErrors());
     EXPECT_NE(d.format().find("max_segment"), std::string::npos) << d.format();
     const auto declared = provider.info().parameters;
-    ASSERT_EQ(declared.size(), 1u);
+    ASSERT_EQ(declared.size(), 2u);
+    EXPECT_EQ(declared[0].name, "max_segment");
     EXPECT_EQ(declared[0].unit, "m");
     EXPECT_EQ(declared[0].defaultValue, 0.0);
+    // Waypoints with turns: the largest turn between milestones, in degrees, positive.
+    EXPECT_EQ(declared[1].name, "max_turn_deg");
+    EXPECT_EQ(declared[1].unit, "deg");
+    EXPECT_EQ(declared[1].defaultValue, 15.0);
+    sdk::Diagnostics z;
+    protoplan::testing::resolvedParams(provider, {{"max_turn_deg", 0}}, nullptr, z);
+    EXPECT_TRUE(z.hasErrors());
+    EXPECT_NE(z.format().find("max_turn_deg"), std::string::npos) << z.format();
 }
 
 }  // namespace
