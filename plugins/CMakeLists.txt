@@ -17,6 +17,7 @@ add_subdirectory(sampler_prm)
 add_subdirectory(sampler_raster)
 add_subdirectory(sampler_medial_axis)
 add_subdirectory(sampler_prm_contact)
+add_subdirectory(sampler_ompl)
 add_subdirectory(robot_mesh)
 add_subdirectory(robot_urdf)
 add_subdirectory(robot_chain)
@@ -24,4 +25,4 @@ add_subdirectory(robot_chain)
 # Everything the host loads, for tests that run the CLI.
 add_custom_target(protoplan_plugins_all DEPENDS importer_assimp importer_procedural importer_urdf importer_moveit_scene importer_sdf_world
                   collision_fcl collision_overlap25d dynamics_rigid dynamics_articulated dynamics_mass_spring constraints_standard solver_gauss_seidel sampler_waypoints sampler_prm
-                  sampler_raster sampler_medial_axis sampler_prm_contact robot_mesh robot_urdf robot_chain)
+                  sampler_raster sampler_medial_axis sampler_prm_contact sampler_ompl robot_mesh robot_urdf robot_chain)

@@ -23,7 +23,8 @@ add_library(protoplan_sdk SHARED
   src/util/mesh_query.cpp
   src/util/pose_params.cpp
   src/util/appearance.cpp
-  src/util/graph.cpp)
+  src/util/graph.cpp
+  src/util/robot_kinematics.cpp)
 add_library(protoplan::sdk ALIAS protoplan_sdk)
 set_target_properties(protoplan_sdk PROPERTIES
   OUTPUT_NAME protoplan_sdk

@@ -91,7 +91,8 @@ protoplan_plugin_test(dynamics_mass_spring SOURCES ${_p}/dynamics_mass_spring/te
 # The constraints run in sim_harness.h's loop: rigid dynamics, the solver, an FCL world.
 protoplan_plugin_test(constraints_standard SOURCES ${_p}/constraints_standard/test_constraints.cpp
   ${_p}/constraints_standard/test_point_constraints.cpp ${_p}/constraints_standard/test_soft_constraints.cpp
-  ${_p}/constraints_standard/test_conformance.cpp LIBRARIES collision_fcl_core dynamics_rigid_core solver_gauss_seidel_core)
+  ${_p}/constraints_standard/test_conformance.cpp ${_p}/constraints_standard/test_joint_path_following.cpp
+  LIBRARIES collision_fcl_core dynamics_rigid_core solver_gauss_seidel_core)
 protoplan_plugin_test(solver_gauss_seidel SOURCES ${_p}/solver_gauss_seidel/test_solver.cpp
   ${_p}/solver_gauss_seidel/test_conformance.cpp)
 
@@ -103,6 +104,9 @@ protoplan_plugin_test(sampler_medial_axis SOURCES ${_p}/sampler_medial_axis/test
   ${_p}/sampler_medial_axis/test_conformance.cpp LIBRARIES importer_assimp_core)
 protoplan_plugin_test(sampler_prm_contact SOURCES ${_p}/sampler_prm_contact/test_sampler_prm_contact.cpp
   ${_p}/sampler_prm_contact/test_conformance.cpp)
+# OMPL's planners through the run's collision world: an FCL world over hand-built arms.
+protoplan_plugin_test(sampler_ompl SOURCES ${_p}/sampler_ompl/test_ompl_sampler.cpp
+  LIBRARIES collision_fcl_core)
 
 protoplan_plugin_test(robot_mesh SOURCES ${_p}/robot_mesh/test_conformance.cpp)
 # The urdf builder imports its description through the urdf importer.
@@ -122,7 +126,9 @@ add_executable(test_app
   app/test_route_quality.cpp
   app/test_truth.cpp
   app/test_screw.cpp
-  app/test_soup_contacts.cpp)
+  app/test_soup_contacts.cpp
+  app/test_arm.cpp
+  app/test_mbm.cpp)
 target_compile_definitions(test_app PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_app PRIVATE protoplan_host dynamics_articulated_core constraints_standard_core protoplan_sdk_testing GTest::gtest)
 target_sources(test_app PRIVATE app/qt_main.cpp)

@@ -161,7 +161,13 @@ void Engine::record(double residual) {
     s.residual = residual;
     for (const auto& c : state_.contacts) s.contacts.push_back(c.point);
     s.poses = state_.poses();
-    for (int k : movableJoints_) s.joints.push_back(model_.jointPosition(model_.joints[k], s.poses));
+    for (std::size_t i = 0; i < movableJoints_.size(); ++i) {
+        const auto [r, entry] = jointCoordinate_[i];
+        const sdk::Joint& j = model_.joints[std::size_t(movableJoints_[i])];
+        s.joints.push_back(r >= 0 && state_.robots[std::size_t(r)].q.size() == model_.robots[std::size_t(r)].joints.size()
+                               ? j.initialPosition + state_.robots[std::size_t(r)].q[std::size_t(entry)]
+                               : model_.jointPosition(j, s.poses));
+    }
     for (const auto& d : deformed_) {
         const auto& points = state_.robots[d.robot].points;
         s.vertices.emplace_back(points.begin(), points.begin() + std::ptrdiff_t(d.vertices));
@@ -218,10 +224,21 @@ void Engine::begin() {
     for (const auto& b : model_.bodies) result_.trajectory.bodies.push_back(b.name);
     for (const auto& d : deformed_) result_.trajectory.deformable.push_back(model_.bodies[d.body].name);
     movableJoints_.clear();
+    jointCoordinate_.clear();
     for (std::size_t k = 0; k < model_.joints.size(); ++k)
         if (model_.joints[k].type == sdk::JointType::Revolute || model_.joints[k].type == sdk::JointType::Continuous ||
             model_.joints[k].type == sdk::JointType::Prismatic) {
             movableJoints_.push_back(int(k));
+            // A joint whose limits reach past +-pi is recorded from its robot's joint coordinates
+            // when its dynamics keeps them (unwrapped): the poses tell its angle only modulo a turn.
+            jointCoordinate_.emplace_back(-1, -1);
+            const auto& j = model_.joints[k];
+            const int r = j.child >= 0 ? model_.bodies[std::size_t(j.child)].robot : -1;
+            if (r >= 0 && model_.robots[std::size_t(r)].properties.reducedCoordinates && j.type == sdk::JointType::Revolute && j.limited &&
+                (j.lower < -M_PI || j.upper > M_PI)) {
+                const auto& rj = model_.robots[std::size_t(r)].joints;
+                jointCoordinate_.back() = {r, int(std::find(rj.begin(), rj.end(), int(k)) - rj.begin())};
+            }
             result_.trajectory.joints.push_back(model_.joints[k].name);
         }
     for (const char* p : {"forces", "dynamics", "constraints", "collision", "metrics", "record"}) result_.phaseSeconds[p] = 0;

@@ -90,6 +90,7 @@ private:
     std::vector<sdk::Pose> poses_;  ///< scratch
     std::unique_ptr<sdk::PointSystem> points_;
     std::vector<int> movableJoints_;  ///< revolute, continuous and prismatic: recorded per state
+    std::vector<std::pair<int, int>> jointCoordinate_;  ///< per movable joint: (robot, Robot::joints entry) recorded from q, or (-1, -1)
     struct Deformed {
         int robot = -1, body = -1;
         std::size_t vertices = 0;  ///< of the body's mesh: the first points

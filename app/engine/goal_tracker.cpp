@@ -31,6 +31,14 @@ void GoalTracker::reset() {
     failingRobot_ = -1;
 }
 
+double GoalTracker::jointDistance(int r, const std::vector<double>& q, const std::vector<double>& target) const {
+    double worst = 0;
+    const auto& robot = model_.robots[std::size_t(r)];
+    for (std::size_t k = 0; k < robot.joints.size() && k < target.size(); ++k)
+        worst = std::max(worst, jointError(model_.joints[std::size_t(robot.joints[k])], q[k], target[k]));
+    return worst;
+}
+
 void GoalTracker::newPath(int r, std::int64_t step) {
     records_[std::size_t(r)].best = std::numeric_limits<double>::infinity();
     records_[std::size_t(r)].bestStep = step;
@@ -71,9 +79,11 @@ std::vector<RobotOutcome> GoalTracker::outcomes(const sdk::RunState& state) cons
             o.holdErrorMean = t.holdErrorSum / double(t.holdSamples);
         }
         if (!robot.goal.configuration.empty()) {
-            const auto poses = state.poses();
-            for (const auto& [k, q] : robot.goal.configuration)
-                o.finalJointError = std::max(o.finalJointError, jointError(model_.joints[k], model_.jointPosition(model_.joints[k], poses), q));
+            const std::vector<double> now = kinematics_[r].configuration(state);
+            for (const auto& [k, q] : robot.goal.configuration) {
+                const auto at = std::find(robot.joints.begin(), robot.joints.end(), k);
+                o.finalJointError = std::max(o.finalJointError, jointError(model_.joints[k], now[std::size_t(at - robot.joints.begin())], q));
+            }
         }
         out.push_back(o);
     }
@@ -91,8 +101,14 @@ bool GoalTracker::withinGoal(const sdk::RunState& state, const std::vector<sdk::
     const auto& robot = model_.robots[r];
     const auto& g = robot.goal;
     if (!g.configuration.empty()) {
-        for (const auto& [k, q] : g.configuration)
-            if (jointError(model_.joints[k], model_.jointPosition(model_.joints[k], poses), q) > g.jointTolerance) return false;
+        // The joints' own coordinates: a robot in reduced coordinates keeps them unwrapped (limits
+        // wider than a turn); others are read from the poses.
+        const std::vector<double> now = kinematics_[std::size_t(r)].configuration(state);
+        (void)poses;
+        for (const auto& [k, q] : g.configuration) {
+            const auto at = std::find(robot.joints.begin(), robot.joints.end(), k);
+            if (jointError(model_.joints[k], now[std::size_t(at - robot.joints.begin())], q) > g.jointTolerance) return false;
+        }
         return true;
     }
     const sdk::Pose& goal = state.robots[r].goal;
@@ -120,7 +136,12 @@ void GoalTracker::update(sdk::RunState& state, const sdk::RunState& previous, co
         }
         const int last = int(rs.guide.milestones.size()) - 1;
         const bool oriented = rs.guide.orientations.size() == rs.guide.milestones.size() && !rs.guide.orientations.empty();
+        // A path in joint space: its milestones are configurations, passed within
+        // milestone_joint_tolerance of every joint.
+        const bool joints = rs.guide.configurations.size() == rs.guide.milestones.size() && !rs.guide.configurations.empty();
+        const std::vector<double> q = joints ? kinematics_[r].configuration(state) : std::vector<double>{};
         auto at = [&](int k) {
+            if (joints) return jointDistance(int(r), q, rs.guide.configurations[std::size_t(k)]) < sim.milestoneJointTolerance;
             return (pose.position - rs.guide.milestones[std::size_t(k)]).norm() < sim.milestoneTolerance &&
                    (!oriented || sdk::angleBetween(pose.orientation, rs.guide.orientations[std::size_t(k)]) < sim.milestoneAngleTolerance);
         };
@@ -173,7 +194,8 @@ void GoalTracker::update(sdk::RunState& state, const sdk::RunState& previous, co
         auto& t = records_[r];
         // Progress towards the target; on a path of poses its angle counts as the arc it turns
         // the reference body's farthest point through.
-        double d = (pose.position - rs.target).norm();
+        // On a joint-space path the progress is the largest joint error to the milestone (rad or m).
+        double d = joints ? jointDistance(int(r), q, rs.guide.configurations[std::size_t(rs.milestone)]) : (pose.position - rs.target).norm();
         if (oriented)
             d += model_.bodies[std::size_t(robot.referenceBody)].boundingRadius *
                  sdk::angleBetween(pose.orientation, rs.guide.orientations[std::size_t(rs.milestone)]);
@@ -183,11 +205,11 @@ void GoalTracker::update(sdk::RunState& state, const sdk::RunState& previous, co
         }
         if (!rs.reached && failure.empty() && state.step - t.bestStep >= sim.stuckSteps) {
             std::ostringstream os;
+            const char* unit = joints ? " rad (largest joint error)" : " m";
             os << "stuck: robot \"" << robot.name << "\" made no progress (> " << sim.stuckProgress
-               << " m) towards milestone " << rs.milestone + 1 << " of " << last + 1 << " for "
-               << sim.stuckSteps << " steps (" << double(sim.stuckSteps) * sim.timeStep << " s simulated), at "
-               << vec(pose.position) << ", " << d
-               << " m from it; ";
+               << (joints ? " rad" : " m") << ") towards milestone " << rs.milestone + 1 << " of " << last + 1 << (joints ? " (a configuration)" : "")
+               << " for " << sim.stuckSteps << " steps (" << double(sim.stuckSteps) * sim.timeStep << " s simulated), at "
+               << vec(pose.position) << ", " << d << unit << " from it; ";
             if (t.lastContactBody >= 0)
                 os << "last in contact with \"" << model_.bodies[t.lastContactBody].name << "\" at step "
                    << t.lastContactStep;

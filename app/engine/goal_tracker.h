@@ -10,6 +10,7 @@
 
 #include "protoplan/run_state.h"
 #include "protoplan/scene_model.h"
+#include "protoplan/util/robot_kinematics.h"
 
 #include <cstdint>
 #include <string>
@@ -19,7 +20,9 @@ namespace protoplan::app {
 
 class GoalTracker {
 public:
-    explicit GoalTracker(const sdk::SceneModel& model) : model_(model) {}
+    explicit GoalTracker(const sdk::SceneModel& model) : model_(model) {
+        for (std::size_t r = 0; r < model.robots.size(); ++r) kinematics_.emplace_back(model, int(r));
+    }
 
     /// Forgets everything: one fresh record per robot.
     void reset();
@@ -46,7 +49,12 @@ private:
     /// Whether robot r's reference frame (or joints) meets its goal now.
     bool withinGoal(const sdk::RunState& state, const std::vector<sdk::Pose>& poses, int r, const sdk::Pose& reference) const;
 
+    /// The largest error of robot r's joints at `q` from `target` (configurations, one per
+    /// Robot::joints entry), rad or m: joint-space milestones and goals are judged by it.
+    double jointDistance(int r, const std::vector<double>& q, const std::vector<double>& target) const;
+
     const sdk::SceneModel& model_;
+    std::vector<sdk::RobotKinematics> kinematics_;  ///< per robot (reset())
     struct Record {
         double best = 0;
         std::int64_t bestStep = 0;

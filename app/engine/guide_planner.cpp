@@ -2,14 +2,16 @@
 
 #include "protoplan/plan_figures.h"
 #include "protoplan/termination.h"
+#include "protoplan/util/robot_kinematics.h"
 
 #include <chrono>
 
 namespace protoplan::app {
 
-sdk::SamplerResult GuidePlanner::plan(sdk::RunState& state, int r, const sdk::Pose& from) const {
+sdk::SamplerResult GuidePlanner::plan(sdk::RunState& state, int r, const sdk::Pose& from, std::vector<double> joints) const {
     const sdk::FlagOrDeadline termination(stop_);
-    sdk::SamplerQuery q{model_, r, from, world_, state.rng, termination};
+    if (joints.empty() && !model_.robots[std::size_t(r)].joints.empty()) joints = sdk::RobotKinematics(model_, r).configuration(state);
+    sdk::SamplerQuery q{model_, r, from, world_, state.rng, termination, std::move(joints)};
     return sampler_.plan(q);
 }
 
@@ -52,7 +54,11 @@ bool GuidePlanner::backtrack(sdk::RunState& state, GoalTracker& goals, int faili
         // The last valid milestone: the one passed last, or where the robot started.
         const sdk::Pose now = robot.reference(state.bodies[robot.referenceBody].pose);
         const sdk::Vec3 back = rs.milestone > 0 ? rs.guide.milestones[rs.milestone - 1] : robot.reference(robot.start).position;
-        const sdk::SamplerResult sr = plan(state, int(r), sdk::Pose{back, now.orientation});
+        // On a joint-space path, the last milestone passed is a configuration: plan from there.
+        const bool joints = rs.guide.jointSpace();
+        std::vector<double> from;
+        if (joints) from = rs.milestone > 0 ? rs.guide.configurations[std::size_t(rs.milestone - 1)] : sdk::RobotKinematics(model_, int(r)).initial();
+        const sdk::SamplerResult sr = plan(state, int(r), sdk::Pose{back, now.orientation}, from);
         if (sr.status != sdk::SamplerStatus::Found || sr.path.milestones.empty()) {
             why += "; backtracking found no new path from (" + std::to_string(back.x()) + ", " + std::to_string(back.y()) +
                    ", " + std::to_string(back.z()) + "): " + (sr.message.empty() ? "no reason given" : sr.message);
@@ -60,7 +66,12 @@ bool GuidePlanner::backtrack(sdk::RunState& state, GoalTracker& goals, int faili
         }
         sdk::GuidingPath path;
         path.milestones.push_back(back);
-        if (sr.path.oriented()) {
+        if (joints && sr.path.jointSpace()) {
+            // A joint-space path keeps every configuration, from the one backed up to.
+            path.configurations.push_back(from);
+            path.milestones.insert(path.milestones.end(), sr.path.milestones.begin(), sr.path.milestones.end());
+            path.configurations.insert(path.configurations.end(), sr.path.configurations.begin(), sr.path.configurations.end());
+        } else if (sr.path.oriented()) {
             // A path of poses keeps every milestone: its orientations matter as much as its positions.
             path.orientations.push_back(now.orientation);
             path.milestones.insert(path.milestones.end(), sr.path.milestones.begin(), sr.path.milestones.end());

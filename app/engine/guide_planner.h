@@ -23,9 +23,10 @@ public:
     GuidePlanner(const sdk::SceneModel& model, sdk::Sampler& sampler, sdk::CollisionWorld& world, const std::atomic<bool>* stop)
         : model_(model), sampler_(sampler), world_(world), stop_(stop) {}
 
-    /// One query: a path for robot `r`'s reference frame from `from` to its goal, with the run's
-    /// RNG; stops early when the stop flag is raised.
-    sdk::SamplerResult plan(sdk::RunState& state, int r, const sdk::Pose& from) const;
+    /// One query: a path for robot `r`'s reference frame from `from` (its joints at `joints`:
+    /// empty, their positions in `state`) to its goal, with the run's RNG; stops early when the
+    /// stop flag is raised.
+    sdk::SamplerResult plan(sdk::RunState& state, int r, const sdk::Pose& from, std::vector<double> joints = {}) const;
     /// Every robot's first path, into state.robots[r] (its goal pose, guide, milestone 0, target;
     /// an end-of-path goal moves to the path's end), each plan's time and figures into `plans`.
     /// Returns why the run must fail at once (a robot without a path), or "" when all have one.

@@ -1,6 +1,7 @@
 #include "engine/start_check.h"
 
 #include "protoplan/mesh.h"
+#include "protoplan/util/robot_kinematics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -80,7 +81,12 @@ bool checkStart(const sdk::SceneModel& model, sdk::CollisionWorld& world, const 
         std::size_t n = 0;
         const sdk::Contact c = deepest(world, pairs, n);
         std::ostringstream why;
-        why << "robot \"" << model.robots[r].name << "\" starts in collision with \"" << model.bodies[other].name << "\"" << which
+        if (model.bodies[std::size_t(other)].robot == r)
+            why << "robot \"" << model.robots[r].name << "\" starts in self-collision: its link \"" << model.bodies[other].name
+                << "\" with its own";
+        else
+            why << "robot \"" << model.robots[r].name << "\" starts in collision with \"" << model.bodies[other].name << "\"";
+        why << which
             << ": " << n << " contact" << (n == 1 ? "" : "s") << ", the deepest " << mm(c.depth) << " at (" << c.point.x() << ", "
             << c.point.y() << ", " << c.point.z() << ")";
         for (int b : bodies)
@@ -103,7 +109,43 @@ bool checkGoals(const sdk::SceneModel& model, sdk::CollisionWorld& world, const 
     for (std::size_t r = 0; r < model.robots.size(); ++r) {
         const auto& robot = model.robots[r];
         const std::string gptr = "/scene/robots/" + std::to_string(r) + "/goal";
-        if (robot.goal.endOfPath || !robot.goal.configuration.empty() || robot.goal.attachedTo >= 0) continue;
+        if (!robot.goal.configuration.empty()) {
+            // A joint goal: the robot placed in that configuration must be free of its obstacles
+            // and of itself, or no run can end there.
+            const sdk::RobotKinematics kin(model, int(r));
+            std::vector<double> q = kin.initial();
+            for (const auto& [joint, x] : robot.goal.configuration)
+                for (std::size_t k = 0; k < robot.joints.size(); ++k)
+                    if (robot.joints[k] == joint) q[k] = x;
+            kin.applyMimics(q);
+            kin.poses(q, poses);
+            world.update(poses);
+            std::vector<sdk::BodyPair> pairs;
+            for (const auto& p : model.collisionPairs)
+                if ((model.bodies[std::size_t(p.first)].robot == int(r) || model.bodies[std::size_t(p.second)].robot == int(r)) &&
+                    std::find(model.initialContactPairs.begin(), model.initialContactPairs.end(), p) == model.initialContactPairs.end())
+                    pairs.push_back(p);
+            sdk::CollisionRequest req;
+            req.pairs = pairs;
+            req.computeContacts = false;
+            sdk::CollisionResult res;
+            if (!pairs.empty()) world.collide(req, res);
+            if (res.colliding()) {
+                std::size_t n = 0;
+                const sdk::Contact c = deepest(world, res.collidingPairs, n);
+                std::string which;
+                for (std::size_t i = 0; i < res.collidingPairs.size() && i < 4; ++i)
+                    which += std::string(i ? ", \"" : "\"") + model.bodies[std::size_t(res.collidingPairs[i].first)].name + "\" with \"" +
+                             model.bodies[std::size_t(res.collidingPairs[i].second)].name + "\"";
+                if (res.collidingPairs.size() > 4) which += " and " + std::to_string(res.collidingPairs.size() - 4) + " more pairs";
+                diag.error(gptr, "the goal configuration of robot \"" + robot.name + "\" is in collision (" + which + "; " +
+                                     std::to_string(n) + " contacts, the deepest " + mm(c.depth) +
+                                     "): no run can end there; choose another configuration (or allow the pair: scene.allow_contact)");
+            }
+            poses = state.poses();
+            continue;
+        }
+        if (robot.goal.endOfPath || robot.goal.attachedTo >= 0) continue;
         // A rigid part's goal pose: the body placed there must not be in collision.
         if (robot.bodies.size() == 1 && robot.joints.empty() && !robot.properties.deformable) {
             const int b = robot.bodies.front();

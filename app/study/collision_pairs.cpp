@@ -63,7 +63,9 @@ void assemblePairs(StudyCompilation& c) {
     auto ofChain = [&](const sdk::Joint& j) {
         return j.child >= 0 && m.bodies[j.child].robot >= 0 && m.robots[m.bodies[j.child].robot].properties.reducedCoordinates;
     };
-    const bool anyLimited = std::any_of(m.joints.begin(), m.joints.end(), [&](const sdk::Joint& j) { return j.limited && !ofChain(j); });
+    // ("joint_limits" also holds mimic joints to their sources.)
+    const bool anyLimited =
+        std::any_of(m.joints.begin(), m.joints.end(), [&](const sdk::Joint& j) { return (j.limited || j.mimic >= 0) && !ofChain(j); });
     addImplicitConstraint(c, "joints", std::any_of(m.joints.begin(), m.joints.end(), [&](const sdk::Joint& j) { return !ofChain(j); }), "joints");
     addImplicitConstraint(c, "joint_limits", anyLimited, "limited joints");
     // Robot types the chosen dynamics cannot simulate.
@@ -71,9 +73,19 @@ void assemblePairs(StudyCompilation& c) {
         const auto types = d->robotTypes();
         for (std::size_t i = 0; i < m.robots.size(); ++i)
             if (std::find(types.begin(), types.end(), m.robots[i].type) == types.end())
+            {
+                // Which providers would: the fix, as far as the registry knows it.
+                std::vector<std::string> by;
+                for (const ProviderEntry* e : c.registry.all(sdk::ProviderKind::Dynamics))
+                    if (const auto* p = dynamic_cast<const sdk::DynamicsProvider*>(e->provider)) {
+                        const auto t = p->robotTypes();
+                        if (std::find(t.begin(), t.end(), m.robots[i].type) != t.end()) by.push_back(e->name);
+                    }
                 c.diag.error(childPointer(c.robotPointers[i], "type"),
-                            "dynamics \"" + m.dynamics.name + "\" does not simulate robots of type \"" +
-                                m.robots[i].type + "\"; it simulates: " + sdk::joinNames(types));
+                             "dynamics \"" + m.dynamics.name + "\" does not simulate robots of type \"" + m.robots[i].type +
+                                 "\"; it simulates: " + sdk::joinNames(types) +
+                                 (by.empty() ? std::string() : "; robots of type \"" + m.robots[i].type + "\" are simulated by: " + sdk::joinNames(by)));
+            }
     }
 }
 

@@ -49,6 +49,9 @@ void readSimulation(StudyCompilation& c, const nlohmann::json& j) {
         param("milestone_tolerance", ParamType::Double, "distance at which a waypoint counts as passed").withDefault(2e-3).above(0).inUnit("m"),
         param("milestone_angle_tolerance_deg", ParamType::Double, "on a guiding path of poses (a screw): the angle within which a "
                                                                   "milestone's orientation counts as reached").withDefault(3.0).above(0).range(0, 180).inUnit("deg"),
+        param("milestone_joint_tolerance", ParamType::Double, "on a guiding path in joint space (sampler \"ompl\"): the largest "
+                                                              "joint error within which a milestone's configuration counts as passed")
+            .withDefault(0.05).above(0).inUnit("rad or m"),
         param("record_every", ParamType::Int, "steps between recorded states").withDefault(1).range(1, 1e9),
         param("max_backtracks", ParamType::Int, "failures answered by backing up to the last valid milestone and planning "
                                                 "a new path from there (SPEC 4)").withDefault(0).range(0, 1000)};
@@ -68,6 +71,7 @@ void readSimulation(StudyCompilation& c, const nlohmann::json& j) {
     s.stuckProgress = v.getDouble("stuck_progress");
     s.milestoneTolerance = v.getDouble("milestone_tolerance");
     s.milestoneAngleTolerance = v.getDouble("milestone_angle_tolerance_deg") * M_PI / 180;
+    s.milestoneJointTolerance = v.getDouble("milestone_joint_tolerance");
     s.recordEvery = v.getInt("record_every");
     c.engine.maxBacktracks = int(v.getInt("max_backtracks"));
 }

@@ -57,13 +57,28 @@ struct ChainInterpolation {
             if (!r.properties.reducedCoordinates || r.bodies.empty()) continue;
             if (r.joints.size() != r.bodies.size()) continue;  // a free base (or no chain of ours): links move rigidly
             Chain c;
-            for (std::size_t k = 0; k < r.joints.size(); ++k) {
-                const auto& name = model.joints[r.joints[k]].name;
-                const auto it = std::find(t.joints.begin(), t.joints.end(), name);
-                if (it == t.joints.end()) break;
+            // Parents first (an arm's URDF need not list its joints so); a fixed joint (an arm's
+            // base) has no column and holds its child where its parent puts it.
+            std::vector<std::size_t> order;
+            std::vector<char> placed(r.joints.size(), 0);
+            for (bool progress = true; progress;) {
+                progress = false;
+                for (std::size_t k = 0; k < r.joints.size(); ++k) {
+                    if (placed[k]) continue;
+                    const int parent = model.joints[r.joints[k]].parent;
+                    bool ready = parent < 0 || model.bodies[parent].robot != model.bodies[model.joints[r.joints[k]].child].robot;
+                    for (std::size_t i = 0; i < order.size() && !ready; ++i) ready = model.joints[r.joints[order[i]]].child == parent;
+                    if (!ready) continue;
+                    placed[k] = 1, progress = true;
+                    order.push_back(k);
+                }
+            }
+            for (std::size_t k : order) {
                 const sdk::Joint& j = model.joints[r.joints[k]];
+                const auto it = std::find(t.joints.begin(), t.joints.end(), j.name);
+                if (it == t.joints.end() && j.type != sdk::JointType::Fixed) break;
                 const sdk::Pose parentStart = j.parent >= 0 ? model.bodies[j.parent].initialPose : sdk::Pose{};
-                c.links.push_back({r.bodies[k], r.joints[k], int(it - t.joints.begin()),
+                c.links.push_back({j.child, r.joints[k], it == t.joints.end() ? -1 : int(it - t.joints.begin()),
                                    (parentStart * j.origin).inverse() * model.bodies[j.child].initialPose});
             }
             if (c.links.size() == r.joints.size()) chains.push_back(std::move(c));
@@ -76,9 +91,10 @@ struct ChainInterpolation {
             const auto& links = chain.links;
             for (std::size_t i = 0; i < links.size(); ++i) {
                 const sdk::Joint& j = model.joints[links[i].joint];
-                double d = b.joints[links[i].column] - a.joints[links[i].column];
+                const int col = links[i].column;
+                double d = col >= 0 ? b.joints[col] - a.joints[col] : 0.0;
                 if (j.type == sdk::JointType::Continuous) d = std::remainder(d, 2 * M_PI);
-                const double q = a.joints[links[i].column] + u * d - j.initialPosition;
+                const double q = col >= 0 ? a.joints[col] + u * d - j.initialPosition : 0.0;
                 const sdk::Pose base = j.parent >= 0 ? poses[j.parent] : sdk::Pose{};  // links come parents first
                 const sdk::Vec3 axis = j.axis.normalized();
                 const sdk::Pose motion = j.type == sdk::JointType::Prismatic

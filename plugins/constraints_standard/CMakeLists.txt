@@ -8,6 +8,7 @@ protoplan_add_plugin(constraints_standard
           path_following.h path_following.cpp
           pose_following.h pose_following.cpp
           joint_attraction.h joint_attraction.cpp
+          joint_path_following.h joint_path_following.cpp
           joint_limits.h joint_limits.cpp
           aim.h aim.cpp
           torsion_springs.h torsion_springs.cpp
@@ -17,7 +18,7 @@ protoplan_add_plugin(constraints_standard
             constraint:point_planar_angle constraint:joints constraint:surface_repulsion
             constraint:path_following constraint:joint_attraction
             constraint:joint_limits constraint:aim constraint:torsion_springs
-            constraint:cable_guidance constraint:pose_following
+            constraint:cable_guidance constraint:pose_following constraint:joint_path_following
   PROVIDER_CLASSES protoplan::plugins::constraints_standard::GoalAttractionProvider
                    protoplan::plugins::constraints_standard::NonPenetrationProvider
                    protoplan::plugins::constraints_standard::PointDistanceProvider
@@ -31,6 +32,7 @@ protoplan_add_plugin(constraints_standard
                    protoplan::plugins::constraints_standard::TorsionSpringsProvider
                    protoplan::plugins::constraints_standard::CableGuidanceProvider
                    protoplan::plugins::constraints_standard::PoseFollowingProvider
+                   protoplan::plugins::constraints_standard::JointPathFollowingProvider
   PROVIDER_HEADERS goal_attraction.h non_penetration.h point_constraints.h surface_repulsion.h
                    path_following.h joint_attraction.h joint_limits.h aim.h torsion_springs.h
-                   cable_guidance.h pose_following.h)
+                   cable_guidance.h pose_following.h joint_path_following.h)

@@ -7,9 +7,16 @@
 // the step, as the point system's read-back gives. Working on poses rather than on points of
 // the point system matters: mid-relaxation the points are strained, and a limit judged on them
 // acts early and holds the link short of it.
+//
+// A revolute joint whose limits span a turn or more (an IRB5400's or KUKA's wrist, +-300 deg)
+// is judged on its angle unwrapped over the run (the last step's plus the wrapped change, a
+// turn per step being far more than any arm makes), since the poses tell it only modulo a turn.
+// Mimic joints (a URDF's <mimic>) are held at their source's position times the multiplier
+// plus the offset the same way: the mimic's child turns (slides) onto it.
 
 #include "protoplan/constraint.h"
 
+#include <map>
 #include <vector>
 
 namespace protoplan::plugins::constraints_standard {
@@ -25,8 +32,25 @@ public:
     void project(sdk::ConstraintContext& ctx) override;
 
 private:
+    /// The signed excess of limited joint i (index into limited_) and of mimic m at ctx.state.
+    double limitError(std::size_t i, sdk::ConstraintContext& ctx);
+    double mimicError(std::size_t m, sdk::ConstraintContext& ctx);
+    /// Joint k's angle at ctx.state, unwrapped from the previous state's (wide joints).
+    double unwrapped(int k, sdk::ConstraintContext& ctx);
+    /// Turns the joint's child (or slides it) by `amount` about (along) its axis.
+    void move(const sdk::Joint& j, double amount, sdk::ConstraintContext& ctx);
+
     const sdk::SceneModel& model_;
     std::vector<int> limited_;  ///< indices into model.joints
+    std::vector<char> wide_;    ///< per limited_: limits a turn or more apart (judged unwrapped)
+    struct Mimic {
+        int joint, source;  ///< model.joints
+        double ratio, offset;
+    };
+    std::vector<Mimic> mimics_;
+    /// Unwrapped angles of the wide and mimic-source revolute joints by state time (a
+    /// backtracked run looks its earlier states up).
+    std::map<double, std::map<int, double>> history_;
     std::vector<sdk::Pose> poses_;
 };
 

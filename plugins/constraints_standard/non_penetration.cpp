@@ -8,10 +8,28 @@
 
 namespace protoplan::plugins::constraints_standard {
 NonPenetration::NonPenetration(const sdk::SceneModel& model, const NonPenetrationOptions& options)
-    : model_(model), options_(options), pairs_(model.collisionPairs) {
+    : model_(model), options_(options) {
+    for (const auto& r : model.robots) anyReduced_ = anyReduced_ || (r.properties.reducedCoordinates && r.type == "arm");
     dynamic_.resize(model.bodies.size());
     for (std::size_t i = 0; i < model.bodies.size(); ++i)
         dynamic_[i] = model.bodies[i].role == sdk::BodyRole::Robot;
+}
+
+const std::vector<sdk::BodyPair>& NonPenetration::pairs() const {
+    if (!anyReduced_) return model_.collisionPairs;
+    if (!pairsBuilt_) {
+        // An arm in reduced coordinates (dynamics "articulated") has its contacts resolved by its
+        // dynamics on the hybrid body: moving one of its links on its own here would tear its
+        // joints. Its pairs are left to it. (Chains keep theirs here, as before arms.)
+        auto reduced = [&](int b) {
+            const int r = model_.bodies[std::size_t(b)].robot;
+            return r >= 0 && model_.robots[std::size_t(r)].properties.reducedCoordinates && model_.robots[std::size_t(r)].type == "arm";
+        };
+        for (const auto& p : model_.collisionPairs)
+            if (!reduced(p.first) && !reduced(p.second)) pairs_.push_back(p);
+        pairsBuilt_ = true;
+    }
+    return pairs_;
 }
 
 double NonPenetration::substepMotion() const {
@@ -19,7 +37,7 @@ double NonPenetration::substepMotion() const {
     maxStep_ = options_.maxSubstepMotion;
     if (maxStep_ <= 0) {
         double feature = std::numeric_limits<double>::infinity();
-        for (const auto& [a, b] : pairs_)
+        for (const auto& [a, b] : pairs())
             feature = std::min({feature, model_.bodies[a].featureSize, model_.bodies[b].featureSize});
         maxStep_ = std::isfinite(feature) && feature > 0 ? options_.motionFraction * feature : 1e-3;
     }
@@ -28,14 +46,14 @@ double NonPenetration::substepMotion() const {
 
 std::string NonPenetration::describe() const {
     std::ostringstream os;
-    os << "non_penetration(" << pairs_.size() << " pairs, substep " << substepMotion() << " m)";
+    os << "non_penetration(" << pairs().size() << " pairs, substep " << substepMotion() << " m)";
     return os.str();
 }
 
 const std::vector<sdk::BodyPair>& NonPenetration::activePairs(const sdk::ConstraintContext& ctx) {
-    if (ctx.state.suspendedPairs.empty()) return pairs_;
+    if (ctx.state.suspendedPairs.empty()) return pairs();
     active_.clear();
-    for (const auto& p : pairs_)
+    for (const auto& p : pairs())
         if (std::find(ctx.state.suspendedPairs.begin(), ctx.state.suspendedPairs.end(), p) == ctx.state.suspendedPairs.end())
             active_.push_back(p);
     return active_;

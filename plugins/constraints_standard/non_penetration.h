@@ -46,7 +46,12 @@ private:
     const sdk::SceneModel& model_;
     NonPenetrationOptions options_;
     mutable double maxStep_ = 0;  ///< computed on first use
-    const std::vector<sdk::BodyPair>& pairs_;  ///< the model's collision pairs
+    /// The model's collision pairs, but those of arms in reduced coordinates (type "arm"; built on
+    /// first use, when the model's pairs are final).
+    const std::vector<sdk::BodyPair>& pairs() const;
+    bool anyReduced_ = false;                   ///< some arm keeps its own contacts
+    mutable bool pairsBuilt_ = false;
+    mutable std::vector<sdk::BodyPair> pairs_;  ///< pairs() when anyReduced_
     std::vector<sdk::BodyPair> active_;
     std::vector<bool> dynamic_;
     std::int64_t projectedStep_ = -1;  ///< previous.step of the last project() call

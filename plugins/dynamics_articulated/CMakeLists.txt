@@ -4,7 +4,7 @@
 # (dynamics_articulated_core) directly.
 protoplan_add_plugin(dynamics_articulated
   SOURCES chain_model.h chain_model.cpp dense_reference.h dense_reference.cpp dca.h dca.cpp dca_metrics.cpp
-          adaptive.h adaptive.cpp chain_dynamics.h chain_dynamics.cpp
+          adaptive.h adaptive.cpp chain_dynamics.h chain_dynamics.cpp arm_contacts.cpp
   PROVIDERS dynamics:articulated
   PROVIDER_CLASSES protoplan::plugins::dynamics_articulated::ChainDynamicsProvider
   PROVIDER_HEADERS chain_dynamics.h

@@ -35,6 +35,11 @@ std::vector<ChainRobot> ChainDynamics::buildChains(const sdk::SceneModel& model,
     std::vector<ChainRobot> out;
     for (std::size_t r = 0; r < model.robots.size(); ++r) {
         const auto& robot = model.robots[r];
+        if (robot.type == "arm") {  // a URDF arm (arm_contacts.cpp)
+            ChainRobot c;
+            if (buildArm(model, r, c, diag)) out.push_back(std::move(c));
+            continue;
+        }
         if (robot.type != "chain") continue;
         const std::string who = "robot \"" + robot.name + "\": ";
         ChainRobot c;
@@ -136,6 +141,7 @@ ChainDynamics::ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOp
         c.adaptive = std::make_unique<AdaptiveDynamics>(c.model);
         const int n = c.model.dof();
         c.q.setZero(n), c.qd.setZero(n), c.qdd.setZero(n), c.dqd.setZero(n), c.tau.setZero(n);
+        if (c.q0.size() != n) c.q0.setZero(n);  // a chain's joints start at 0; an arm's were set by buildArm
         const int nl = c.links();  // n + 1 bodies of the DCA either way (the world or the head first)
         c.fext.assign(n + 1, spatial::Vec6::Zero());
         c.impulses.assign(n + 1, spatial::Vec6::Zero());
@@ -150,7 +156,7 @@ ChainDynamics::ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOp
         std::set<int> links(c.bodies.begin(), c.bodies.end());
         std::vector<int> linkOf(model.bodies.size(), -1);
         for (int i = 0; i < nl; ++i) linkOf[c.bodies[i]] = i;
-        for (const auto& [a, b] : model.collisionPairs) {
+        for (const auto& [a, b] : c.arm ? std::vector<std::pair<int, int>>{} : model.collisionPairs) {  // an arm has its partners
             const bool la = links.count(a) > 0, lb = links.count(b) > 0;
             if (la == lb) continue;  // self-collision of chains is not handled (see the README)
             const int link = la ? linkOf[a] : linkOf[b];
@@ -175,7 +181,7 @@ ChainDynamics::ChainDynamics(const sdk::SceneModel& model, const ChainDynamicsOp
         c.nodeBox.assign(nodes.size(), sdk::Aabb{});
         // A point link (a cable's knuckle) inside the shell of its parent link, whose axis
         // ends at its joint, needs no test of its own.
-        for (int i = 1; i < nl; ++i) {
+        for (int i = 1; i < nl && !c.arm; ++i) {
             const int p = c.parentLink(i);
             const sdk::Vec3& at = model.joints[c.joints[c.dofOf(i)]].origin.position;
             if (p >= 0 && c.length[i] == 0 && c.shell[i] <= c.shell[p] && std::abs(at.x() - c.length[p]) < 1e-12 &&
@@ -314,6 +320,13 @@ void ChainDynamics::writeState(ChainRobot& c, sdk::RunState& state) const {
         s.linearVelocity = R * (c.v[i] + c.w[i].cross(com));
     }
     auto& rs = state.robots[c.robot];
+    if (c.arm) {  // one entry per Robot::joints entry (the fixed base's and any fixed joint's 0); the base at rest
+        rs.q.assign(std::size_t(c.robotJoints), 0.0);
+        rs.qd.assign(std::size_t(c.robotJoints), 0.0);
+        for (int j = 0; j < c.model.dof(); ++j) rs.q[std::size_t(c.slot[j])] = c.q[j], rs.qd[std::size_t(c.slot[j])] = c.qd[j];
+        if (c.baseBody >= 0) state.bodies[c.baseBody] = sdk::BodyState{c.base, sdk::Vec3::Zero(), sdk::Vec3::Zero()};
+        return;
+    }
     rs.q.assign(c.q.data(), c.q.data() + c.q.size());
     rs.qd.assign(c.qd.data(), c.qd.data() + c.qd.size());
 }
@@ -338,6 +351,7 @@ void ChainDynamics::selectJoints(ChainRobot& c) {
     if (o_.feedAlwaysActive)
         for (int j = 0; j < n; ++j)
             if (c.model.links[j].joint == JointType::Prismatic) ao.alwaysActive.push_back(j);
+    for (const auto& m : c.mimics) ao.alwaysActive.push_back(m.dof), ao.alwaysActive.push_back(m.source);  // held together
     if (o_.metrics == AdaptiveDynamics::Metrics::Forces) {
         ao.metrics = o_.metrics;
         ao.refresh = o_.refresh;
@@ -462,7 +476,7 @@ void ChainDynamics::findLimits(ChainRobot& c, double h) {
         if (!jt.limited || jt.type == sdk::JointType::Continuous) continue;
         const double reach = std::abs(c.qd[j]) * h * 2 + 1e-9;
         for (int s : {1, -1}) {
-            const double limit = s > 0 ? jt.lower : jt.upper;
+            const double limit = (s > 0 ? jt.lower : jt.upper) - c.q0[j];  // in q, which starts at 0
             if (s * (c.q[j] - limit) > reach) continue;
             JointLimit l;
             l.joint = j;
@@ -506,6 +520,9 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
     for (auto& cp : contacts_) {
         const Eigen::Vector3d point = c.frames[cp.link].translation() + cp.lever;
         cp.invMass = cp.compliance = c.adaptive->dca().freeCompliance(c.body(cp.link), point, cp.normal, c.selection.rigid);
+        if (cp.link2 >= 0)  // an arm's self-contact: both links' compliances
+            cp.invMass = cp.compliance += c.adaptive->dca().freeCompliance(
+                c.body(cp.link2), Eigen::Vector3d(c.frames[cp.link2].translation() + cp.lever2), -cp.normal, c.selection.rigid);
     }
     std::erase_if(contacts_, [](const ContactPoint& cp) { return !(cp.invMass > 0); });
     if (contacts_.empty() && limits_.empty()) return;
@@ -513,17 +530,29 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
     // subassembly) share its correction, or together they would push it several times too far.
     std::vector<int> perPiece(c.adaptive->dca().nodes().size(), 0);
     for (auto& cp : contacts_) ++perPiece[cp.piece = c.adaptive->dca().pieceOf(c.body(cp.link), c.selection.rigid)];
+    for (auto& cp : contacts_)
+        if (cp.link2 >= 0) ++perPiece[c.adaptive->dca().pieceOf(c.body(cp.link2), c.selection.rigid)];
     const double tolerance = 1e-6 / h;  // normal velocity, m/s: 1 um per step
     auto normalVelocity = [&](const ContactPoint& cp) {
-        return cp.normal.dot(c.v[cp.link] + c.w[cp.link].cross(cp.lever) - cp.obstacleVelocity);
+        const Eigen::Vector3d other = cp.link2 < 0 ? Eigen::Vector3d(cp.obstacleVelocity)
+                                                   : Eigen::Vector3d(c.v[cp.link2] + c.w[cp.link2].cross(cp.lever2));
+        return cp.normal.dot(c.v[cp.link] + c.w[cp.link].cross(cp.lever) - other);
+    };
+    // A limit's rate (s qdot), or a mimic's (qdot - ratio qdot_other), and its joint impulse.
+    auto limitRate = [&](const JointLimit& l) {
+        return l.equality() ? c.qd[l.joint] - l.ratio * c.qd[l.other] : l.sign * c.qd[l.joint];
+    };
+    auto limitImpulse = [&](const JointLimit& l, double mu) {
+        addJointImpulse(c, l.joint, l.sign * mu);
+        if (l.equality()) addJointImpulse(c, l.other, -l.ratio * mu);
     };
     // A joint's compliance (M^-1)_jj on the hybrid body, exactly: one impulse pass per limit
     // (a free-link guess can be orders of magnitude off: the joint turns all that hangs on it).
     for (auto& l : limits_) {
         std::fill(c.impulses.begin(), c.impulses.end(), spatial::Vec6::Zero());
-        addJointImpulse(c, l.joint, 1.0);
+        limitImpulse(l, 1.0);
         impulseResponse(c);
-        l.invMass = l.compliance = c.dqd[l.joint];
+        l.invMass = l.compliance = l.equality() ? c.dqd[l.joint] - l.ratio * c.dqd[l.other] : c.dqd[l.joint];
     }
     velocities(c, c.qd);
     // A limit's violation in the contacts' units: the speed it gives the far end of what the joint
@@ -549,17 +578,22 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
             auto& J = c.impulses[c.body(cp.link)];  // at the link origin
             J.head<3>() += cp.lever.cross(cp.normal * cp.delta);
             J.tail<3>() += cp.normal * cp.delta;
+            if (cp.link2 >= 0) {  // the other link of a self-contact, pushed back
+                auto& K = c.impulses[c.body(cp.link2)];
+                K.head<3>() -= cp.lever2.cross(cp.normal * cp.delta);
+                K.tail<3>() -= cp.normal * cp.delta;
+            }
             any = true;
         }
         for (auto& l : limits_) {
             if (!(l.compliance > 0)) continue;  // cannot move (welded to the base)
-            l.v = l.sign * c.qd[l.joint];
+            l.v = limitRate(l);
             const double viol = l.target - l.v;
-            worst = std::max(worst, viol * limitScale(l));
-            l.delta = std::max(-l.lambda, viol / l.compliance);
+            worst = std::max(worst, (l.equality() ? std::abs(viol) : viol) * limitScale(l));
+            l.delta = l.equality() ? viol / l.compliance : std::max(-l.lambda, viol / l.compliance);
             if (l.delta == 0) continue;
             l.lambda += l.delta;
-            addJointImpulse(c, l.joint, l.sign * l.delta);
+            limitImpulse(l, l.delta);
             any = true;
         }
         if (worst <= tolerance || !any) break;
@@ -581,8 +615,8 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
         }
         for (auto& l : limits_) {
             if (!(l.compliance > 0)) continue;
-            const double scale = limitScale(l), viol = (l.target - l.v) * scale, r = (l.sign * c.qd[l.joint] - l.v) * scale;
-            if (l.delta == 0 && viol <= 0) continue;
+            const double scale = limitScale(l), viol = (l.target - l.v) * scale, r = (limitRate(l) - l.v) * scale;
+            if (l.delta == 0 && viol <= 0 && !l.equality()) continue;
             num += viol * r, den += r * r;
         }
         const double alpha = den > 0 ? std::clamp(num / den, 0.0, 1.0) : 1.0;
@@ -604,7 +638,7 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
         for (auto& l : limits_) {
             if (l.delta == 0) continue;
             if (alpha < 1) l.lambda -= (1 - alpha) * l.delta;
-            const double measured = (l.sign * c.qd[l.joint] - l.v) / (alpha * l.delta);
+            const double measured = (limitRate(l) - l.v) / (alpha * l.delta);
             if (alpha > 0 && measured > 0) l.compliance = std::clamp(measured, 0.1 * l.invMass, 10 * l.invMass);
         }
         if (alpha == 0) break;  // no descent along this sweep
@@ -708,9 +742,11 @@ void ChainDynamics::doStep(sdk::RunState& state, const sdk::ForceField& forces, 
         lap(tAccel_);
         if (!penalty) {
             contacts_.clear();
-            findContacts(c, state, h);
+            if (c.arm) findArmContacts(c, state, h);
+            else findContacts(c, state, h);
         }
         findLimits(c, h);
+        if (!c.mimics.empty()) findMimics(c, h);
         lap(tDetect_);
         solveContacts(c, h);
         lap(tSolve_);
@@ -720,8 +756,10 @@ void ChainDynamics::doStep(sdk::RunState& state, const sdk::ForceField& forces, 
             const sdk::Joint& jt = model_.joints[c.joints[j]];
             if (!jt.limited || jt.type == sdk::JointType::Continuous) continue;
             // Position only: zeroing the rate here would jolt everything hanging on the joint.
-            c.q[j] = std::clamp(c.q[j], jt.lower, jt.upper);
+            c.q[j] = std::clamp(c.q[j], jt.lower - c.q0[j], jt.upper - c.q0[j]);
         }
+        for (const auto& m : c.mimics)  // a mimic is put where its source says (its rate was held by findMimics)
+            c.q[m.dof] = m.ratio * (c.q0[m.source] + c.q[m.source]) + m.offset - c.q0[m.dof];
         if (c.freeBase) {  // origin += h v_o; orientation by the exponential map of h w, renormalised
             auto& b = c.baseState;
             b.pose.translation() += h * b.twist.tail<3>();
@@ -809,9 +847,10 @@ sdk::ProviderInfo ChainDynamicsProvider::info() const {
 std::unique_ptr<sdk::Dynamics> ChainDynamicsProvider::create(const sdk::SceneModel& model, const sdk::ParamValues& params,
                                                              sdk::Diagnostics& diag) const {
     for (const auto& r : model.robots)
-        if (r.type != "chain") {
-            diag.error("", "dynamics \"articulated\" simulates robots of type chain; robot \"" + r.name + "\" is of type " +
-                               r.type);
+        if (r.type != "chain" && r.type != "arm") {
+            diag.error("", "dynamics \"articulated\" simulates robots of type chain and arm (a URDF arm in reduced coordinates); "
+                           "robot \"" + r.name + "\" is of type " + r.type +
+                           (r.type == "articulated" ? " (give it \"coordinates\": \"reduced\", or use dynamics \"rigid\")" : ""));
             return nullptr;
         }
     ChainDynamicsOptions o;
@@ -848,6 +887,13 @@ std::unique_ptr<sdk::Dynamics> ChainDynamicsProvider::create(const sdk::SceneMod
         return nullptr;
     }
     o.feedAlwaysActive = params.getBool("feed_always_active");
+    if (o.penaltyStiffness > 0)
+        for (const auto& r : model.robots)
+            if (r.type == "arm") {
+                diag.error("/penalty_stiffness", "penalty contacts are for chains and cables; arm \"" + r.name +
+                                                     "\" takes its contacts by impulses only (leave penalty_stiffness at 0)");
+                return nullptr;
+            }
     auto chains = ChainDynamics::buildChains(model, diag);
     if (diag.hasErrors()) return nullptr;
     return std::make_unique<ChainDynamics>(model, o, std::move(chains));

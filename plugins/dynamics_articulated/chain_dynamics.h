@@ -107,6 +107,22 @@ struct SampleSide {
 /// One chain robot's model and scratch.
 struct ChainRobot {
     int robot = -1;
+    /// A URDF arm (robot type "arm", arm_contacts.cpp): links of any shape, whose contacts come
+    /// from the collision world's distance queries on their meshes (self-collisions between its
+    /// links included), a base body welded to the model frame, joints measured from their
+    /// initial positions and mimic joints held to their sources.
+    bool arm = false;
+    int baseBody = -1;              ///< arm: the body its base joint fixes (held at `base`)
+    std::vector<int> slot;          ///< arm: per dof, its entry in Robot::joints (RobotState::q's layout)
+    int robotJoints = 0;            ///< arm: Robot::joints' size
+    Eigen::VectorXd q0;             ///< per dof, the joint's initial position (0 for a chain's); limits are absolute
+    struct Mimic {
+        int dof, source;  ///< q0 + q of `dof` = ratio (q0 + q of `source`) + offset
+        double ratio, offset;
+    };
+    std::vector<Mimic> mimics;                ///< arm: its mimic joints
+    std::vector<std::vector<int>> partners;   ///< arm: per link, the bodies it may touch (collision pairs)
+    std::vector<int> linkOfBody;              ///< arm: per model body, its link index here, -1
     /// Per (link, obstacle, sample) near a surface: the side of it the sample was last on
     /// (findContacts keeps contacts on it); and the next step's, being built.
     std::unordered_map<std::uint64_t, SampleSide> side, sideNext;
@@ -186,6 +202,10 @@ private:
     sdk::CollisionWorld& world() const;
     struct ContactPoint {
         int link, obstacle;  ///< link index, obstacle body
+        /// An arm's self-contact: the other link (index here; `obstacle` is its body), pushed the
+        /// other way at lever2 (its point - its origin, model frame); -1: an obstacle.
+        int link2 = -1;
+        Eigen::Vector3d lever2 = Eigen::Vector3d::Zero();
         int piece = -1;      ///< assembly node of its rigid piece of the hybrid body
         Eigen::Vector3d normal, lever;  ///< model frame: from the obstacle towards the link; point - link origin
         double gap, target, invMass = 0, lambda = 0;  ///< invMass: the free compliance of its rigid piece
@@ -206,6 +226,14 @@ private:
     /// SPEC 2's penalty contacts: k (band - gap) - c v_n >= 0 along each normal, into c.fext.
     void penaltyForces(ChainRobot& c);
     void findLimits(ChainRobot& c, double h);
+    /// An arm's contacts (arm_contacts.cpp): each link against the bodies it may touch whose boxes
+    /// come within the margin, by distance queries (one contact per pair at its closest points)
+    /// and, for pairs in contact, the backend's contact points with their depths.
+    void findArmContacts(ChainRobot& c, const sdk::RunState& state, double h);
+    /// Builds an arm (robot type "arm") into `c` (arm_contacts.cpp); false with errors in `diag`.
+    static bool buildArm(const sdk::SceneModel& model, std::size_t robot, ChainRobot& c, sdk::Diagnostics& diag);
+    /// The arm's mimic joints as equality constraints on the joint rates (into limits_).
+    void findMimics(ChainRobot& c, double h);
     static void addJointImpulse(ChainRobot& c, int joint, double mu);
     /// c.dqd (and c.dTwist for a free base) from c.impulses on the hybrid body.
     static void impulseResponse(ChainRobot& c);
@@ -222,7 +250,17 @@ private:
     struct JointLimit {
         int joint, sign;  ///< s = +1 at the lower limit (s qdot >= target), -1 at the upper
         double target, invMass, compliance = 0, lambda = 0, v = 0, delta = 0;
+        /// A mimic: qdot_joint - ratio qdot_other = target, both ways (sign +1, lambda unbounded).
+        int other = -1;
+        double ratio = 0;
+        bool equality() const { return other >= 0; }
     };
+    std::vector<sdk::BodyPair> armPairs_;               ///< findArmContacts' scratch
+    std::vector<std::pair<int, int>> armPairLinks_;     ///< per pair: (link, partner body)
+    sdk::DistanceRequest armDistance_;
+    sdk::DistanceResult armDistances_;
+    sdk::CollisionRequest armCollide_;
+    sdk::CollisionResult armCollisions_;
     std::vector<JointLimit> limits_;
     std::vector<double> reach_;  ///< per link: contact search distance from its axis, m
     std::int64_t crossings_ = 0;  ///< contact samples found on the far side of a surface and kept on theirs
@@ -233,7 +271,7 @@ private:
 class ChainDynamicsProvider final : public sdk::DynamicsProvider {
 public:
     sdk::ProviderInfo info() const override;
-    std::vector<std::string> robotTypes() const override { return {"chain"}; }
+    std::vector<std::string> robotTypes() const override { return {"chain", "arm"}; }
     std::unique_ptr<sdk::Dynamics> create(const sdk::SceneModel& model, const sdk::ParamValues& params,
                                           sdk::Diagnostics& diag) const override;
 };

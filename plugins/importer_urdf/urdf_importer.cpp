@@ -183,7 +183,19 @@ sdk::ImportResult UrdfImporter::import(const sdk::ImportRequest& request) const 
         j.limited = uj.hasLimits;
         j.lower = uj.lower;
         j.upper = uj.upper;
+        j.maxVelocity = uj.velocity;
         scene.joints.push_back(j);
+    }
+    // Mimics by index into the description's joints (the parser dropped those of unknown joints).
+    for (std::size_t k = 0; k < model->joints.size(); ++k) {
+        const auto& m = model->joints[k].mimic;
+        if (!m) continue;
+        for (std::size_t s = 0; s < model->joints.size(); ++s)
+            if (model->joints[s].name == m->joint) {
+                scene.joints[k].mimic = int(s);
+                scene.joints[k].mimicMultiplier = m->multiplier;
+                scene.joints[k].mimicOffset = m->offset;
+            }
     }
     if (request.options.has("srdf") && request.options.get("srdf").is_string() && !request.options.getString("srdf").empty()) {
         const std::string srdf = request.options.getString("srdf");

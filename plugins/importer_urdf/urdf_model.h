@@ -42,8 +42,8 @@ struct UrdfLink {
     int line = 0;
 };
 
-/// A joint that follows another: its position is `multiplier` * the other's + `offset`. Kept
-/// as read; the importer does not couple the joints (sdk::Joint has no such constraint).
+/// A joint that follows another: its position is `multiplier` * the other's + `offset`
+/// (sdk::Joint::mimic in the description; the robot builder and the dynamics follow it).
 struct UrdfMimic {
     std::string joint;
     double multiplier = 1, offset = 0;
@@ -56,6 +56,7 @@ struct UrdfJoint {
     sdk::Vec3 axis = sdk::Vec3::UnitX();
     bool hasLimits = false;
     double lower = 0, upper = 0;
+    double velocity = 0;  ///< <limit velocity>, rad/s or m/s; 0: none
     std::optional<UrdfMimic> mimic;
     int line = 0;
 };

@@ -432,6 +432,7 @@ public:
             j.lower = uj.limits->lower;
             j.upper = uj.limits->upper;
         }
+        if (j.type != "fixed" && uj.limits && uj.limits->velocity > 0) j.velocity = uj.limits->velocity;
         if (uj.mimic) j.mimic = UrdfMimic{uj.mimic->joint_name, uj.mimic->multiplier, uj.mimic->offset};
         return j;
     }

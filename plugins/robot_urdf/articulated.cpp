@@ -28,21 +28,23 @@ sdk::Inertial combine(const std::vector<std::pair<sdk::Inertial, sdk::Pose>>& pa
     return out;
 }
 
-// What a link without inertial data weighs: a solid of its mesh at 1000 kg/m^3 when closed,
-// else a box of its bounds; a frame without geometry, 10 g in a 1 cm ball.
-sdk::Inertial guess(const sdk::Mesh& mesh) {
+// What a link without inertial data weighs: a solid of its mesh at kGuessDensity when closed,
+// else a box of its bounds; a frame without geometry, 10 g in a 1 cm ball. `how` says which.
+sdk::Inertial guess(const sdk::Mesh& mesh, std::string& how) {
     sdk::Inertial in;
     if (!mesh.empty()) {
         if (sdk::isClosed(mesh))
-            if (auto mp = sdk::massProperties(mesh, 1000.0); mp && mp->mass > 0) {
+            if (auto mp = sdk::massProperties(mesh, kGuessDensity); mp && mp->mass > 0) {
                 in.mass = mp->mass;
                 in.centerOfMass = mp->centerOfMass;
                 in.inertia = mp->inertia;
+                how = "a solid of its closed collision mesh";
                 return in;
             }
         const sdk::Aabb b = sdk::bounds(mesh);
         const sdk::Vec3 e = b.extents().cwiseMax(1e-3);
-        in.mass = 1000.0 * e.prod();
+        how = "a solid box of its collision mesh's bounds (the mesh is not closed)";
+        in.mass = kGuessDensity * e.prod();
         in.centerOfMass = b.center();
         in.inertia = (in.mass / 12.0) * sdk::Vec3(e.y() * e.y() + e.z() * e.z(), e.x() * e.x() + e.z() * e.z(),
                                                   e.x() * e.x() + e.y() * e.y()).asDiagonal();
@@ -50,6 +52,7 @@ sdk::Inertial guess(const sdk::Mesh& mesh) {
     }
     in.mass = 0.01;
     in.inertia = (0.4 * 0.01 * 0.01 * 0.01) * sdk::Mat3::Identity();
+    how = "a 10 g ball of 1 cm (no geometry)";
     return in;
 }
 
@@ -66,6 +69,7 @@ sdk::Pose motion(const sdk::Joint& j, double q) {
 ArticulatedRobot buildArticulated(const sdk::SceneDescription& d, const ArticulatedSpec& spec, std::vector<std::string>& errors) {
     ArticulatedRobot out;
     out.firstBody = spec.firstBody;
+    out.firstJoint = spec.firstJoint;
     const std::size_t n = d.bodies.size();
     // The joint that has each link as its child, and each link's group (the link at the top of
     // its run of fixed joints) with the link's frame in the group's frame.
@@ -115,7 +119,14 @@ ArticulatedRobot buildArticulated(const sdk::SceneDescription& d, const Articula
         auto& body = out.bodies[b];
         body.mesh = std::make_shared<const sdk::Mesh>(std::move(meshes[b]));
         if (anyVisual[b]) body.visualMesh = std::make_shared<const sdk::Mesh>(std::move(visuals[b]));
-        const sdk::Inertial in = masses[b].empty() ? guess(*body.mesh) : combine(masses[b]);
+        std::string how;
+        const sdk::Inertial in = masses[b].empty() ? guess(*body.mesh, how) : combine(masses[b]);
+        if (masses[b].empty()) {
+            std::string links;
+            for (std::size_t l = 0; l < n; ++l)
+                if (bodyOfGroup[group[l]] == int(b)) links += (links.empty() ? "" : ", ") + d.bodies[l].name;
+            out.guessed.push_back({body.name, links, how, in.mass});
+        }
         body.mass = in.mass;
         body.centerOfMass = in.centerOfMass;
         body.inertia = in.inertia;
@@ -133,7 +144,9 @@ ArticulatedRobot buildArticulated(const sdk::SceneDescription& d, const Articula
         if (parentJoint[l] < 0) base.child = spec.firstBody + bodyOfGroup[group[l]];
     base.origin = spec.base;
     out.joints.push_back(base);
-    for (const auto& uj : d.joints) {
+    std::vector<int> built(d.joints.size(), -1);  // description joint -> index into out.joints
+    for (std::size_t k = 0; k < d.joints.size(); ++k) {
+        const auto& uj = d.joints[k];
         known.insert(uj.name);
         if (uj.type == sdk::JointType::Fixed) continue;
         sdk::Joint j = uj;
@@ -141,12 +154,49 @@ ArticulatedRobot buildArticulated(const sdk::SceneDescription& d, const Articula
         j.parent = spec.firstBody + bodyOfGroup[group[uj.parent]];
         j.child = spec.firstBody + bodyOfGroup[group[uj.child]];
         j.origin = offset[uj.parent] * uj.origin;
+        j.mimic = -1;
         if (auto it = spec.start.find(uj.name); it != spec.start.end()) j.initialPosition = it->second;
-        if (j.limited && (j.initialPosition < j.lower - 1e-12 || j.initialPosition > j.upper + 1e-12))
-            errors.push_back("joint \"" + uj.name + "\" starts at " + std::to_string(j.initialPosition) + ", outside its limits [" +
-                             std::to_string(j.lower) + ", " + std::to_string(j.upper) + "]");
+        built[k] = int(out.joints.size());
         out.joints.push_back(j);
         out.jointNames.push_back(uj.name);
+    }
+    // Mimics (URDF <mimic>): SceneModel joint indices; a mimic starts where its source puts it.
+    for (std::size_t k = 0; k < d.joints.size(); ++k) {
+        const auto& uj = d.joints[k];
+        if (uj.mimic < 0 || built[k] < 0) continue;
+        const auto& src = d.joints[std::size_t(uj.mimic)];
+        if (built[std::size_t(uj.mimic)] < 0) {
+            errors.push_back("joint \"" + uj.name + "\" mimics joint \"" + src.name + "\", which is fixed: nothing for it to follow");
+            continue;
+        }
+        sdk::Joint& j = out.joints[std::size_t(built[k])];
+        j.mimic = spec.firstJoint + built[std::size_t(uj.mimic)];
+        if (spec.start.count(uj.name))
+            errors.push_back("start_configuration names joint \"" + uj.name + "\", which mimics \"" + src.name +
+                             "\" (its position follows; give \"" + src.name + "\" instead)");
+    }
+    for (std::size_t k = 1; k < out.joints.size(); ++k) {  // follow the mimics, in chains, and find cycles
+        int at = int(k), hops = 0;
+        while (out.joints[std::size_t(at)].mimic >= 0 && hops <= int(out.joints.size())) at = out.joints[std::size_t(at)].mimic - spec.firstJoint, ++hops;
+        if (hops > int(out.joints.size())) {
+            errors.push_back("joint \"" + out.jointNames[k - 1] + "\" is in a cycle of mimics: no joint of it moves on its own");
+            out.joints[k].mimic = -1;
+        }
+    }
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (auto& j : out.joints)
+            if (j.mimic >= 0) {
+                const double q = j.mimicMultiplier * out.joints[std::size_t(j.mimic - spec.firstJoint)].initialPosition + j.mimicOffset;
+                if (q != j.initialPosition) j.initialPosition = q, changed = true;
+            }
+    }
+    for (std::size_t k = 1; k < out.joints.size(); ++k) {
+        const sdk::Joint& j = out.joints[k];
+        if (j.limited && (j.initialPosition < j.lower - 1e-12 || j.initialPosition > j.upper + 1e-12))
+            errors.push_back("joint \"" + out.jointNames[k - 1] + "\" starts at " + std::to_string(j.initialPosition) +
+                             ", outside its limits [" + std::to_string(j.lower) + ", " + std::to_string(j.upper) + "]" +
+                             (j.mimic >= 0 ? " (it mimics another joint)" : ""));
     }
     for (const auto& [name, q] : spec.start)
         if (!known.count(name)) {
@@ -171,6 +221,15 @@ ArticulatedRobot buildArticulated(const sdk::SceneDescription& d, const Articula
     return out;
 }
 
+// Joint k's position for the positions `q` by URDF name (absent: the start); a mimic follows
+// its source (the mimics form no cycle: buildArticulated broke those).
+static double position(const ArticulatedRobot& robot, const std::map<std::string, double>& q, std::size_t k) {
+    const sdk::Joint& j = robot.joints[k];
+    if (j.mimic >= 0) return j.mimicMultiplier * position(robot, q, std::size_t(j.mimic - robot.firstJoint)) + j.mimicOffset;
+    const auto it = q.find(robot.jointNames[k - 1]);
+    return it != q.end() ? it->second : j.initialPosition;
+}
+
 std::vector<sdk::Pose> articulatedPoses(const ArticulatedRobot& robot, const std::map<std::string, double>& q) {
     std::vector<sdk::Pose> poses(robot.bodies.size());
     std::vector<bool> placed(robot.bodies.size(), false);
@@ -184,8 +243,7 @@ std::vector<sdk::Pose> articulatedPoses(const ArticulatedRobot& robot, const std
             const auto& j = robot.joints[k];
             const int p = j.parent - robot.firstBody, c = j.child - robot.firstBody;
             if (!placed[p] || placed[c]) continue;
-            const auto it = q.find(robot.jointNames[k - 1]);
-            poses[c] = poses[p] * j.origin * motion(j, it != q.end() ? it->second : j.initialPosition);
+            poses[c] = poses[p] * j.origin * motion(j, position(robot, q, k));
             placed[c] = progress = true;
         }
     }

@@ -19,6 +19,7 @@ struct ArticulatedSpec {
     std::string robot;      ///< the robot's name: bodies are "<robot>/<link>", joints "<robot>/<joint>"
     int robotIndex = 0;     ///< its index in SceneModel::robots
     int firstBody = 0;      ///< index the first built body will have in SceneModel::bodies
+    int firstJoint = 0;     ///< index the first built joint (the base) will have in SceneModel::joints
     sdk::Pose base;         ///< the root link's frame in the parent's frame
     int baseParent = -1;    ///< body the base is fixed to, -1: the world
     sdk::Pose baseParentPose;  ///< that body's initial pose (identity for the world)
@@ -34,10 +35,22 @@ struct ArticulatedRobot {
     std::vector<std::pair<std::string, std::string>> disabledPairs;  ///< body names
     sdk::Pose rootPose;  ///< the root body's world pose at t = 0
     int firstBody = 0;
+    int firstJoint = 0;  ///< SceneModel index of joints[0]
+    /// Links whose mass properties were guessed (no <inertial>): body name, links lumped into
+    /// it, how (a solid of its closed mesh, a box of its bounds, a small ball for a frame), mass.
+    struct Guess {
+        std::string body, links, how;
+        double mass = 0;
+    };
+    std::vector<Guess> guessed;
 };
 
+/// Density of links without inertials (a solid of their closed mesh, else a box of its bounds).
+inline constexpr double kGuessDensity = 1000.0;  ///< kg/m^3
+
 /// Builds the bodies and joints at the start configuration; problems (an unknown joint in
-/// `spec.start`, a start outside a joint's limits) go to `errors`.
+/// `spec.start`, a start outside a joint's limits, a mimic of a fixed joint or in a cycle) go to
+/// `errors`. A mimic joint's start follows its source (naming it in `spec.start` is an error).
 ArticulatedRobot buildArticulated(const sdk::SceneDescription& description, const ArticulatedSpec& spec,
                                   std::vector<std::string>& errors);
 

@@ -80,6 +80,10 @@ std::string Sampler::check(SamplerQuery& query) {
         throw std::logic_error("Sampler::check: no robot " + std::to_string(query.robot) + " in a model of " +
                                std::to_string(query.model.robots.size()));
     if (!finite(query.start)) throw std::logic_error("Sampler::check: the start pose is not finite");
+    if (!query.startJoints.empty() && query.startJoints.size() != query.model.robots[std::size_t(query.robot)].joints.size())
+        throw std::logic_error("Sampler::check: startJoints has " + std::to_string(query.startJoints.size()) +
+                               " positions; the robot has " + std::to_string(query.model.robots[std::size_t(query.robot)].joints.size()) +
+                               " joints");
     return doCheck(query);
 }
 
@@ -88,6 +92,10 @@ SamplerResult Sampler::plan(SamplerQuery& query) {
         throw std::logic_error("Sampler::plan: no robot " + std::to_string(query.robot) + " in a model of " +
                                std::to_string(query.model.robots.size()));
     if (!finite(query.start)) throw std::logic_error("Sampler::plan: the start pose is not finite");
+    if (!query.startJoints.empty() && query.startJoints.size() != query.model.robots[std::size_t(query.robot)].joints.size())
+        throw std::logic_error("Sampler::plan: startJoints has " + std::to_string(query.startJoints.size()) +
+                               " positions; the robot has " + std::to_string(query.model.robots[std::size_t(query.robot)].joints.size()) +
+                               " joints");
     SamplerResult r = doPlan(query);
     if (r.status == SamplerStatus::Found) {
         if (r.path.milestones.empty()) throw std::logic_error("Sampler::plan: a path was found but it has no milestones");
@@ -99,6 +107,18 @@ SamplerResult Sampler::plan(SamplerQuery& query) {
         for (auto& q : r.path.orientations)
             if (!q.coeffs().allFinite() || std::abs(q.norm() - 1) > 1e-6)
                 throw std::logic_error("Sampler::plan: an orientation of the path is not a unit quaternion");
+        if (!r.path.configurations.empty()) {
+            const std::size_t joints = query.model.robots[std::size_t(query.robot)].joints.size();
+            if (r.path.configurations.size() != r.path.milestones.size())
+                throw std::logic_error("Sampler::plan: a joint-space path needs one configuration per milestone");
+            for (const auto& c : r.path.configurations) {
+                if (c.size() != joints)
+                    throw std::logic_error("Sampler::plan: a configuration of the path has " + std::to_string(c.size()) +
+                                           " joint positions; the robot has " + std::to_string(joints) + " joints");
+                for (double x : c)
+                    if (!std::isfinite(x)) throw std::logic_error("Sampler::plan: a configuration of the path is not finite");
+            }
+        }
     }
     return r;
 }

@@ -49,6 +49,7 @@ protected:
 
     static nlohmann::json arm(const nlohmann::json& goal, const nlohmann::json& start = nlohmann::json::object()) {
         return {{"name", "arm"},
+                {"coordinates", "points"},
                 {"urdf", kUrdf + "primitives.urdf"},
                 {"base", {{"position", {0.1, -0.2, 0.3}}, {"rpy", {0, 0, 0.5}}}},
                 {"start_configuration", start},
@@ -154,7 +155,7 @@ TEST_F(Articulated, JointLimitsHoldWhileTheGoalForcesTheArmAgainstThem) {
 }
 
 TEST_F(Articulated, UrdfErrorsAreLocatedInTheUrdfAndTheStudy) {
-    auto s = load({{"name", "arm"}, {"urdf", kUrdf + "malformed.urdf"}, {"end_effector", "tip"}, {"goal", {{"position", {0, 0, 1}}}}});
+    auto s = load({{"name", "arm"}, {"coordinates", "points"}, {"urdf", kUrdf + "malformed.urdf"}, {"end_effector", "tip"}, {"goal", {{"position", {0, 0, 1}}}}});
     ASSERT_FALSE(s.ok());
     const std::string text = s.diagnostics.format();
     EXPECT_NE(text.find("malformed.urdf:"), std::string::npos) << text;
@@ -168,7 +169,7 @@ TEST_F(Articulated, StudyErrorsNameTheValidChoices) {
     const std::string text = s.diagnostics.format();
     EXPECT_NE(text.find("/scene/robots/0/start_configuration"), std::string::npos) << text;
     EXPECT_NE(text.find("outside its limits"), std::string::npos) << text;
-    auto t = load({{"name", "arm"}, {"urdf", kUrdf + "primitives.urdf"}, {"end_effector", "hand"}, {"goal", {{"position", {0, 0, 1}}}}});
+    auto t = load({{"name", "arm"}, {"coordinates", "points"}, {"urdf", kUrdf + "primitives.urdf"}, {"end_effector", "hand"}, {"goal", {{"position", {0, 0, 1}}}}});
     ASSERT_FALSE(t.ok());
     EXPECT_NE(t.diagnostics.format().find("no link named \"hand\"; links: base, fore, tip, upper"), std::string::npos)
         << t.diagnostics.format();
@@ -177,6 +178,7 @@ TEST_F(Articulated, StudyErrorsNameTheValidChoices) {
 TEST_F(Articulated, SelfCollisionPairsAreTheLinksNotJoinedNorDisabledBySrdf) {
     const std::string ur5 = std::string(PROTOPLAN_SOURCE_DIR) + "/resources/robots/ur5/";
     auto s = load({{"name", "arm"},
+                   {"coordinates", "points"},
                    {"urdf", {{"file", ur5 + "urdf/ur5_joint_limited_robot.urdf"}, {"search_roots", {ur5}}, {"srdf", ur5 + "srdf/ur5.srdf"}}},
                    {"end_effector", "tool0"},
                    {"goal", {{"position", {0.4, 0.2, 0.3}}}}});
@@ -240,6 +242,7 @@ TEST_F(Articulated, ARecordedMoveItSceneIsAnObstacle) {
         {"scene",
          {{"robots",
            {{{"name", "arm"},
+             {"coordinates", "points"},
              {"urdf", {{"file", ur5 + "urdf/ur5_joint_limited_robot.urdf"}, {"search_roots", {ur5}}}},
              {"end_effector", "tool0"},
              {"goal", {{"position", {0.3, 0.5, 0.6}}}}}}},

@@ -109,6 +109,7 @@ TEST_F(Truth, AnArmThroughABoxIsAnInvalidPath) {
         {"scene",
          {{"robots",
            {{{"name", "arm"},
+             {"coordinates", "points"},
              {"urdf", {{"file", robots + "/urdf/ur5_joint_limited_robot.urdf"}, {"search_roots", {robots}}, {"srdf", robots + "/srdf/ur5.srdf"}}},
              {"start_configuration", {{"shoulder_lift_joint", -1.5708}, {"elbow_joint", 1.5708}, {"wrist_1_joint", -1.5708}, {"wrist_2_joint", -1.5708}}},
              {"end_effector", "tool0"},

@@ -59,6 +59,14 @@ struct GuidingPath {
     /// are passed in order only (a later one with the same pose one turn on is not the same).
     std::vector<Quat> orientations;
     bool oriented() const { return !orientations.empty(); }
+    /// Empty, or one configuration per milestone: a path in the robot's joint space (from a
+    /// sampler that plans the joints, such as "ompl"), which joint-space path following tracks.
+    /// Each holds one position per Robot::joints entry in the joints' own coordinates (as
+    /// Joint::lower/upper and goals: a URDF's), a fixed joint's 0; `milestones` are the
+    /// reference frame's positions at those configurations.
+    std::vector<std::vector<double>> configurations;
+    /// True when the path is one of configurations (see `configurations`).
+    bool jointSpace() const { return !configurations.empty(); }
 };
 
 /// Per-robot state. `q` / `qd` are generalised coordinates owned by the dynamics provider

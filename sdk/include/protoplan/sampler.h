@@ -36,6 +36,12 @@ struct SamplerQuery {
     Rng& rng;  ///< the run's only source of randomness: same seed, same path
     /// Polled by long work; when it fires the sampler returns Interrupted (or a path it has).
     const Termination& termination;
+    /// The robot's joint positions at `start`, one per Robot::joints entry in the joints' own
+    /// coordinates (as GuidingPath::configurations), or empty when the caller does not give
+    /// them (a joint-space sampler then starts from the joints' initial positions). The host
+    /// gives them for every robot with joints: at the start, and when it backtracks (the
+    /// configuration of the last milestone passed, on a joint-space path).
+    std::vector<double> startJoints = {};
 };
 
 /// What plan() found.

@@ -151,6 +151,16 @@ struct Joint {
     /// The joint's position (rad or m) in the bodies' initial poses; positions are measured
     /// from there, so limits and goals are in the joint's own coordinates (a URDF's).
     double initialPosition = 0;
+    /// A joint that follows another (a URDF `<mimic>`): its position is always mimicMultiplier
+    /// times joint `mimic`'s plus mimicOffset (rad or m), so it is no degree of freedom of its
+    /// own. `mimic` indexes SceneModel::joints (in a SceneDescription, its `joints`); -1: the
+    /// joint is independent.
+    int mimic = -1;
+    double mimicMultiplier = 1;  ///< see `mimic`
+    double mimicOffset = 0;      ///< see `mimic`, rad or m
+    /// The largest speed the description allows (a URDF `<limit velocity>`), rad/s or m/s; 0:
+    /// none given. Samplers and path following may use it to time a joint-space path.
+    double maxVelocity = 0;
 };
 
 /// A robot's goal: a pose of its reference frame (position and, optionally, orientation), or a
@@ -290,6 +300,10 @@ struct SimulationSettings {
     /// ... and, on a guiding path of poses (GuidingPath::orientations), within this angle of its
     /// orientation, rad.
     double milestoneAngleTolerance = 0.05;
+    /// ... and, on a guiding path in joint space (GuidingPath::configurations), the largest joint
+    /// error within which a milestone's configuration counts as passed (rad or m); the stuck
+    /// test then measures that error (rad or m) instead of the reference body's distance.
+    double milestoneJointTolerance = 0.05;
     /// Steps between recorded trajectory states (1 = every step).
     std::int64_t recordEvery = 1;
 };
