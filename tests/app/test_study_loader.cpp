@@ -131,7 +131,7 @@ TEST_F(StudyLoader, EveryProblemIsReportedAtOnce) {
     expectContains(e, "/name: study: \"name\" must be a string, got number 5");
     expectContains(e, "/scene/robots/0/goal/position: robot \"a\" goal: \"position\" must be [x, y, z], got array [0,0]");
     expectContains(e, "/constraints/0/type: unknown constraint type \"goal_atraction\"; available: aim, "
-                      "cable_guidance, deformable_non_penetration, goal_attraction, joint_attraction, joint_limits, joints, material_limits, "
+                      "cable_guidance, deformable_non_penetration, goal_attraction, joint_attraction, joint_limits, joint_path_following, joints, material_limits, "
                       "non_penetration, path_following, point_distance, point_planar_angle, pose_following, surface_repulsion, surface_tension, "
                       "torsion_springs, volume_preservation");
     expectContains(e, "/constraints/1/robot: constraint \"goal_attraction\": \"robot\": no robot named \"b\"; robots in "
