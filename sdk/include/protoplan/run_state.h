@@ -58,7 +58,7 @@ struct GuidingPath {
     /// is also within simulation.milestone_angle_tolerance of its orientation, and milestones
     /// are passed in order only (a later one with the same pose one turn on is not the same).
     std::vector<Quat> orientations;
-    bool oriented() const { return !orientations.empty(); }
+    bool oriented() const { return !orientations.empty(); }  ///< true when the path is one of poses (see `orientations`)
     /// Empty, or one configuration per milestone: a path in the robot's joint space (from a
     /// sampler that plans the joints, such as "ompl"), which joint-space path following tracks.
     /// Each holds one position per Robot::joints entry in the joints' own coordinates (as

@@ -260,10 +260,10 @@ struct Robot {
     /// (the start for the first) to this one — about `axis` (world, unit) by `angle` rad, which
     /// may exceed pi (a screw winds several turns); a zero axis keeps the orientation.
     struct Turn {
-        Vec3 axis = Vec3::Zero();
-        double angle = 0;
+        Vec3 axis = Vec3::Zero();  ///< world, unit; zero: no turn
+        double angle = 0;          ///< rad, may exceed pi
     };
-    std::vector<Turn> waypointTurns;
+    std::vector<Turn> waypointTurns;  ///< see Turn: empty, or one per waypoint
     /// Settings of its kind for its dynamics, as its builder writes them (a chain's link count
     /// and free base, a deformable robot's model and material); read by the dynamics provider.
     nlohmann::json options = nlohmann::json::object();

@@ -22,6 +22,7 @@
 
 namespace protoplan::sdk {
 
+/// Forward kinematics of one robot of a SceneModel (see the file comment).
 class RobotKinematics {
 public:
     /// The kinematics of robot `robot` (a valid index) of `model`, which must outlive it.
