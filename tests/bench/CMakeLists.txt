@@ -55,3 +55,10 @@ if(OMPL_FOUND)
 else()
   message(STATUS "libompl-dev not found: bench_nut_ompl (the nut under RRTConnect) is not built")
 endif()
+
+# The MotionBenchMaker benchmark's "OMPL alone" and its path figures (mbm.py): the ompl sampler's
+# planner and validity checker without the simulation.
+add_executable(mbm_ompl mbm_ompl.cpp)
+target_compile_definitions(mbm_ompl PRIVATE PROTOPLAN_PLUGIN_DIR="${PROTOPLAN_PLUGIN_OUTPUT_DIR}")
+target_link_libraries(mbm_ompl PRIVATE protoplan_host sampler_ompl_core)
+add_dependencies(mbm_ompl protoplan_plugins_all)
