@@ -534,9 +534,9 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
         if (cp.link2 >= 0) ++perPiece[c.adaptive->dca().pieceOf(c.body(cp.link2), c.selection.rigid)];
     const double tolerance = 1e-6 / h;  // normal velocity, m/s: 1 um per step
     auto normalVelocity = [&](const ContactPoint& cp) {
-        const Eigen::Vector3d other = cp.link2 < 0 ? Eigen::Vector3d(cp.obstacleVelocity)
-                                                   : Eigen::Vector3d(c.v[cp.link2] + c.w[cp.link2].cross(cp.lever2));
-        return cp.normal.dot(c.v[cp.link] + c.w[cp.link].cross(cp.lever) - other);
+        if (cp.link2 < 0) return cp.normal.dot(c.v[cp.link] + c.w[cp.link].cross(cp.lever) - cp.obstacleVelocity);
+        // An arm's self-contact: relative to the other link's point.
+        return cp.normal.dot(c.v[cp.link] + c.w[cp.link].cross(cp.lever) - (c.v[cp.link2] + c.w[cp.link2].cross(cp.lever2)));
     };
     // A limit's rate (s qdot), or a mimic's (qdot - ratio qdot_other), and its joint impulse.
     auto limitRate = [&](const JointLimit& l) {
@@ -552,7 +552,8 @@ void ChainDynamics::solveContacts(ChainRobot& c, double h) {
         std::fill(c.impulses.begin(), c.impulses.end(), spatial::Vec6::Zero());
         limitImpulse(l, 1.0);
         impulseResponse(c);
-        l.invMass = l.compliance = l.equality() ? c.dqd[l.joint] - l.ratio * c.dqd[l.other] : c.dqd[l.joint];
+        // The response along the constraint's own direction (the impulse went in as sign x 1).
+        l.invMass = l.compliance = l.equality() ? c.dqd[l.joint] - l.ratio * c.dqd[l.other] : l.sign * c.dqd[l.joint];
     }
     velocities(c, c.qd);
     // A limit's violation in the contacts' units: the speed it gives the far end of what the joint
