@@ -155,7 +155,7 @@ target_compile_definitions(test_integration PRIVATE ${PROTOPLAN_TEST_DEFINES} PR
   PROTOPLAN_NODE="${PROTOPLAN_NODE}" PROTOPLAN_VIEWER_MODULES="${PROTOPLAN_VIEWER_MODULES}")
 target_link_libraries(test_integration PRIVATE Qt6::Core nlohmann_json::nlohmann_json GTest::gtest_main opencv_core opencv_imgcodecs)
 add_dependencies(test_integration protoplan protoplan_plugins_all broken_plugins_all test_robot_kind)
-gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
 
 add_executable(test_render render/test_render.cpp render/test_framing.cpp)
 target_compile_definitions(test_render PRIVATE ${PROTOPLAN_TEST_DEFINES})

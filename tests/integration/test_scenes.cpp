@@ -22,7 +22,9 @@ class ShippedStudy : public ::testing::TestWithParam<std::string> {};
 TEST_P(ShippedStudy, ReachesItsGoalAndVerifies) {
     const std::string study = kSource + "/scenes/" + GetParam() + "/study.json";
     const std::string out = freshDir("scene_" + GetParam());
-    const CliResult r = runCli({"run", QString::fromStdString(study), "--out", QString::fromStdString(out), "--quiet"});
+    // 15 minutes: a study's pictures are drawn on threads below the planner's priority, which
+    // wait while ctest -j2 runs another study beside it (maintainability: 8 s alone, 241 s so).
+    const CliResult r = runCli({"run", QString::fromStdString(study), "--out", QString::fromStdString(out), "--quiet"}, {}, 900000);
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const auto m = readJson(out + "/metrics.json");
     EXPECT_EQ(m["status"], "reached_goal");
