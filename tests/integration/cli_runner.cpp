@@ -61,4 +61,24 @@ std::vector<std::string> listDir(const std::string& dir) {
     return out;
 }
 
+CliResult runChromium(const QStringList& extra, const std::string& page, const std::string& profile) {
+    QProcess p;
+    const std::string dir = freshDir(profile);
+    QStringList args{"--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                     "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                     "--user-data-dir=" + QString::fromStdString(dir)};
+    args << extra << QString::fromStdString("file://" + page);
+    p.start(PROTOPLAN_CHROMIUM, args);
+    CliResult r;
+    if (!p.waitForFinished(120000)) {
+        p.kill();
+        r.err = "chromium timed out";
+        return r;
+    }
+    r.exitCode = p.exitCode();
+    r.out = p.readAllStandardOutput().toStdString();
+    r.err = p.readAllStandardError().toStdString();
+    return r;
+}
+
 }  // namespace protoplan::tests

@@ -22,6 +22,10 @@ struct CliResult {
 CliResult runCli(const QStringList& args, const std::function<void(QProcess&)>& whileRunning = {},
                  int timeoutMs = 240000);
 
+/// Opens `page` (a file) in headless Chromium with `extra` switches (--dump-dom,
+/// --screenshot=...), a fresh profile in freshDir(`profile`); at most 2 minutes.
+CliResult runChromium(const QStringList& extra, const std::string& page, const std::string& profile = "chromium_profile");
+
 /// A fresh, empty directory under the system temp directory.
 std::string freshDir(const std::string& name);
 std::string readFile(const std::string& path);

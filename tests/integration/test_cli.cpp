@@ -223,26 +223,6 @@ TEST(Cli, JointsAreEnforcedAndTheirLimitsVerified) {
 
 namespace {
 
-CliResult runChromium(const QStringList& extra, const std::string& page) {
-    QProcess p;
-    const std::string profile = freshDir("chromium_profile");
-    QStringList args{"--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                     "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                     "--user-data-dir=" + QString::fromStdString(profile)};
-    args << extra << QString::fromStdString("file://" + page);
-    p.start(PROTOPLAN_CHROMIUM, args);
-    CliResult r;
-    if (!p.waitForFinished(120000)) {
-        p.kill();
-        r.err = "chromium timed out";
-        return r;
-    }
-    r.exitCode = p.exitCode();
-    r.out = p.readAllStandardOutput().toStdString();
-    r.err = p.readAllStandardError().toStdString();
-    return r;
-}
-
 // The report opens in a browser: the DOM holds the outcome and every plot, and a screenshot of
 // it is not blank.
 TEST_F(PegRun, ReportOpensInHeadlessChromium) {

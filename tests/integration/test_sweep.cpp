@@ -113,26 +113,6 @@ TEST_F(FourVariants, TheSameSweepGivesTheSameVariantsAndTrajectoriesBitForBit) {
     }
 }
 
-CliResult runChromium(const QStringList& extra, const std::string& page) {
-    QProcess p;
-    const std::string profile = freshDir("chromium_profile_sweep");
-    QStringList args{"--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                     "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                     "--user-data-dir=" + QString::fromStdString(profile)};
-    args << extra << QString::fromStdString("file://" + page);
-    p.start(PROTOPLAN_CHROMIUM, args);
-    CliResult r;
-    if (!p.waitForFinished(120000)) {
-        p.kill();
-        r.err = "chromium timed out";
-        return r;
-    }
-    r.exitCode = p.exitCode();
-    r.out = p.readAllStandardOutput().toStdString();
-    r.err = p.readAllStandardError().toStdString();
-    return r;
-}
-
 // collect rebuilds the page from the folder alone; in Chromium it has the rates, the plots
 // against each axis and a link to every variant's report; a screenshot of it is not blank.
 TEST_F(FourVariants, CollectsAComparisonPageThatOpensInHeadlessChromium) {
@@ -142,7 +122,7 @@ TEST_F(FourVariants, CollectsAComparisonPageThatOpensInHeadlessChromium) {
     ASSERT_EQ(c.exitCode, 0) << c.err;
     expectContains(c.out, "4 variants: 4 succeeded, 0 ran without success, 0 without a result\n");
     const std::string page = out_ + "/sweep.html";
-    const CliResult dom = runChromium({"--dump-dom"}, page);
+    const CliResult dom = runChromium({"--dump-dom"}, page, "chromium_profile_sweep");
     ASSERT_EQ(dom.exitCode, 0) << dom.err;
     expectContains(dom.out, "id=\"overview\" data-variants=\"4\" data-succeeded=\"4\"");
     for (const char* id : {"success-0", "success-1", "plot-time-0", "plot-clearance-0", "plot-time-1", "plot-clearance-1"})
@@ -153,7 +133,7 @@ TEST_F(FourVariants, CollectsAComparisonPageThatOpensInHeadlessChromium) {
     const std::regex dots("<circle ");
     EXPECT_EQ(std::distance(std::sregex_iterator(dom.out.begin(), dom.out.end(), dots), std::sregex_iterator()), 16);  // 4 x 4 plots
     const std::string shot = freshDir("sweep_shot") + ".png";
-    const CliResult s = runChromium({"--screenshot=" + QString::fromStdString(shot), "--window-size=1200,2000", "--hide-scrollbars"}, page);
+    const CliResult s = runChromium({"--screenshot=" + QString::fromStdString(shot), "--window-size=1200,2000", "--hide-scrollbars"}, page, "chromium_profile_sweep");
     ASSERT_EQ(s.exitCode, 0) << s.err;
     const cv::Mat img = cv::imread(shot);
     ASSERT_FALSE(img.empty()) << shot;
