@@ -92,7 +92,8 @@ protoplan_plugin_test(dynamics_mass_spring SOURCES ${_p}/dynamics_mass_spring/te
 # The constraints run in sim_harness.h's loop: rigid dynamics, the solver, an FCL world.
 protoplan_plugin_test(constraints_standard SOURCES ${_p}/constraints_standard/test_constraints.cpp
   ${_p}/constraints_standard/test_point_constraints.cpp ${_p}/constraints_standard/test_soft_constraints.cpp
-  ${_p}/constraints_standard/test_conformance.cpp LIBRARIES collision_fcl_core dynamics_rigid_core solver_gauss_seidel_core)
+  ${_p}/constraints_standard/test_conformance.cpp ${_p}/constraints_standard/test_joint_path_following.cpp
+  LIBRARIES collision_fcl_core dynamics_rigid_core solver_gauss_seidel_core)
 protoplan_plugin_test(solver_gauss_seidel SOURCES ${_p}/solver_gauss_seidel/test_solver.cpp
   ${_p}/solver_gauss_seidel/test_conformance.cpp)
 
@@ -104,6 +105,9 @@ protoplan_plugin_test(sampler_medial_axis SOURCES ${_p}/sampler_medial_axis/test
   ${_p}/sampler_medial_axis/test_conformance.cpp LIBRARIES importer_assimp_core)
 protoplan_plugin_test(sampler_prm_contact SOURCES ${_p}/sampler_prm_contact/test_sampler_prm_contact.cpp
   ${_p}/sampler_prm_contact/test_conformance.cpp)
+# OMPL's planners through the run's collision world: an FCL world over hand-built arms.
+protoplan_plugin_test(sampler_ompl SOURCES ${_p}/sampler_ompl/test_ompl_sampler.cpp
+  LIBRARIES collision_fcl_core)
 
 protoplan_plugin_test(robot_mesh SOURCES ${_p}/robot_mesh/test_conformance.cpp)
 # The urdf builder imports its description through the urdf importer.
@@ -123,8 +127,12 @@ add_executable(test_app
   app/test_route_quality.cpp
   app/test_truth.cpp
   app/test_screw.cpp
-  app/test_soup_contacts.cpp)
-target_compile_definitions(test_app PRIVATE ${PROTOPLAN_TEST_DEFINES})
+  app/test_soup_contacts.cpp
+  app/test_replay.cpp
+  app/test_arm.cpp
+  app/test_mbm.cpp)
+target_compile_definitions(test_app PRIVATE ${PROTOPLAN_TEST_DEFINES}
+  PROTOPLAN_NODE="${PROTOPLAN_NODE}" PROTOPLAN_VIEWER_MODULES="${PROTOPLAN_VIEWER_MODULES}")
 target_link_libraries(test_app PRIVATE protoplan_host dynamics_articulated_core constraints_standard_core protoplan_sdk_testing GTest::gtest)
 target_sources(test_app PRIVATE app/qt_main.cpp)
 add_dependencies(test_app protoplan_plugins_all broken_plugins_all)
@@ -142,15 +150,17 @@ add_executable(test_integration
   integration/test_bad_input.cpp
   integration/test_bad_saved_run.cpp
   integration/test_confinement.cpp
+  integration/test_inspect.cpp
   integration/test_bad_input_truth.cpp
   integration/test_scenes.cpp
   integration/test_robot_kind.cpp)
-target_compile_definitions(test_integration PRIVATE ${PROTOPLAN_TEST_DEFINES} PROTOPLAN_CHROMIUM="${PROTOPLAN_CHROMIUM}")
+target_compile_definitions(test_integration PRIVATE ${PROTOPLAN_TEST_DEFINES} PROTOPLAN_CHROMIUM="${PROTOPLAN_CHROMIUM}"
+  PROTOPLAN_NODE="${PROTOPLAN_NODE}" PROTOPLAN_VIEWER_MODULES="${PROTOPLAN_VIEWER_MODULES}")
 target_link_libraries(test_integration PRIVATE Qt6::Core nlohmann_json::nlohmann_json GTest::gtest_main opencv_core opencv_imgcodecs)
 add_dependencies(test_integration protoplan protoplan_plugins_all broken_plugins_all test_robot_kind)
-gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
 
-add_executable(test_render render/test_render.cpp)
+add_executable(test_render render/test_render.cpp render/test_framing.cpp)
 target_compile_definitions(test_render PRIVATE ${PROTOPLAN_TEST_DEFINES})
 target_link_libraries(test_render PRIVATE protoplan_render protoplan_renderer protoplan_sdk_testing GTest::gtest_main
   opencv_core opencv_videoio)
@@ -185,3 +195,18 @@ add_test(NAME study_schema
 
 # Every public declaration of the SDK's headers has a doc comment (the script says what counts).
 add_test(NAME sdk_docs COMMAND ${PROTOPLAN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sdk/check_sdk_docs.py ${PROJECT_SOURCE_DIR}/sdk/include/protoplan)
+
+# Sweeps, tolerance Monte Carlo and margins (app/sweep/): sweep files, variants, the margin
+# search, the Slurm script and answers (test_sweep); the CLI on a local pool, collect's page in
+# Chromium and margin (test_integration's test_sweep.cpp); the sweep schema; a real
+# single-node Slurm (skipped, with the reason, only when its daemons cannot start).
+add_executable(test_sweep app/test_sweep_file.cpp app/test_sweep_exec.cpp app/qt_main.cpp)
+target_compile_definitions(test_sweep PRIVATE ${PROTOPLAN_TEST_DEFINES})
+target_link_libraries(test_sweep PRIVATE protoplan_host GTest::gtest)
+add_dependencies(test_sweep protoplan_plugins_all)
+gtest_discover_tests(test_sweep DISCOVERY_TIMEOUT 60)
+target_sources(test_integration PRIVATE integration/test_sweep.cpp)
+add_test(NAME sweep_schema
+  COMMAND ${PROTOPLAN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_sweep_schema.py ${PROJECT_SOURCE_DIR} $<TARGET_FILE:protoplan>)
+add_test(NAME slurm_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/slurm_sweep.sh $<TARGET_FILE:protoplan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -161,6 +161,14 @@ int cmdRun(const QStringList& args) {
     ro.maxBacktracks = study.engine.maxBacktracks;
     ro.clearanceEvery = study.engine.clearanceEvery;
     ro.route = study.engine.route;
+    // Pictures are drawn while the run plans, from each state as it is recorded.
+    const PictureOutputs pictureSpec = pictureOutputs(study.outputs);
+    std::unique_ptr<PictureSession> pictures;
+    std::string pictureError;
+    if (pictureSpec.frames || pictureSpec.video) {
+        pictures = startPicturesInModule(model, pictureSpec, out, &stopFlag(), pictureError);
+        if (pictures) ro.onRecord = [p = pictures.get()](const Trajectory& header, const TrajectoryState& s) { p->push(header, s); };
+    }
     Engine engine(model, *components, ro);
     std::vector<std::string> prepLog;
     if (!engine.prepare(diag, prepLog)) {
@@ -214,7 +222,7 @@ int cmdRun(const QStringList& args) {
     log.line("engine: " + std::to_string(result.steps) + " steps, " + std::to_string(result.simTime) +
              " s simulated, " + std::to_string(result.wallSeconds) + " s wall");
 
-    const int written = writeRunOutputs({model, study, registry, ro, prov, startup, out, logPath, quiet, log}, result);
+    const int written = writeRunOutputs({model, study, registry, ro, prov, startup, out, logPath, quiet, log, pictures.get(), pictureError}, result);
     disarmEmergency();
     if (written != kExitOk) return written;
     if (!quiet || result.status != "reached_goal")

@@ -5,6 +5,7 @@
 #include "engine/sampler_comparison.h"
 #include "protoplan/util/io.h"
 #include "render/render_module.h"
+#include "replay/replay_gltf.h"
 #include "report/coverage.h"
 #include "report/html_report.h"
 #include "report/metrics.h"
@@ -27,10 +28,15 @@ int writeRunOutputs(const RunWrite& w, const RunResult& result) {
     const std::string metricsPath = (fs::path(w.out) / "metrics.json").string();
     write("trajectory.json", trajectoryJson(result.trajectory));
     if (w.study.outputs.value("trajectory_csv", true)) write("trajectory.csv", trajectoryCsv(result.trajectory));
+    ReplaySummary replay;
+    write("replay.glb", replayGlb(w.model, result.trajectory, replay));
     write("series.json", seriesJson(result).dump() + "\n");
     // Pictures after planning, from the recorded trajectory (never from the physics state).
     const PictureOutputs pictures = pictureOutputs(w.study.outputs);
     nlohmann::json metrics = metricsJson(w.model, result, w.provenance, w.startup);
+    metrics["replay"] = {{"file", "replay.glb"}, {"bytes", replay.bytes}, {"meshes", replay.meshes}, {"triangles", replay.triangles},
+                         {"animated_bodies", replay.animatedBodies}, {"samples", replay.samples}, {"stride", replay.stride},
+                         {"unusable_states", replay.unusable}, {"viewpoint", replay.viewpoint}};
     // A second Ctrl-C from here on leaves the planning's figures, as interrupted.
     auto arm = [&](const std::string& why) {
         nlohmann::json m = metrics;
@@ -50,10 +56,11 @@ int writeRunOutputs(const RunWrite& w, const RunResult& result) {
         w.log.line("report: coverage of " + cov->region + ": " + std::to_string(metrics["coverage"]["fraction"].get<double>()));
     }
     if (err.empty() && (pictures.frames || pictures.video)) {
-        if (!w.quiet) std::fprintf(stderr, "rendering frames and video...\n");
+        if (!w.quiet) std::fprintf(stderr, "finishing frames and video...\n");
         arm("stopped at once by a second signal while rendering: frames made so far are on disk, no video");
-        const PictureResult pr =
-            renderPicturesInModule({w.model, result.trajectory, pictures, w.out, std::nullopt, std::nullopt, w.options.stop});
+        PictureResult pr;
+        if (w.pictures) pr = w.pictures->finish(result.trajectory);
+        else pr.error = w.pictureError;
         metrics["outputs"] = pictureJson(pr);
         if (pr.interrupted) {
             // Truthful: the run did not finish what it was asked for.
@@ -65,7 +72,10 @@ int writeRunOutputs(const RunWrite& w, const RunResult& result) {
             w.log.line("render: interrupted by a signal after " + std::to_string(pr.frames.size()) + " frames");
         }
         w.log.line("render: " + std::to_string(pr.rendered) + " images in " + std::to_string(pr.renderSeconds) + " s, encoding " +
-                 std::to_string(pr.encodeSeconds) + " s" + (pr.video.empty() ? "" : ", video " + pr.video + " (" + pr.codec + ")"));
+                   std::to_string(pr.encodeSeconds) + " s, beside the planning; " + std::to_string(pr.waitSeconds) + " s waited after it" +
+                   (pr.reframed ? " (drawn again: the robots left the predicted region)" : "") +
+                   (pr.video.empty() ? "" : ", video " + pr.video + " (" + pr.codec + ", " + std::to_string(pr.videoFrames) + " frames, " +
+                                                std::to_string(pr.videoStillSkipped) + " left out where nothing moved)"));
         if (!pr.error.empty()) {
             std::fprintf(stderr, "protoplan: %s\n", pr.error.c_str());
             w.log.line("render: " + pr.error);

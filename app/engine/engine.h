@@ -90,6 +90,7 @@ private:
     std::vector<sdk::Pose> poses_;  ///< scratch
     std::unique_ptr<sdk::PointSystem> points_;
     std::vector<int> movableJoints_;  ///< revolute, continuous and prismatic: recorded per state
+    std::vector<std::pair<int, int>> jointCoordinate_;  ///< per movable joint: (robot, Robot::joints entry) recorded from q, or (-1, -1)
     struct Deformed {
         int robot = -1, body = -1;
         std::size_t vertices = 0;  ///< of the body's mesh: the first points
@@ -109,6 +110,7 @@ private:
     sdk::Vec3 sceneCentre_ = sdk::Vec3::Zero();  ///< of the bodies' boxes at the start
     double farAway_ = 1e6;                         ///< m from it: a million times the scene's size
     std::chrono::steady_clock::time_point runStart_;
+    double runStartCpu_ = 0;  ///< the loop thread's CPU seconds at runStart_
 };
 
 }  // namespace protoplan::app

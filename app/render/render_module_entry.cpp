@@ -21,4 +21,15 @@ __attribute__((visibility("default"))) void protoplan_render_pictures(const prot
     }
 }
 
+__attribute__((visibility("default"))) protoplan::app::PictureSession* protoplan_start_pictures(
+    const protoplan::sdk::SceneModel& model, const protoplan::app::PictureOutputs& outputs, const std::string& outDir,
+    const std::atomic<bool>* stop, std::string& error) {
+    try {
+        return protoplan::app::startPictures(model, outputs, outDir, std::nullopt, std::nullopt, true, stop).release();
+    } catch (const std::exception& e) {
+        error = std::string("rendering failed: ") + e.what();
+        return nullptr;
+    }
+}
+
 }  // extern "C"

@@ -35,6 +35,7 @@ nlohmann::json verificationJson(const VerifyReport& v, bool complete, double wai
                         {"max_penetration_m", v.maxPenetration},
                         {"violations", v.violations.size()},
                         {"check_s", v.seconds},
+                        {"check_cpu_s", v.cpuSeconds},
                         {"wait_s", waitSeconds}};
     if (!v.details.empty()) {
         const Violation& f = v.details.front();
@@ -107,6 +108,7 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
             {"steps", r.steps},
             {"sim_time_s", r.simTime},
             {"wall_time_s", r.wallSeconds},
+            {"loop_cpu_s", r.cpuSeconds},
             {"step_ms", {{"median", quantile(r.stepMs, 0.5)}, {"p95", quantile(r.stepMs, 0.95)}, {"max", maxMs}}},
             {"phase_ms", phases},
             {"startup_ms", startup},
@@ -128,8 +130,31 @@ nlohmann::json metricsJson(const sdk::SceneModel& model, const RunResult& r,
     for (const auto& p : r.plans) {
         nlohmann::json f = nlohmann::json::object();
         for (const auto& v : p.figures) f[v.name] = v.value;
-        plans.push_back({{"robot", p.robot}, {"sampler", model.sampler.name}, {"found", p.found}, {"seconds", p.seconds},
-                         {"path_milestones", p.milestones}, {"figures", f}});
+        nlohmann::json plan = {{"robot", p.robot}, {"sampler", model.sampler.name}, {"found", p.found}, {"seconds", p.seconds},
+                               {"path_milestones", p.milestones}, {"figures", f}};
+        // The guide as numbers: its milestones (world, m) and, for a jointed robot, the
+        // configurations at its ends.
+        for (std::size_t k = 0; k < model.robots.size(); ++k) {
+            const auto& robot = model.robots[k];
+            if (robot.name != p.robot) continue;
+            nlohmann::json ms = nlohmann::json::array();
+            if (k < r.trajectory.guides.size())
+                for (const auto& m : r.trajectory.guides[k]) ms.push_back({m.x(), m.y(), m.z()});
+            plan["milestones"] = ms;
+            plan["start_position"] = {robot.start.position.x(), robot.start.position.y(), robot.start.position.z()};
+            if (!robot.joints.empty()) {
+                nlohmann::json start = nlohmann::json::object(), goal = nlohmann::json::object();
+                for (int j : robot.joints) {
+                    const auto& joint = model.joints[j];
+                    if (joint.type == sdk::JointType::Fixed) continue;
+                    start[joint.name] = joint.initialPosition;
+                }
+                for (const auto& [j, value] : robot.goal.configuration) goal[model.joints[j].name] = value;
+                plan["start_configuration"] = start;
+                if (!goal.empty()) plan["goal_configuration"] = goal;
+            }
+        }
+        plans.push_back(std::move(plan));
     }
     out["plans"] = plans;
     if (!r.subphaseSeconds.empty()) {

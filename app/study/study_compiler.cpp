@@ -24,7 +24,8 @@ void readRoot(StudyCompilation& c) {
         param("constraints", ParamType::Array, "soft and hard constraints").withDefault(nlohmann::json::array()),
         param("components", ParamType::Object, "dynamics, collision, solver and sampler providers"),
         param("simulation", ParamType::Object, "time step and limits").withDefault(nlohmann::json::object()),
-        param("outputs", ParamType::Object, "what the run writes").withDefault(nlohmann::json::object())};
+        param("outputs", ParamType::Object, "what the run writes").withDefault(nlohmann::json::object()),
+        param("base_dir", ParamType::String, "directory relative paths resolve against, relative to the study file").optional()};
     const auto& j = c.doc.json;
     sdk::ParamValues v = sdk::resolveParams(specs, j, "", {}, nullptr, "study", c.diag);
     if (j.contains("protoplan") && j["protoplan"].is_number_integer() && j["protoplan"].get<int>() != kStudyFormatVersion)
@@ -55,7 +56,7 @@ void StudyCompilation::addName(const std::string& name, const std::string& ptr) 
 
 namespace {
 
-LoadedStudy compile(std::optional<StudyDocument> doc, LoadedStudy out, const PluginRegistry& registry) {
+LoadedStudy compile(std::optional<StudyDocument> doc, const PluginRegistry& registry, LoadedStudy out) {
     if (!doc) return out;
     StudyCompilation c(*doc, registry, out.diagnostics);
     c.model->studyFile = doc->path;
@@ -78,13 +79,13 @@ LoadedStudy compile(std::optional<StudyDocument> doc, LoadedStudy out, const Plu
 LoadedStudy loadStudy(const std::string& path, const PluginRegistry& registry) {
     LoadedStudy out;
     auto doc = readStudyDocument(path, out.diagnostics);
-    return compile(std::move(doc), std::move(out), registry);
+    return compile(std::move(doc), registry, std::move(out));
 }
 
-LoadedStudy loadStudyText(std::string text, const std::string& path, const PluginRegistry& registry) {
+LoadedStudy loadStudyText(const std::string& path, std::string text, const PluginRegistry& registry) {
     LoadedStudy out;
-    auto doc = parseStudyDocument(std::move(text), path, out.diagnostics);
-    return compile(std::move(doc), std::move(out), registry);
+    auto doc = parseStudyDocument(path, std::move(text), out.diagnostics);
+    return compile(std::move(doc), registry, std::move(out));
 }
 
 }  // namespace protoplan::app

@@ -38,10 +38,10 @@ std::optional<StudyDocument> readStudyDocument(const std::string& path, sdk::Dia
                                                       ? " (a study is at most 16 MiB)"
                                                       : ""));
     }
-    return parseStudyDocument(std::move(*text), path, diag);
+    return parseStudyDocument(path, std::move(*text), diag);
 }
 
-std::optional<StudyDocument> parseStudyDocument(std::string text, const std::string& path, sdk::Diagnostics& diag) {
+std::optional<StudyDocument> parseStudyDocument(const std::string& path, std::string text, sdk::Diagnostics& diag) {
     auto fail = [&](int line, int col, std::string msg) {
         diag.add({sdk::Severity::Error, path, line, col, "", std::move(msg)});
         return std::nullopt;
@@ -68,6 +68,21 @@ std::optional<StudyDocument> parseStudyDocument(std::string text, const std::str
     if (!doc.json.is_object())
         return fail(1, 1, std::string("a study must be a JSON object, got ") + doc.json.type_name());
     doc.locator = std::move(source);
+    // base_dir: where relative paths resolve (written into the variant studies of a sweep);
+    // its type is checked with the other root keys.
+    if (const auto it = doc.json.find("base_dir"); it != doc.json.end() && it->is_string()) {
+        // Lexically: the study may not be written yet (a sweep checks its variants first).
+        const std::filesystem::path base = (std::filesystem::path(doc.dir) / it->get<std::string>()).lexically_normal();
+        std::error_code ec;
+        if (!std::filesystem::is_directory(base, ec)) {
+            const sdk::SourcePos pos = doc.locator->value("/base_dir");
+            diag.add({sdk::Severity::Error, path, pos.line, pos.column, "/base_dir",
+                      "\"" + it->get<std::string>() + "\" is not a directory (from the study file's folder: " + base.string() + ")"});
+            return std::nullopt;
+        }
+        doc.dir = base.string();
+        if (doc.dir.size() > 1 && doc.dir.back() == '/') doc.dir.pop_back();
+    }
     return doc;
 }
 

@@ -2,10 +2,8 @@
 // relative paths lead from tests/data/bad_studies, as the corpus's seeds are written), with
 // the plugins of this build: parse, every section, imports, compile, components, the checks
 // before the first step.
-#include "engine/components.h"
-#include "engine/engine.h"
+#include "engine/study_check.h"
 #include "plugins/plugin_registry.h"
-#include "study/study_loader.h"
 
 #include <QCoreApplication>
 
@@ -27,16 +25,8 @@ extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace protoplan::app;
-    LoadedStudy study = loadStudyText(std::string(reinterpret_cast<const char*>(data), size),
-                                      PROTOPLAN_SOURCE_DIR "/tests/data/bad_studies/fuzz.json", *registry);
-    if (!study.ok()) return 0;
-    protoplan::sdk::Diagnostics diag;
-    auto components = createComponents(*study.model, *registry, diag);
-    if (!components) return 0;
-    RunOptions ro = runOptionsOf(study.engine);
-    ro.checksOnly = true;
-    Engine engine(*study.model, *components, ro);
-    std::vector<std::string> log;
-    engine.prepare(diag, log);
+    // Every check `validate` makes, on the text as if it were the file (never written).
+    checkStudyText(PROTOPLAN_SOURCE_DIR "/tests/data/bad_studies/fuzz.json",
+                   std::string(reinterpret_cast<const char*>(data), size), *registry);
     return 0;
 }

@@ -30,6 +30,9 @@ using EnvChanges = std::vector<std::pair<QString, std::optional<QString>>>;
 CliResult runCliWith(const QString& program, const QStringList& args, const EnvChanges& env,
                      const std::function<void(QProcess&)>& whileRunning = {}, int timeoutMs = 240000);
 inline const QString kProtoplan = PROTOPLAN_EXECUTABLE;
+/// Opens `page` (a file) in headless Chromium with `extra` switches (--dump-dom,
+/// --screenshot=...), a fresh profile in freshDir(`profile`); at most 2 minutes.
+CliResult runChromium(const QStringList& extra, const std::string& page, const std::string& profile = "chromium_profile");
 
 /// A fresh, empty directory under the system temp directory.
 std::string freshDir(const std::string& name);

@@ -231,7 +231,7 @@ TEST(BadCommandLine, UsageErrorsExitWithTwo) {
         EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
     };
     expect(runCli({"run", QString::fromStdString(kPegStudy)}), "protoplan run: --out DIR is required");
-    expect(runCli({"frobnicate"}), "protoplan: unknown command \"frobnicate\"; commands: run, validate, verify, render, report, plugins");
+    expect(runCli({"frobnicate"}), "protoplan: unknown command \"frobnicate\"; commands: run, validate, verify, render, report, sweep, collect, margin, inspect, plugins");
     expect(runCli({"run", QString::fromStdString(kPegStudy), "--out", "/tmp/x", "--seed", "-4"}),
            "protoplan run: --seed must be a non-negative integer, got \"-4\"");
     expect(runCli({"validate", "a.json", "b.json"}), "protoplan: expected 1 argument(s) after the subcommand, got 2");

@@ -154,7 +154,7 @@ TEST(Signals, ACtrlCWhileRenderingStopsItWithTheFramesSoFar) {
     std::ofstream(study) << text;
     bool rendering = false;
     const CliResult r = runCli({"run", QString::fromStdString(study), "--out", QString::fromStdString(out)}, [&](QProcess& p) {
-        rendering = waitFor(p, "rendering frames");
+        rendering = waitFor(p, "finishing frames");
         std::this_thread::sleep_for(std::chrono::milliseconds(300));
         ::kill(pid_t(p.processId()), SIGINT);
     });
