@@ -9,6 +9,7 @@
 #include "plugins/plugin_registry.h"
 #include "protoplan/util/hash.h"
 #include "protoplan/util/io.h"
+#include "protoplan/util/json_text.h"
 #include "sweep/batch.h"
 #include "sweep/margin_search.h"
 #include "sweep/study_pointer.h"
@@ -108,21 +109,31 @@ int cmdMargin(const QStringList& argsIn) {
     registry.loadDirectories(PluginRegistry::searchPath(o.pluginDirs()));
     const LoadedStudy checked = checkStudy(studyPath, registry);
     if (checked.diagnostics.hasErrors()) {
-        std::fputs(checked.diagnostics.format().c_str(), stderr);
+        std::fputs(formatDiagnostics(checked.diagnostics).c_str(), stderr);
         std::fprintf(stderr, "protoplan margin: %s is not a valid study; nothing was run\n", studyPath.c_str());
         return kExitBadInput;
     }
-    nlohmann::ordered_json base = nlohmann::ordered_json::parse(*sdk::readFile(studyPath));
+    // The text just checked (JsonText: limits, duplicate keys), read once more in key order.
+    const auto baseText = sdk::readFile(studyPath);
+    if (!baseText) {
+        std::fprintf(stderr, "protoplan margin: %s: cannot be read any more; nothing was run\n", studyPath.c_str());
+        return kExitBadInput;
+    }
+    nlohmann::ordered_json base = nlohmann::ordered_json::parse(*baseText);
     for (const QString& s : o.values("set")) {
         const std::string e = s.toStdString();
         const auto eq = e.find('=');
         nlohmann::json v;
         std::string why = eq == std::string::npos ? "expected POINTER=JSON" : "";
-        if (why.empty()) try {
-                v = nlohmann::json::parse(e.substr(eq + 1));
-            } catch (const nlohmann::json::exception&) {
-                why = "\"" + e.substr(eq + 1) + "\" is not a JSON value (strings need quotes: '\"text\"')";
-            }
+        if (why.empty()) {
+            sdk::JsonLimits limits;
+            limits.maxBytes = std::size_t(1) << 20;
+            limits.maxDepth = 32;
+            limits.what = "a --set value";
+            sdk::JsonText value(e.substr(eq + 1), limits);
+            if (value.ok()) v = std::move(value.json());
+            else why = "\"" + e.substr(eq + 1) + "\" is not a JSON value (strings need quotes: '\"text\"'): " + value.problems().front().message;
+        }
         const std::string p = e.substr(0, eq);
         if (why.empty()) {
             const sweep::PointerTarget t = sweep::resolvePointer(base, p);

@@ -6,11 +6,11 @@
 #include "protoplan/params.h"
 #include "protoplan/util/hash.h"
 #include "protoplan/util/io.h"
+#include "protoplan/util/json_text.h"
 #include "study/study_document.h"
 
 #include <filesystem>
 #include <map>
-#include <regex>
 
 namespace protoplan::app::sweep {
 namespace {
@@ -26,23 +26,29 @@ bool parseText(SweepFile& f, sdk::Diagnostics& diag) {
         diag.add({sdk::Severity::Error, f.path, line, col, "", std::move(msg)});
         return false;
     };
-    std::error_code ec;
-    if (!fs::exists(f.path, ec)) return fail(0, 0, "sweep file does not exist");
-    if (fs::is_directory(f.path, ec)) return fail(0, 0, "is a directory; a sweep is a JSON file (scenes/<name>/sweep_<what>.json)");
-    const auto text = sdk::readFile(f.path);
-    if (!text) return fail(0, 0, "cannot open the sweep file for reading");
+    std::string why;
+    const auto text = sdk::readRegularFile(f.path, kStudyMaxBytes, why);
+    if (!text) {
+        if (why == "does not exist") return fail(0, 0, "sweep file does not exist");
+        if (why.rfind("is a directory", 0) == 0) return fail(0, 0, "is a directory; a sweep is a JSON file (scenes/<name>/sweep_<what>.json)");
+        return fail(0, 0, "sweep file " + why + (why.find("bytes") != std::string::npos ? " (a sweep file is at most 16 MiB)" : ""));
+    }
     f.text = *text;
     f.sha256 = sdk::sha256Hex(f.text);
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(f.text);
-    } catch (const nlohmann::json::parse_error& e) {
-        const sdk::SourcePos pos = sdk::JsonLocator::position(f.text, e.byte > 0 ? e.byte - 1 : 0);
-        const std::regex prefix(R"(^\[json\.exception\.[a-z_]+\.\d+\] (parse error( at line \d+, column \d+)?: )?)");
-        return fail(pos.line, pos.column, "not valid JSON: " + std::regex_replace(std::string(e.what()), prefix, ""));
+    // The same limits as a study: size, depth, numbers beyond a double, duplicate keys.
+    sdk::JsonLimits limits;
+    limits.maxBytes = kStudyMaxBytes;
+    limits.maxDepth = kStudyMaxDepth;
+    limits.what = "a sweep file";
+    auto source = std::make_unique<sdk::JsonText>(f.text, limits);
+    if (!source->ok()) {
+        for (const auto& p : source->problems())
+            diag.add({sdk::Severity::Error, f.path, p.pos.line, p.pos.column, p.pointer, p.message});
+        return false;
     }
+    const nlohmann::json& j = source->json();
     if (!j.is_object()) return fail(1, 1, std::string("a sweep must be a JSON object, got ") + j.type_name());
-    f.locator = std::make_unique<sdk::JsonLocator>(f.text);
+    f.locator = std::move(source);
     if (!j.contains("protoplan_sweep") && j.contains("scene"))
         return fail(1, 1, "this is a study, not a sweep file: a sweep names its study (\"study\": \"study.json\") and the axes to "
                           "vary (docs/sweeps.md)");
@@ -196,7 +202,7 @@ std::optional<SweepFile> readSweepFile(const std::string& path, sdk::Diagnostics
     sdk::Diagnostics local;
     bool ok = parseText(f, local);
     if (ok) {
-        const nlohmann::json j = nlohmann::json::parse(f.text);
+        const nlohmann::json& j = f.locator->json();
         ok = readRoot(f, j, local);
         if (ok) {
             const auto& axes = j["axes"];

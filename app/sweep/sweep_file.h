@@ -8,7 +8,7 @@
 // FILE:LINE:COL of the sweep file. Whether each variant is a valid study is variants.h's check.
 
 #include "protoplan/diagnostics.h"
-#include "protoplan/util/json_locator.h"
+#include "protoplan/util/json_text.h"
 
 #include <nlohmann/json.hpp>
 
@@ -50,7 +50,7 @@ struct SweepFile {
     std::string path;  ///< as given
     std::string text;
     std::string sha256;
-    std::unique_ptr<sdk::JsonLocator> locator;
+    std::unique_ptr<sdk::JsonText> locator;
     std::string name, description;
     std::string studyPath;             ///< the base study's file (resolved against the sweep's folder)
     std::string studyText;             ///< its text

@@ -215,6 +215,20 @@ TEST_F(SweepFiles, StructureErrorsAreLocatedAndListTheValidChoices) {
     expectContains(e, "absent.json: error: sweep file does not exist");
 }
 
+// A sweep file is read as a study is (sdk::JsonText): a key given twice, nesting beyond the
+// study's 32 levels and a number beyond a double are errors at their place, never resolved
+// silently (the last "name" winning) or thrown.
+TEST_F(SweepFiles, DuplicateKeysDeepNestingAndHugeNumbersAreLocatedErrors) {
+    std::string e;
+    EXPECT_FALSE(read(writeSweep("twice", R"([{ "pointer": "/seed", "values": [1, 2] }])", "  \"name\": \"again\",\n"), e));
+    expectContains(e, "twice.json:5:3: error: /name: duplicate key \"name\" (first at line 3, column 3); a key may appear only once in an object");
+    EXPECT_FALSE(read(writeSweep("deep", "[{ \"pointer\": \"/seed\", \"values\": " + std::string(40, '[') + std::string(40, ']') + " }]"), e));
+    expectContains(e, "deep.json:");
+    expectContains(e, "arrays and objects nested deeper than 32 levels, the limit for a sweep file");
+    EXPECT_FALSE(read(writeSweep("huge", R"([{ "pointer": "/seed", "values": [1e999] }])"), e));
+    expectContains(e, "huge.json:5:");
+}
+
 TEST_F(SweepFiles, SharedSeedsAreWarnedAbout) {
     std::string e;
     const auto f = read(writeSweep("shared", R"([
