@@ -1,8 +1,10 @@
 #include "report/replay_section.h"
 
 #include "report/html_report.h"
+#include "report/report_sections.h"
 #include "report/svg_chart.h"
 #include "protoplan/util/io.h"
+#include "protoplan/util/json_text.h"
 
 #include <QCoreApplication>
 #include <QFileInfo>
@@ -41,9 +43,17 @@ std::vector<std::string> viewerScriptCandidates() {
 void addReplay(std::string& h, const nlohmann::json& m, const std::string& runDir) {
     namespace fs = std::filesystem;
     h += "<h2>3D replay</h2>\n";
-    const auto glb = sdk::readFile((fs::path(runDir) / "replay.glb").string());
+    // Only the run's own replay: a link out of the folder, or anything but a regular glTF
+    // binary of at most 64 MiB, is not embedded (docs/security.md).
+    std::string why;
+    std::optional<std::string> glb;
+    if (insideRunFolder(runDir, "replay.glb", why)) glb = sdk::readRegularFile((fs::path(runDir) / "replay.glb").string(), std::size_t(64) << 20, why);
+    if (glb && glb->compare(0, 4, "glTF") != 0) {
+        glb.reset();
+        why = "not a glTF binary";
+    }
     if (!glb) {
-        h += "<p class=\"muted\" id=\"replay-missing\">No replay.glb in the run directory.</p>\n";
+        h += "<p class=\"muted\" id=\"replay-missing\">No replay.glb in the run directory (" + escapeHtml(why) + ").</p>\n";
         return;
     }
     std::optional<std::string> script;

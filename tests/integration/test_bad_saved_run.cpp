@@ -271,4 +271,36 @@ TEST(BadRunFolder, ReportRefusesMalformedMetricsAndForeignFiles) {
     EXPECT_EQ(ok.exitCode, 0) << ok.err;
 }
 
+// The report's 3D replay embeds the run's own replay.glb only: one that is a link out of the
+// folder, or no glTF binary, is left out with the reason (and the rest of the report written).
+TEST(BadRunFolder, ReportEmbedsOnlyTheRunsOwnReplay) {
+    const std::string outside = freshDir("replay_outside") + "/secret.glb";
+    fs::create_directories(fs::path(outside).parent_path());
+    std::ofstream(outside, std::ios::binary) << "glTF" << std::string(12, '\0') << "SECRET-OUTSIDE-THE-RUN";
+    const auto base64Secret = QByteArray::fromStdString(readFile(outside)).toBase64().toStdString();
+    struct Case {
+        const char* name;
+        std::function<void(const std::string&)> setup;
+        const char* why;
+    };
+    const std::vector<Case> cases = {
+        {"replay_link", [&](const std::string& d) { fs::create_symlink(outside, d + "/replay.glb"); }, "outside the run folder"},
+        {"replay_not_gltf", [](const std::string& d) { std::ofstream(d + "/replay.glb") << "#!/bin/sh\n"; }, "not a glTF binary"},
+        {"replay_folder", [](const std::string& d) { fs::create_directories(d + "/replay.glb"); }, "is a directory"},
+    };
+    for (const auto& c : cases) {
+        const std::string d = freshDir(c.name);
+        fs::create_directories(d);
+        std::ofstream(d + "/metrics.json") << R"({"status": "failed"})";
+        c.setup(d);
+        const CliResult r = runCli({"report", QString::fromStdString(d)});
+        EXPECT_EQ(r.exitCode, 0) << c.name << "\n" << r.err;
+        const std::string html = readFile(d + "/report.html");
+        EXPECT_NE(html.find("id=\"replay-missing\""), std::string::npos) << c.name;
+        EXPECT_NE(html.find(c.why), std::string::npos) << c.name;
+        EXPECT_EQ(html.find(base64Secret), std::string::npos) << c.name;
+        EXPECT_EQ(html.find("SECRET-OUTSIDE"), std::string::npos) << c.name;
+    }
+}
+
 }  // namespace
