@@ -74,7 +74,7 @@ if(sdformat12_FOUND)
 endif()
 
 protoplan_plugin_test(collision_fcl SOURCES ${_p}/collision_fcl/test_collision_fcl.cpp ${_p}/collision_fcl/test_conformance.cpp
-  LIBRARIES importer_assimp_core)
+  LIBRARIES importer_assimp_core importer_procedural_core)
 # The "overlap25d" backend (OSMesa occlusion queries) against the "fcl" backend.
 protoplan_plugin_test(collision_overlap25d SOURCES ${_p}/collision_overlap25d/test_overlap25d.cpp
   ${_p}/collision_overlap25d/test_conformance.cpp LIBRARIES collision_fcl_core importer_procedural_core)

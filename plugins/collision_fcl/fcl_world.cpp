@@ -155,6 +155,8 @@ public:
         return {sdk::CollisionAccuracy::Exact, true, options_.containment, true};
     }
 
+    std::int64_t exactRechecks() const { return exactRechecks_; }
+
     FclDeformStats deformStats(int body) const {
         if (body < 0 || body >= int(deform_.size())) throw std::invalid_argument("fclDeformStats: no body " + std::to_string(body));
         FclDeformStats st;
@@ -402,6 +404,12 @@ private:
 std::unique_ptr<sdk::CollisionWorld> makeFclWorld(const sdk::SceneModel& model,
                                                   const FclOptions& options) {
     return std::make_unique<FclWorld>(model, options);
+}
+
+std::int64_t fclExactRechecks(const sdk::CollisionWorld& world) {
+    const auto* w = dynamic_cast<const FclWorld*>(&world);
+    if (!w) throw std::invalid_argument("fclExactRechecks: not a world of the \"fcl\" backend");
+    return w->exactRechecks();
 }
 
 FclDeformStats fclDeformStats(const sdk::CollisionWorld& world, int body) {

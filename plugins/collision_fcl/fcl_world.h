@@ -44,6 +44,11 @@ struct FclDeformStats {
 /// std::invalid_argument for another world.
 FclDeformStats fclDeformStats(const sdk::CollisionWorld& world, int body);
 
+/// How many distances of `world` (made by makeFclWorld()) FCL answered 0 for while the two
+/// surfaces did not meet, so that they were measured again exactly (sdk::meshPairDistance);
+/// throws std::invalid_argument for another world.
+std::int64_t fclExactRechecks(const sdk::CollisionWorld& world);
+
 std::unique_ptr<sdk::CollisionWorld> makeFclWorld(const sdk::SceneModel& model,
                                                   const FclOptions& options);
 

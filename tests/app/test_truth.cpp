@@ -164,4 +164,103 @@ TEST_F(Truth, TheResolutionFollowsTheSmallestClearance) {
         << r.verification->resolutionRule;
 }
 
+// A mass-spring ball far too stiff for its time step blows up: the run says `diverged` at the
+// step it happened, keeps no state beyond the scene (the figures a user reads stay finite),
+// and never calls it a success.
+TEST_F(Truth, ADivergedRunSaysSoAndKeepsOnlyFiniteStates) {
+    shape("ball.shape.json", R"({"protoplan_shape": 1, "parts": [{"sphere": {"radius": 0.05, "subdivisions": 1}}]})");
+    shape("floor.shape.json", R"({"protoplan_shape": 1, "parts": [{"box": {"size": [1, 1, 0.02]}, "position": [0, 0, -0.2]}]})");
+    const nlohmann::json study = {
+        {"protoplan", 1},
+        {"name", "diverges"},
+        {"scene",
+         {{"robots",
+           {{{"name", "ball"},
+             {"type", "deformable"},
+             {"mesh", "ball.shape.json"},
+             {"mass", 0.1},
+             {"inertia", {1e-4, 1e-4, 1e-4}},
+             // Springs of 1e7 N/m between 0.005-kg points: a period of about 0.14 ms, 0.02-s steps.
+             {"options", {{"stiffness", 1e7}, {"bending_stiffness", 1e6}}},
+             {"goal", {{"position", {0.3, 0, 0}}, {"tolerance", 0.01}}}}}},
+          {"obstacles", {{{"name", "floor"}, {"mesh", "floor.shape.json"}}}}}},
+        {"constraints", {{{"type", "goal_attraction"}, {"robot", "ball"}, {"stiffness", 400}, {"damping", 40}, {"max_acceleration", 40}}}},
+        {"components", {{"dynamics", "mass_spring"}, {"collision", "fcl"}, {"solver", "gauss_seidel"}}},
+        {"simulation", {{"time_step", 0.02}, {"max_steps", 2000}}}};
+    const auto s = load(study);
+    ASSERT_TRUE(s.ok());
+    const app::RunResult r = testing_support::runStudy(s, *registry_);
+    EXPECT_EQ(r.status, "diverged") << r.reason;
+    EXPECT_NE(r.reason.find("diverged at step "), std::string::npos) << r.reason;
+    EXPECT_LT(r.steps, 2000);
+    ASSERT_FALSE(r.trajectory.states.empty());
+    // Every recorded state is finite and within a million scene sizes (the divergence bound).
+    for (const auto& st : r.trajectory.states) {
+        for (const auto& p : st.poses) {
+            ASSERT_TRUE(p.position.allFinite()) << "step " << st.step;
+            EXPECT_LT(p.position.norm(), 1e6) << "step " << st.step;
+        }
+        for (const auto& body : st.vertices)
+            for (const auto& v : body) ASSERT_TRUE(v.allFinite()) << "step " << st.step;
+    }
+    if (r.minClearance >= 0) EXPECT_LT(r.minClearance, 1e6);
+}
+
+// An open mesh (a box without its lid) given a mass and an inertia but no centre of mass: the
+// centre is its surface's centroid — not the mesh origin — and the study is told so, at the
+// robot's "center_of_mass", with the point; given one, it is used as it is, with no warning.
+TEST_F(Truth, AnOpenMeshsCentreOfMassIsItsSurfaceCentroidAndSaysSo) {
+    // A 40-mm box from x 20 to 60 mm, its top (z = 40 mm) missing: five faces of 1600 mm^2, the
+    // bottom's centroid at z = 0 and the four sides' at z = 20 mm, so the surface centroid is at
+    // [40, 0, 16] mm.
+    std::ofstream obj(dir_ / "cup.obj");
+    obj << "v 0.02 -0.02 0\nv 0.06 -0.02 0\nv 0.06 0.02 0\nv 0.02 0.02 0\n"
+           "v 0.02 -0.02 0.04\nv 0.06 -0.02 0.04\nv 0.06 0.02 0.04\nv 0.02 0.02 0.04\n"
+           "f 1 3 2\nf 1 4 3\n"                 // bottom
+           "f 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\n"  // sides
+           "f 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+    obj.close();
+    nlohmann::json study = {
+        {"protoplan", 1},
+        {"name", "open cup"},
+        {"scene",
+         {{"robots", {{{"name", "cup"}, {"mesh", "cup.obj"}, {"mass", 0.2}, {"inertia", {1e-4, 1e-4, 1e-4}},
+                       {"goal", {{"position", {0.3, 0, 0}}}}}}}}},
+        {"constraints", {{{"type", "goal_attraction"}, {"robot", "cup"}}}},
+        {"components", {{"dynamics", "rigid"}, {"collision", "fcl"}, {"solver", "gauss_seidel"}}},
+        {"simulation", {{"time_step", 0.002}, {"max_steps", 10}}}};
+    const auto s = load(study);
+    ASSERT_TRUE(s.ok());
+    const auto& cup = s.model->bodies.at(0);
+    // The importer reads vertices in single precision: 0.06 m to within 2^-24 relative, 4 nm.
+    EXPECT_NEAR(cup.centerOfMass.x(), 0.040, 1e-8);
+    EXPECT_NEAR(cup.centerOfMass.y(), 0.0, 1e-8);
+    EXPECT_NEAR(cup.centerOfMass.z(), 0.016, 1e-8);
+    bool warned = false;
+    for (const auto& d : s.diagnostics.items())
+        if (d.severity == sdk::Severity::Warning && d.message.find("its mesh is open") != std::string::npos) {
+            warned = true;
+            EXPECT_EQ(d.pointer, "/scene/robots/0/center_of_mass");
+            EXPECT_NE(d.message.find("[0.040000, 0.000000, 0.016000]"), std::string::npos) << d.message;
+            EXPECT_GT(d.line, 0);  // placed in the study file
+        }
+    EXPECT_TRUE(warned) << s.diagnostics.format();
+
+    study["scene"]["robots"][0]["center_of_mass"] = {0.01, 0.0, 0.0};
+    const auto given = load(study);
+    ASSERT_TRUE(given.ok());
+    EXPECT_NEAR(given.model->bodies.at(0).centerOfMass.x(), 0.01, 1e-15);
+    for (const auto& d : given.diagnostics.items()) EXPECT_EQ(d.message.find("its mesh is open"), std::string::npos) << d.message;
+
+    // Without a mass and an inertia an open mesh is refused, saying what is open.
+    study["scene"]["robots"][0].erase("mass");
+    const auto path = dir_ / "study.json";
+    std::ofstream(path) << study.dump(2);
+    const auto refused = app::loadStudy(path.string(), *registry_);
+    EXPECT_FALSE(refused.ok());
+    const std::string text = refused.diagnostics.format();
+    EXPECT_NE(text.find("its mesh is not a closed surface"), std::string::npos) << text;
+    EXPECT_NE(text.find("boundary"), std::string::npos) << text;  // names the open edges
+}
+
 }  // namespace

@@ -1,12 +1,14 @@
 #include "fcl_provider.h"
 #include "fcl_world.h"
 #include "assimp_importer.h"
+#include "thread.h"
 #include "protoplan/testing/scene_builders.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace {
 
@@ -286,6 +288,72 @@ TEST(FclDeformable, BodiesSharingAMeshDeformApart) {
     // inflated with the robot would overlap it); facets lie within 3 % of the radii.
     EXPECT_NEAR(d.pairs[0].distance, 0.25, 0.02);
     EXPECT_FALSE(fclDeformStats(*w, 1).deformed);
+}
+
+}  // namespace
+
+namespace {
+
+// A gap of micrometres between surfaces that do not touch is a clearance, not 0 (FCL 0.7 was
+// seen answering 0 for some such pairs; the world then measures the distance exactly, and the
+// count of such re-measurements is reported by fclExactRechecks()). Faces 12.6 um, 1 um and
+// 0.2 nm apart, a sphere's pole over a plate, an M12 nut off its bolt's axis: each distance
+// is the gap within rounding, and the pair is neither touching nor penetrating.
+TEST(FclDistance, MicrometreGapsReadAsTheGapNotZero) {
+    namespace shapes = protoplan::plugins::importer_procedural;
+    struct Case {
+        std::string name;
+        sdk::Mesh robot, obstacle;
+        std::function<sdk::Pose(double)> at;  // the robot's pose for a gap
+        double tolerance;                     // the geometry's own rounding
+    };
+    const sdk::Mesh box = sdk::makeBox({0.1, 0.1, 0.1});
+    const sdk::Mesh plate = sdk::makeBox({0.4, 0.4, 0.02});
+    shapes::ThreadSpec thread;  // M12 x 1.75, 0.1 mm of radial play
+    thread.length = 8 * thread.pitch;
+    shapes::ThreadSpec nutSpec = thread;
+    nutSpec.length = 3 * thread.pitch;
+    std::vector<Case> cases = {
+        {"faces", box, box, [](double g) { return protoplan::testing::at(0.1 + g, 0.013, 0.021); }, 1e-15},
+        {"pole over plate", sdk::makeIcosphere(0.05, 3), plate, [](double g) { return protoplan::testing::at(0, 0, 0.06 + g); }, 1e-15},
+    };
+    for (const auto& c : cases)
+        for (const double gap : {12.6e-6, 1e-6, 2e-10}) {
+            sdk::SceneModel m;
+            m.bodies.push_back(makeTestBody("robot", c.robot, {}, true));
+            m.bodies.push_back(makeTestBody("obstacle", c.obstacle, {}, false));
+            protoplan::testing::addAllPairs(m);
+            auto w = fclWorld(m);
+            ASSERT_TRUE(w);
+            w->updateBody(0, c.at(gap));
+            sdk::DistanceResult res;
+            w->distance({{{0, 1}}, true}, res);
+            ASSERT_EQ(res.pairs.size(), 1u);
+            EXPECT_FALSE(res.pairs[0].penetrating) << c.name << " at " << gap;
+            EXPECT_NEAR(res.pairs[0].distance, gap, c.tolerance + 1e-9 * gap) << c.name << " at " << gap;
+            sdk::CollisionResult hit;
+            w->collide({{{0, 1}}, false}, hit);
+            EXPECT_FALSE(hit.colliding()) << c.name << " at " << gap;
+        }
+    // The nut 0.1 mm of radial play round its bolt, pushed 0.1 mm - 12.6 um sideways: its flanks
+    // come within about 12.6 um x cos(30 deg) of the bolt's (the flank normals are 30 degrees off
+    // the radial direction), never touching; and 20 um further they meet.
+    sdk::SceneModel m;
+    m.bodies.push_back(makeTestBody("nut", shapes::threadedNut(nutSpec, 0.009), {}, true));
+    m.bodies.push_back(makeTestBody("bolt", shapes::threadedRod(thread), {}, false));
+    protoplan::testing::addAllPairs(m);
+    auto w = fclWorld(m);
+    ASSERT_TRUE(w);
+    w->updateBody(0, protoplan::testing::at(1e-4 - 12.6e-6, 0, 5 * thread.pitch));
+    sdk::DistanceResult res;
+    w->distance({{{0, 1}}, true}, res);
+    EXPECT_FALSE(res.pairs.at(0).penetrating);
+    EXPECT_GT(res.pairs[0].distance, 2e-6);
+    EXPECT_LT(res.pairs[0].distance, 12.6e-6 + 1e-6);
+    sdk::CollisionResult hit;
+    w->updateBody(0, protoplan::testing::at(1e-4 + 20e-6, 0, 5 * thread.pitch));
+    w->collide({{{0, 1}}, false}, hit);
+    EXPECT_TRUE(hit.colliding());
 }
 
 }  // namespace
