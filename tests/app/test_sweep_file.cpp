@@ -174,7 +174,7 @@ TEST_F(SweepFiles, ValuesOfTheWrongTypeAreTheStudyValidatorsErrorsAtTheValue) {
     EXPECT_FALSE(validateVariants(*f, buildVariants(*f, (tempDir() / "types_out").string()), *registry_, d));
     const std::string text = d.format();
     expectContains(text, "types.json:7:23: error: /axes/0/values/1: scale = big: /scene/robots/0/mesh/scale: robot \"peg\" mesh: \"scale\" must be a number, got string \"big\" (variant v0001)");
-    expectContains(text, "types.json:7:30: error: /axes/0/values/2: scale = -1: /scene/robots/0/mesh/scale: robot \"peg\" mesh: \"scale\" must be in (0, inf), got -1 (variant v0002)");
+    expectContains(text, "types.json:7:30: error: /axes/0/values/2: scale = -1: /scene/robots/0/mesh/scale: robot \"peg\" mesh: \"scale\" must be in [1e-06, 1e+06], got -1 (variant v0002)");
     expectContains(text, "(variant v0001)");
     EXPECT_EQ(text.find("/axes/0/values/0"), std::string::npos) << text;
     // add / multiply act on numbers only.
