@@ -5,7 +5,7 @@ project(protoplan VERSION 0.1.0 LANGUAGES CXX C
 # The SDK version is defined here and nowhere else: version.h, the plugin IID, the
 # metadata generated for every plugin and the installed CMake package all derive from it.
 set(PROTOPLAN_SDK_VERSION_MAJOR 3)
-set(PROTOPLAN_SDK_VERSION_MINOR 0)
+set(PROTOPLAN_SDK_VERSION_MINOR 1)
 
 option(PROTOPLAN_BUILD_TESTS "Build the test suite" ON)
 option(PROTOPLAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
