@@ -3,6 +3,7 @@
 #include "engine/start_check.h"
 #include "engine/thread_cpu_clock.h"
 #include "protoplan/phase_timing.h"
+#include "protoplan/residual_explanation.h"
 #include "protoplan/step_values.h"
 
 #include <algorithm>
@@ -185,6 +186,38 @@ bool Engine::backtrack(std::string& why) {
     return true;
 }
 
+std::string Engine::nonConvergence(const sdk::SolverResult& sr) {
+    // The solver's residual is a sum over the hard constraints, each in its own unit (a count of
+    // colliding pairs, metres, radians): each is reported on its own, named, in its unit.
+    std::ostringstream os;
+    os << "non-convergent constraints: the solver hit its iteration cap on " << capRun_ << " consecutive steps; at step " << state_.step
+       << " ";
+    std::vector<std::string> parts;
+    for (auto* c : c_.hard) {
+        const double r = c->residual(*constraintContext_);
+        if (!(r > 0)) continue;
+        std::string what;
+        if (auto* e = dynamic_cast<sdk::ResidualExplanation*>(c)) what = e->explainResidual(*constraintContext_);
+        if (what.empty()) {
+            char b[64];
+            std::snprintf(b, sizeof b, "residual %.3g", r);
+            what = b;
+        }
+        parts.push_back(c->describe() + ": " + what);
+    }
+    if (parts.empty()) {
+        os << "the summed residual was " << sr.residual;
+    } else {
+        os << (parts.size() == 1 ? "this constraint did not hold: " : "these constraints did not hold: ");
+        for (std::size_t i = 0; i < parts.size(); ++i) os << (i ? "; " : "") << parts[i];
+        os << " (the solver's summed residual " << sr.residual << " adds these up, whatever their units)";
+    }
+    os << ". What can help: a smaller simulation.time_step (now " << model_.simulation.timeStep
+       << " s), more solver iterations (components.solver max_iterations), a weaker pull (the attraction's max_acceleration"
+          " or stiffness), or a guiding path around what blocks the robot (a sampler)";
+    return os.str();
+}
+
 std::string Engine::divergence() const {
     const std::string step = std::to_string(previous_.step + 1);
     const std::string who = "dynamics \"" + model_.dynamics.name + "\" diverged at step " + step + ": ";
@@ -321,10 +354,15 @@ Engine::StepOutcome Engine::step() {
     if (sr.status == sdk::SolverStatus::Infeasible && failure_.empty())
         failure_ = "infeasible constraints at step " + std::to_string(state_.step) + ": " + sr.detail;
     if (capRun_ >= 200 && failure_.empty()) {
-        std::ostringstream os;
-        os << "non-convergent constraints: the solver hit its iteration cap on " << capRun_ << " consecutive steps (residual "
-           << sr.residual << " at step " << state_.step << ")";
-        failure_ = os.str();
+        if (backtracks_ < options_.maxBacktracks) {
+            // Backed up from at once: the short reason (the constraints are not asked again).
+            std::ostringstream os;
+            os << "non-convergent constraints: the solver hit its iteration cap on " << capRun_ << " consecutive steps (summed residual "
+               << sr.residual << " at step " << state_.step << ")";
+            failure_ = os.str();
+        } else {
+            failure_ = nonConvergence(sr);  // the run ends here: each constraint in its unit
+        }
     }
     if (!failure_.empty() && backtracks_ < options_.maxBacktracks) {
         // One step back (the state before the failing step), then a new path from the last valid milestone.

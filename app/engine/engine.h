@@ -66,6 +66,9 @@ private:
     void releaseInitialContacts();
     /// A robot body or point that is not finite after the dynamics step: the failure, else "".
     std::string divergence() const;
+    /// The reason of a run ended by 200 capped relaxations: each hard constraint that does not
+    /// hold, in its own unit, and what can help.
+    std::string nonConvergence(const sdk::SolverResult& sr);
     /// Deformable robots: their bodies' mesh-frame vertices from the simulated points, into
     /// the collision world.
     void syncDeformed();

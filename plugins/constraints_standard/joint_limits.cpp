@@ -1,6 +1,8 @@
 #include "joint_limits.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace protoplan::plugins::constraints_standard {
@@ -88,6 +90,30 @@ double JointLimits::residual(sdk::ConstraintContext& ctx) {
     for (std::size_t i = 0; i < limited_.size(); ++i) r += std::abs(limitError(i, ctx));
     for (std::size_t m = 0; m < mimics_.size(); ++m) r += std::abs(mimicError(m, ctx));
     return r;
+}
+
+std::string JointLimits::explainResidual(sdk::ConstraintContext& ctx) {
+    std::string out;
+    int listed = 0, more = 0;
+    auto add = [&](const sdk::Joint& j, double e, const char* what) {
+        if (e == 0) return;
+        if (listed == 4) {
+            ++more;
+            return;
+        }
+        char b[200];
+        std::snprintf(b, sizeof b, "%sjoint \"%s\" %.3g %s %s", out.empty() ? "" : ", ", j.name.c_str(), std::abs(e),
+                      j.type == sdk::JointType::Prismatic ? "m" : "rad", what);
+        out += b;
+        ++listed;
+    };
+    for (std::size_t i = 0; i < limited_.size(); ++i) {
+        const double e = limitError(i, ctx);
+        add(model_.joints[std::size_t(limited_[i])], e, e > 0 ? "beyond its upper limit" : "beyond its lower limit");
+    }
+    for (std::size_t m = 0; m < mimics_.size(); ++m) add(model_.joints[std::size_t(mimics_[m].joint)], mimicError(m, ctx), "off its mimic");
+    if (more) out += " and " + std::to_string(more) + " more";
+    return out;
 }
 
 void JointLimits::move(const sdk::Joint& j, double e, sdk::ConstraintContext& ctx) {

@@ -15,13 +15,14 @@
 // plus the offset the same way: the mimic's child turns (slides) onto it.
 
 #include "protoplan/constraint.h"
+#include "protoplan/residual_explanation.h"
 
 #include <map>
 #include <vector>
 
 namespace protoplan::plugins::constraints_standard {
 
-class JointLimits final : public sdk::HardConstraint {
+class JointLimits final : public sdk::HardConstraint, public sdk::ResidualExplanation {
 public:
     explicit JointLimits(const sdk::SceneModel& model);
     std::string type() const override { return "joint_limits"; }
@@ -29,6 +30,8 @@ public:
     sdk::ConstraintLevel level() const override { return sdk::ConstraintLevel::Body; }
     /// Sum over limited joints of how far each is outside its limits, rad or m.
     double residual(sdk::ConstraintContext& ctx) override;
+    /// Each joint beyond its limits (or off its mimic), by name, in rad or m.
+    std::string explainResidual(sdk::ConstraintContext& ctx) override;
     void project(sdk::ConstraintContext& ctx) override;
 
 private:

@@ -71,6 +71,27 @@ int NonPenetration::discreteCollisions(sdk::ConstraintContext& ctx) {
     return int(res.collidingPairs.size());
 }
 
+std::string NonPenetration::explainResidual(sdk::ConstraintContext& ctx) {
+    sdk::CollisionRequest req;
+    req.pairs = activePairs(ctx);
+    if (req.pairs.empty()) return {};
+    req.computeContacts = false;
+    sdk::CollisionResult res;
+    ctx.state.copyPoses(a_);
+    ctx.collision.update(a_);
+    ctx.collision.collide(req, res);
+    if (res.collidingPairs.empty()) return {};
+    std::ostringstream os;
+    os << res.collidingPairs.size() << " colliding pair" << (res.collidingPairs.size() == 1 ? "" : "s") << " (a count, not metres): ";
+    const std::size_t shown = std::min<std::size_t>(res.collidingPairs.size(), 4);
+    for (std::size_t i = 0; i < shown; ++i) {
+        const auto& [a, b] = res.collidingPairs[i];
+        os << (i ? ", " : "") << '"' << model_.bodies[std::size_t(a)].name << "\" with \"" << model_.bodies[std::size_t(b)].name << '"';
+    }
+    if (res.collidingPairs.size() > shown) os << " and " << res.collidingPairs.size() - shown << " more";
+    return os.str();
+}
+
 double NonPenetration::residual(sdk::ConstraintContext& ctx) {
     if (activePairs(ctx).empty()) return 0;
     if (projectedStep_ == ctx.previous.step) return discreteCollisions(ctx);

@@ -9,6 +9,7 @@
 // Residual: the number of colliding pairs (0 when disjoint, 1 per pair otherwise).
 
 #include "protoplan/constraint.h"
+#include "protoplan/residual_explanation.h"
 
 namespace protoplan::plugins::constraints_standard {
 
@@ -22,7 +23,7 @@ struct NonPenetrationOptions {
     int maxEvents = 8;
 };
 
-class NonPenetration final : public sdk::HardConstraint {
+class NonPenetration final : public sdk::HardConstraint, public sdk::ResidualExplanation {
 public:
     NonPenetration(const sdk::SceneModel& model, const NonPenetrationOptions& options);
     std::string type() const override { return "non_penetration"; }
@@ -30,6 +31,8 @@ public:
     sdk::ConstraintLevel level() const override { return sdk::ConstraintLevel::Body; }
     double residual(sdk::ConstraintContext& ctx) override;
     void project(sdk::ConstraintContext& ctx) override;
+    /// The colliding pairs at ctx.state, by name (the residual counts them).
+    std::string explainResidual(sdk::ConstraintContext& ctx) override;
 
     /// The motion resolution in use, m.
     double substepMotion() const;

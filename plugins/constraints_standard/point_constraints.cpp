@@ -1,6 +1,8 @@
 #include "point_constraints.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace protoplan::plugins::constraints_standard {
@@ -91,6 +93,30 @@ double PointConstraintSet::residual(const sdk::PointSystem& ps) const {
         r += (e - u * u.dot(e)).norm();
     }
     return r;
+}
+
+std::string PointConstraintSet::explain(const sdk::PointSystem& ps) const {
+    double metres = 0, largest = 0, radians = 0;
+    for (const auto& d : distances_) {
+        const double e = ps.distanceResidual(d.a, d.b, d.d);
+        metres += e;
+        largest = std::max(largest, e);
+    }
+    for (const auto& l : lines_) {
+        const sdk::Vec3 u = (ps.position(l.b) - ps.position(l.a)).normalized();
+        const sdk::Vec3 e = ps.position(l.q) - ps.position(l.a);
+        const double off = (e - u * u.dot(e)).norm();
+        metres += off;
+        largest = std::max(largest, off);
+    }
+    for (const auto& a : angles_) radians += std::abs(angleExcess(ps, a));
+    if (metres <= 0 && radians <= 0) return {};
+    char b[160];
+    if (radians > 0)
+        std::snprintf(b, sizeof b, "%.3g m of distance error (largest %.3g m), %.3g rad of angle error", metres, largest, radians);
+    else
+        std::snprintf(b, sizeof b, "%.3g m of distance error (largest %.3g m)", metres, largest);
+    return b;
 }
 
 void PointConstraintSet::project(sdk::PointSystem& ps) const {

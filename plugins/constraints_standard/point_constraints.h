@@ -14,6 +14,7 @@
 //                       angle held at 0 against turning about it, limits as a range along it.
 
 #include "protoplan/constraint.h"
+#include "protoplan/residual_explanation.h"
 
 #include <optional>
 
@@ -45,6 +46,8 @@ public:
     /// Point q on the line through a and b.
     void addOnLine(int q, int a, int b) { lines_.push_back({q, a, b}); }
     double residual(const sdk::PointSystem& ps) const;
+    /// The residual's parts in their units: metres of distance and line error, radians of angle.
+    std::string explain(const sdk::PointSystem& ps) const;
     void project(sdk::PointSystem& ps) const;
     std::size_t size() const { return distances_.size() + angles_.size() + lines_.size(); }
 
@@ -68,13 +71,14 @@ private:
     std::vector<OnLine> lines_;
 };
 
-class PointDistance final : public sdk::HardConstraint {
+class PointDistance final : public sdk::HardConstraint, public sdk::ResidualExplanation {
 public:
     PointDistance(PointSpec a, PointSpec b, double d) : a_(a), b_(b), d_(d) {}
     std::string type() const override { return "point_distance"; }
     sdk::ConstraintLevel level() const override { return sdk::ConstraintLevel::Point; }
     void registerPoints(sdk::PointSystem& ps) override;
     double residual(sdk::ConstraintContext& ctx) override { return set_.residual(*ctx.points); }
+    std::string explainResidual(sdk::ConstraintContext& ctx) override { return set_.explain(*ctx.points); }
     void project(sdk::ConstraintContext& ctx) override { set_.project(*ctx.points); }
 
 private:
@@ -83,7 +87,7 @@ private:
     PointConstraintSet set_;
 };
 
-class PointPlanarAngle final : public sdk::HardConstraint {
+class PointPlanarAngle final : public sdk::HardConstraint, public sdk::ResidualExplanation {
 public:
     PointPlanarAngle(PointSpec p1, PointSpec p2, PointSpec origin, PointSpec axisTo, double lo, double hi)
         : p1_(p1), p2_(p2), origin_(origin), axisTo_(axisTo), lo_(lo), hi_(hi) {}
@@ -91,6 +95,7 @@ public:
     sdk::ConstraintLevel level() const override { return sdk::ConstraintLevel::Point; }
     void registerPoints(sdk::PointSystem& ps) override;
     double residual(sdk::ConstraintContext& ctx) override { return set_.residual(*ctx.points); }
+    std::string explainResidual(sdk::ConstraintContext& ctx) override { return set_.explain(*ctx.points); }
     void project(sdk::ConstraintContext& ctx) override { set_.project(*ctx.points); }
 
 private:
@@ -99,7 +104,7 @@ private:
     PointConstraintSet set_;
 };
 
-class Joints final : public sdk::HardConstraint {
+class Joints final : public sdk::HardConstraint, public sdk::ResidualExplanation {
 public:
     Joints(const sdk::SceneModel& model, double span) : model_(model), span_(span) {}
     std::string type() const override { return "joints"; }
@@ -107,6 +112,7 @@ public:
     sdk::ConstraintLevel level() const override { return sdk::ConstraintLevel::Point; }
     void registerPoints(sdk::PointSystem& ps) override;
     double residual(sdk::ConstraintContext& ctx) override { return set_.residual(*ctx.points); }
+    std::string explainResidual(sdk::ConstraintContext& ctx) override { return set_.explain(*ctx.points); }
     void project(sdk::ConstraintContext& ctx) override { set_.project(*ctx.points); }
 
 private:

@@ -7,6 +7,7 @@
 #include "protoplan/phase_timing.h"
 #include "protoplan/plan_figures.h"
 #include "protoplan/plugin.h"
+#include "protoplan/residual_explanation.h"
 #include "protoplan/sampler.h"
 #include "protoplan/step_values.h"
 #include "protoplan/solver.h"
@@ -25,6 +26,7 @@ Constraint::~Constraint() = default;
 PhaseTiming::~PhaseTiming() = default;
 StepValues::~StepValues() = default;
 PlanFigures::~PlanFigures() = default;
+ResidualExplanation::~ResidualExplanation() = default;
 
 const char* kindName(ProviderKind kind) {
     switch (kind) {

@@ -263,4 +263,39 @@ TEST_F(Truth, AnOpenMeshsCentreOfMassIsItsSurfaceCentroidAndSaysSo) {
     EXPECT_NE(text.find("boundary"), std::string::npos) << text;  // names the open edges
 }
 
+// Two hard constraints that cannot both hold — a point of the cube tied to a world point inside
+// a wall, and non-penetration — cap the solver on every step. The run ends `failed`, and its
+// reason reports each constraint on its own, named and in its unit (a count of colliding pairs
+// with their names, metres of distance error), never only the sum that mixes them, and says
+// what can help.
+TEST_F(Truth, NonConvergentConstraintsAreReportedEachInItsUnit) {
+    shape("wall.shape.json", R"({"protoplan_shape": 1, "parts": [{"box": {"size": [0.02, 0.4, 0.4]}, "position": [0.15, 0, 0]}]})");
+    shape("cube.shape.json", R"({"protoplan_shape": 1, "parts": [{"box": {"size": [0.05, 0.05, 0.05]}}]})");
+    const nlohmann::json study = {
+        {"protoplan", 1},
+        {"name", "cannot hold"},
+        {"scene",
+         {{"robots", {{{"name", "cube"}, {"mesh", "cube.shape.json"}, {"goal", {{"position", {0.3, 0, 0}}, {"tolerance", 0.005}}}}}},
+          {"obstacles", {{{"name", "wall"}, {"mesh", "wall.shape.json"}}}}}},
+        {"constraints",
+         {{{"type", "non_penetration"}},
+          {{"type", "point_distance"},
+           {"a", {{"body", "cube"}, {"point", {0, 0, 0}}}},
+           {"b", {{"body", "world"}, {"point", {0.15, 0, 0}}}},
+           {"distance", 0}}}},
+        {"components", {{"dynamics", "rigid"}, {"collision", "fcl"}, {"solver", {{"name", "gauss_seidel"}, {"max_iterations", 3}}}}},
+        {"simulation", {{"time_step", 0.002}, {"max_steps", 2000}}}};
+    const auto s = load(study);
+    ASSERT_TRUE(s.ok());
+    const app::RunResult r = testing_support::runStudy(s, *registry_);
+    EXPECT_EQ(r.status, "failed") << r.reason;
+    const auto has = [&](const std::string& part) { EXPECT_NE(r.reason.find(part), std::string::npos) << "expected " << part << " in\n" << r.reason; };
+    has("non-convergent constraints: the solver hit its iteration cap on 200 consecutive steps; at step ");
+    has("non_penetration(");
+    has("1 colliding pair (a count, not metres): \"cube\" with \"wall\"");
+    has(" m of distance error (largest ");
+    has("adds these up, whatever their units");
+    has("a smaller simulation.time_step (now 0.002 s)");
+}
+
 }  // namespace
