@@ -144,12 +144,12 @@ TEST(Cli, InterruptStopsAtTheEndOfAStepWithTruthfulOutputs) {
 TEST(Cli, VersionAndPluginsJson) {
     const CliResult v = runCli({"--version"});
     EXPECT_EQ(v.exitCode, 0);
-    EXPECT_EQ(v.out.rfind("protoplan 0.1.0 (SDK 3.0, ", 0), 0u) << v.out;
+    EXPECT_EQ(v.out.rfind("protoplan 0.1.0 (SDK 3.1, ", 0), 0u) << v.out;
     const CliResult p = runCli({"plugins", "--json", "--plugin-dir", PROTOPLAN_BROKEN_PLUGIN_DIR});
     ASSERT_EQ(p.exitCode, 0) << p.err;
     const auto j = nlohmann::json::parse(p.out);
     EXPECT_EQ(j["sdk"]["major"], 3);
-    EXPECT_EQ(j["sdk"]["minor"], 0);
+    EXPECT_EQ(j["sdk"]["minor"], 1);
     bool fcl = false;
     for (const auto& e : j["providers"]) {
         for (const char* k : {"kind", "name", "version", "library", "parameters"}) EXPECT_TRUE(e.contains(k)) << k;
