@@ -89,13 +89,26 @@ bool checkStart(const sdk::SceneModel& model, sdk::CollisionWorld& world, const 
         why << which
             << ": " << n << " contact" << (n == 1 ? "" : "s") << ", the deepest " << mm(c.depth) << " at (" << c.point.x() << ", "
             << c.point.y() << ", " << c.point.z() << ")";
+        const bool self = model.bodies[std::size_t(other)].robot == r;
         for (int b : bodies)
-            if (inside(model, b, state.bodies[std::size_t(b)].pose, other, state.bodies[std::size_t(other)].pose)) {
+            if (!self && inside(model, b, state.bodies[std::size_t(b)].pose, other, state.bodies[std::size_t(other)].pose)) {
                 why << "; \"" << model.bodies[b].name << "\" lies wholly inside the closed surface of \"" << model.bodies[other].name
                     << "\", and a closed mesh is solid (if its inside is free space, a vessel or a room, give the obstacle \"hollow\": true)";
                 break;
             }
-        why << ". Move its start pose, or allow it: \"allow_initial_contact\": [[\"" << model.bodies[bodies.front()].name << "\", \""
+        if (self) {
+            // The SRDF names links as the URDF does, without the robot's "<name>/" prefix.
+            auto link = [&](int body) {
+                const std::string& n = model.bodies[std::size_t(body)].name;
+                const std::string prefix = model.robots[r].name + "/";
+                return n.rfind(prefix, 0) == 0 ? n.substr(prefix.size()) : n;
+            };
+            why << ". Change its start (a start_configuration whose links are apart), or, where the two links may touch, "
+                << "disable the pair in the SRDF (<disable_collisions link1=\"" << link(bodies.front()) << "\" link2=\"" << link(other)
+                << "\" reason=\"...\"/>) or set the robot's \"self_collision\": false";
+        }
+        else
+            why << ". Move its start pose, or allow it: \"allow_initial_contact\": [[\"" << model.bodies[bodies.front()].name << "\", \""
             << model.bodies[other].name << "\"]] (they may then separate, never deepen beyond scene.initial_contact_tolerance), or "
             << "\"allow_contact\" (they may overlap throughout)";
         diag.error("/scene/robots/" + std::to_string(r) + "/start", why.str());

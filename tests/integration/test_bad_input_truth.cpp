@@ -50,6 +50,9 @@ INSTANTIATE_TEST_SUITE_P(
                   "\"allow_initial_contact\": [[\"peg\", \"hole_block\"]] (they may then separate, never deepen"},
         TruthCase{"inside_closed_obstacle.json", "12:7", "\"cube\" lies wholly inside the closed surface of \"room\"",
                   "give the obstacle \"hollow\": true"},
+        TruthCase{"arm_self_collision.json", "6:7", "robot \"arm\" starts in self-collision: its link \"arm/forearm_link\" with its own (body "
+                  "\"arm/shoulder_link\"): ",
+                  "disable the pair in the SRDF (<disable_collisions link1=\"shoulder_link\" link2=\"forearm_link\" reason=\"...\"/>)"},
         TruthCase{"goal_in_collision.json", "15:17", "the goal pose of robot \"peg\" is in collision with \"hole_block\""},
         TruthCase{"medial_axis_budget.json", "40:21", "gives 1.875e+08 voxels, more than max_voxels 4000000; raise voxel_size or max_voxels"},
         TruthCase{"stuck_both.json", "41:20", "give stuck_time (simulated seconds) or stuck_steps, not both"},
