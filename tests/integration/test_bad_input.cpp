@@ -138,7 +138,10 @@ TEST(BadStudyGenerated, AStudyOverTheSizeLimitIsRefusedUnread) {
     std::string path;
     const CliResult r = validateText("large", pegStudy(",\n\"description\": \"" + std::string(17 << 20, 'x') + "\""), &path);
     EXPECT_EQ(r.exitCode, 2) << r.err;
-    EXPECT_NE(r.err.find(path + ": error: study file is 17,826,204 bytes, more than the limit"), std::string::npos) << r.err;
+    // Its size depends on the source folder's path, which the study names: read it back.
+    std::string size = std::to_string(std::filesystem::file_size(path));
+    for (int at = int(size.size()) - 3; at > 0; at -= 3) size.insert(std::size_t(at), ",");
+    EXPECT_NE(r.err.find(path + ": error: study file is " + size + " bytes, more than the limit"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("bytes, more than the limit of 16,777,216 bytes (a study is at most 16 MiB)"), std::string::npos) << r.err;
 }
 
