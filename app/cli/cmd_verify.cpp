@@ -50,6 +50,8 @@ int cmdVerify(const QStringList& args) {
                 "backend \"%s\"\n",
                 rep.states, rep.motions, rep.samples, rep.resolution, model.collision.name.c_str());
     std::printf("resolution: %s\n", rep.resolutionRule.c_str());
+    if (rep.distances || rep.boxQueries)
+        std::printf("pairs proven apart left out of the checks: %zu box tests, %zu exact distances\n", rep.boxQueries, rep.distances);
     for (const auto& e : rep.exemptions) {
         std::printf("allowed initial contact \"%s\" with \"%s\": %.4g mm deep at the start, ", e.bodyA.c_str(), e.bodyB.c_str(),
                     e.initialDepth * 1e3);

@@ -29,6 +29,8 @@ nlohmann::json verificationJson(const VerifyReport& v, bool complete, double wai
                         {"states", v.states},
                         {"motions", v.motions},
                         {"collision_checks", v.samples},
+                        {"distance_queries", v.distances},
+                        {"box_tests", v.boxQueries},
                         {"resolution_m", v.resolution},
                         {"resolution_rule", v.resolutionRule},
                         {"max_penetration_m", v.maxPenetration},

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 
@@ -33,6 +34,15 @@ std::string at(const sdk::Vec3& p) {
 // times the farthest vertex from the origin (`reach`).
 double vertexMotion(double reach, const sdk::Pose& a, const sdk::Pose& b) {
     return (b.position - a.position).norm() + sdk::angleBetween(a.orientation, b.orientation) * reach;
+}
+
+// The same bound for the shortcut's proofs, with the angle from atan2 (acos loses small angles:
+// a turn of 1e-8 rad reads as 0). Every point of the convex hull of a body's vertices moves at
+// most this far from pose a to pose b: |dx + (Rb - Ra) r| <= |dx| + 2 sin(theta/2) |r|.
+double displacement(double reach, const sdk::Pose& a, const sdk::Pose& b) {
+    const sdk::Quat r = a.orientation.conjugate() * b.orientation;
+    const double turn = 2 * std::atan2(r.vec().norm(), std::abs(r.w()));
+    return (b.position - a.position).norm() + turn * reach;
 }
 
 // A chain robot's links between two recorded states, moved through the joint positions
@@ -228,9 +238,397 @@ struct TrajectoryVerifier::Impl {
                 for (const auto& v : model.bodies[i].mesh->vertices) reach[i] = std::max(reach[i], v.norm());
         tolerance = model.initialContactTolerance;
         poses.resize(model.bodies.size());
+        // PROTOPLAN_VERIFY_EXHAUSTIVE (undocumented): every pair at every sample, to compare.
+        shortcut = options.shortcut && std::getenv("PROTOPLAN_VERIFY_EXHAUSTIVE") == nullptr;
+        setUpShortcut();
     }
 
     bool ready() const { return rep.errors.empty(); }
+
+    static std::string between(const TrajectoryState& prev, const TrajectoryState& s, double u) {
+        std::ostringstream w;
+        w << "between steps " << prev.step << " and " << s.step << " (fraction " << u << ")";
+        return w.str();
+    }
+
+    // The motion's sub-samples, every pair tested at every one (VerifyOptions::shortcut false).
+    void motionExhaustive(const TrajectoryState& prev, const TrajectoryState& s, int n) {
+        for (int j = 1; j < n; ++j) {
+            const double u = double(j) / n;
+            for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = sdk::interpolate(prev.poses[i], s.poses[i], u);
+            chains->apply(model, prev, s, u, poses);
+            deformables->apply(world, prev, s, u, poses);
+            world.update(poses);
+            if (check(between(prev, s, u), s.step, prev.time + u * (s.time - prev.time), u)) break;  // one report per motion
+        }
+    }
+
+    // ---- The shortcut (conservative advancement over the same samples) ----
+    //
+    // The samples stay those of the exhaustive check (j / n, n from the fastest point); what
+    // changes is which pairs are tested at each. A pair is left out at a sample when it is
+    // proven apart there. Every point of a rigid body moves at most |dx| + angle * reach (its
+    // farthest vertex from its mesh-frame origin) from one pose to another, so a pair is apart
+    // at a sample when, at some pose of the motion where the pair was at least L apart (its
+    // start, its end, or an earlier sample), the two bodies' points move less than L between that
+    // pose and the sample's. The lower bounds L, cheapest first:
+    //  - the bodies' world boxes, grown by how far each can have moved, do not meet;
+    //  - no triangle's box of one body (the SDK's hierarchy of its mesh) meets the other's box
+    //    grown by L (then every point of the one is more than L from every point of the other);
+    //  - the backend's exact distance (FCL's mesh-mesh distance), where those do not suffice.
+    // A pair with a deforming body, an exempt pair still in contact, or one at distance 0 (or
+    // within the floating-point margin) is tested at every sample, as before. The first sample
+    // at which any pair collides is therefore the same, with the same pairs and contacts: the
+    // verdict and the violations do not change, only the count of collision checks (a sample at
+    // which every pair is proven apart needs none; one that needs some tests only those).
+    bool shortcut = true;
+    std::vector<sdk::BodyPair> pairs;       ///< model.collisionPairs, sorted (the broad phase's order)
+    std::vector<char> pairRigid;            ///< per pair: neither body deforms, both have meshes
+    std::vector<double> pairMargin;         ///< per pair: m, floating-point allowance of its proofs
+    std::vector<int> pairMesh;              ///< per pair: the body whose triangles are asked (the larger mesh)
+    std::vector<sdk::Aabb> localBox;        ///< per body: its vertices' box, mesh frame
+    std::vector<char> jointInterpolated;    ///< per body: a link of a chain moved through its joints
+    // What is known of a pair at a recorded state: apart by at least `lower` (m); `exact`: that is
+    // the backend's distance; `failed`: the triangle test could not show this much.
+    struct Bound {
+        double lower = 0;
+        bool exact = false;
+        double failed = std::numeric_limits<double>::infinity();
+    };
+    std::vector<Bound> boundPrev, boundNext;  ///< per pair, at the previous state / at this one
+    std::vector<std::vector<sdk::Pose>> samplePoses;
+    std::vector<double> fromStart, toEnd;   ///< [j * bodies + i]: bound of body i's motion from sample 0 to j / j to n
+    std::vector<double> sweep;              ///< per body: most it moves from the start over the motion
+    std::vector<sdk::Aabb> boxStart, boxEnd;
+    std::vector<char> due;                  ///< [c * (n + 1) + j]: candidate c must be tested at sample j
+    std::vector<int> candidates;            ///< pairs whose swept boxes meet
+    std::vector<int> remaining;             ///< per candidate: samples still due
+    std::vector<char> tight;                ///< per candidate: an exact distance did not pay off in this motion
+    std::vector<char> moving;               ///< per body: not still over the motion
+
+    void setUpShortcut() {
+        const std::size_t nb = model.bodies.size();
+        localBox.assign(nb, sdk::Aabb{});
+        for (std::size_t i = 0; i < nb; ++i)
+            if (model.bodies[i].mesh)
+                for (const auto& v : model.bodies[i].mesh->vertices) localBox[i].extend(v);
+        jointInterpolated.assign(nb, 0);
+        for (const auto& c : chains->chains)
+            for (const auto& l : c.links) jointInterpolated[std::size_t(l.body)] = 1;
+        pairs = model.collisionPairs;
+        std::sort(pairs.begin(), pairs.end());
+        pairRigid.clear();
+        pairMargin.clear();
+        pairMesh.clear();
+        for (const auto& [a, b] : pairs) {
+            pairRigid.push_back(!deformables->deforms(a) && !deformables->deforms(b) && !localBox[a].empty() &&
+                                !localBox[b].empty() && !model.bodies[a].mesh->triangles.empty() &&
+                                !model.bodies[b].mesh->triangles.empty());
+            pairMargin.push_back(1e-9 * (1 + reach[a] + reach[b]));
+            pairMesh.push_back(pairRigid.back() && model.bodies[a].mesh->triangles.size() > model.bodies[b].mesh->triangles.size() ? a : b);
+        }
+        boundPrev.assign(pairs.size(), Bound{});
+        boundNext.assign(pairs.size(), Bound{});
+        if (!world.capabilities().distance) shortcut = false;
+    }
+
+    bool exemptNow(const sdk::BodyPair& p) const {
+        for (const auto& e : exempt)
+            if (e.pair == p && !e.released) return true;
+        return false;
+    }
+
+    // Whether pair k is at least T apart at the poses `at` (the bodies' world boxes `box` there):
+    // what `bound` knows, else the boxes' gap, else the triangles of one body against the other's
+    // box grown by T. Improves `bound`.
+    bool apartBy(std::size_t k, double T, const std::vector<sdk::Pose>& at, const std::vector<sdk::Aabb>& box, Bound& bound) {
+        if (bound.lower >= T) return true;
+        if (bound.exact || T >= bound.failed) return false;
+        const auto [a, b] = pairs[k];
+        const double gap = box[std::size_t(a)].distance(box[std::size_t(b)]);
+        bound.lower = std::max(bound.lower, gap);
+        if (gap >= T) return true;
+        const int mesh = pairMesh[k], other = mesh == a ? b : a;
+        ++rep.boxQueries;
+        if (!world.surfaceMayMeet(mesh, at[std::size_t(mesh)], box[std::size_t(other)].grown(T))) {
+            bound.lower = T;
+            return true;
+        }
+        bound.failed = T;
+        return false;
+    }
+
+    // Exact distances of pairs `which` (indices into `pairs`) at the world's current poses.
+    sdk::DistanceResult dres;
+    void measure(const std::vector<int>& which, std::vector<Bound>* bounds, std::vector<double>* out) {
+        if (which.empty()) return;
+        sdk::DistanceRequest req;
+        req.nearestPoints = false;
+        for (int k : which) req.pairs.push_back(pairs[std::size_t(k)]);
+        world.distance(req, dres);
+        rep.distances += which.size();
+        for (std::size_t q = 0; q < which.size(); ++q) {
+            const auto& d = dres.pairs[q];
+            const double x = d.penetrating ? 0.0 : d.distance;
+            if (bounds) {
+                Bound& bd = (*bounds)[std::size_t(which[q])];
+                bd.lower = std::max(bd.lower, x);
+                bd.exact = true;
+            }
+            if (out) (*out)[std::size_t(which[q])] = x;
+        }
+    }
+
+    // Whether pair k is more than T apart at sample poses `at`, from the triangles of its larger
+    // mesh against the other body's box there.
+    bool apartAt(std::size_t k, double T, const std::vector<sdk::Pose>& at, const sdk::Aabb& otherBox) {
+        ++rep.boxQueries;
+        return !world.surfaceMayMeet(pairMesh[k], at[std::size_t(pairMesh[k])], otherBox.grown(T));
+    }
+
+    static constexpr int kExactWorth = 6;  ///< due samples a pair must have left to be worth an exact distance
+
+    // The motion from `prev` to `s` in n steps (n > 1). Leaves in stateTest the pairs to test at
+    // `s` (stateKnown), those not proven apart there.
+    std::vector<sdk::BodyPair> stateTest;
+    bool stateKnown = false;
+    void motionShortcut(const TrajectoryState& prev, const TrajectoryState& s, int n) {
+        const std::size_t nb = model.bodies.size();
+        const std::size_t ns = std::size_t(n) + 1;
+        // The sample poses, as the exhaustive check computes them.
+        samplePoses.resize(std::max(samplePoses.size(), ns));
+        samplePoses[0] = prev.poses;
+        samplePoses[std::size_t(n)] = s.poses;
+        for (int j = 1; j < n; ++j) {
+            auto& p = samplePoses[std::size_t(j)];
+            p.resize(nb);
+            const double u = double(j) / n;
+            for (std::size_t i = 0; i < nb; ++i) p[i] = sdk::interpolate(prev.poses[i], s.poses[i], u);
+            chains->apply(model, prev, s, u, p);
+        }
+        fromStart.assign(ns * nb, 0.0);
+        toEnd.assign(ns * nb, 0.0);
+        sweep.assign(nb, 0.0);
+        boxStart.resize(nb);
+        boxEnd.resize(nb);
+        moving.assign(nb, 0);
+        for (std::size_t i = 0; i < nb; ++i) {
+            if (localBox[i].empty()) continue;
+            boxStart[i] = localBox[i].transformed(prev.poses[i]);
+            boxEnd[i] = localBox[i].transformed(s.poses[i]);
+            if (!jointInterpolated[i] && prev.poses[i].position == s.poses[i].position &&
+                prev.poses[i].orientation.coeffs() == s.poses[i].orientation.coeffs())
+                continue;  // still: its samples are its pose up to rounding (the pair margin covers it)
+            moving[i] = 1;
+            for (std::size_t j = 1; j < ns; ++j) {
+                fromStart[j * nb + i] = displacement(reach[i], prev.poses[i], samplePoses[j][i]);
+                toEnd[(j - 1) * nb + i] = displacement(reach[i], samplePoses[j - 1][i], s.poses[i]);
+                sweep[i] = std::max(sweep[i], fromStart[j * nb + i]);
+            }
+        }
+        // Candidates: rigid pairs whose boxes can meet at some sample; the others need nothing.
+        std::vector<int> always;  // pairs tested at every sample
+        candidates.clear();
+        for (std::size_t k = 0; k < pairs.size(); ++k) {
+            const auto [a, b] = pairs[k];
+            if (!pairRigid[k] || exemptNow(pairs[k])) {
+                always.push_back(int(k));
+                continue;
+            }
+            const double m = pairMargin[k];
+            if (!boxStart[std::size_t(a)].grown(sweep[std::size_t(a)] + m).overlaps(boxStart[std::size_t(b)].grown(sweep[std::size_t(b)] + m)))
+                continue;
+            candidates.push_back(int(k));
+        }
+        const std::size_t nc = candidates.size();
+        due.assign(nc * ns, 0);
+        remaining.assign(nc, 0);
+        std::vector<double> fs(ns), te(ns), head(ns), tail(ns + 1);
+        std::vector<int> needStart, needEnd;
+        auto pairMotion = [&](std::size_t k) {
+            const auto [a, b] = pairs[k];
+            const double m = pairMargin[k];
+            for (std::size_t j = 1; j < ns - 1; ++j) {
+                fs[j] = fromStart[j * nb + std::size_t(a)] + fromStart[j * nb + std::size_t(b)] + m;
+                te[j] = toEnd[j * nb + std::size_t(a)] + toEnd[j * nb + std::size_t(b)] + m;
+            }
+        };
+        auto clearBy = [&](std::size_t c, double l0, double l1) {
+            int left = 0;
+            for (std::size_t j = 1; j < ns - 1; ++j) {
+                char& x = due[c * ns + j];
+                if (x && (fs[j] < l0 || te[j] < l1)) x = 0;
+                left += x;
+            }
+            return remaining[c] = left;
+        };
+        for (std::size_t c = 0; c < nc; ++c) {
+            const std::size_t k = std::size_t(candidates[c]);
+            const auto [a, b] = pairs[k];
+            pairMotion(k);
+            // Samples where the boxes, grown by the motion from an end, do not meet.
+            double maxFs = 0, maxTe = 0;
+            int left = 0;
+            for (std::size_t j = 1; j < ns - 1; ++j) {
+                const bool apartFromStart = !boxStart[std::size_t(a)].grown(fs[j]).overlaps(boxStart[std::size_t(b)]);
+                const bool apartFromEnd = !boxEnd[std::size_t(a)].grown(te[j]).overlaps(boxEnd[std::size_t(b)]);
+                if (apartFromStart || apartFromEnd) continue;
+                due[c * ns + j] = 1, ++left;
+                maxFs = std::max(maxFs, fs[j]);
+                maxTe = std::max(maxTe, te[j]);
+            }
+            remaining[c] = left;
+            if (!left) continue;
+            Bound& b0 = boundPrev[k];
+            Bound& b1 = boundNext[k];
+            // The whole motion from one end, else split between the ends where the larger of
+            // the two needs is least.
+            if (apartBy(k, std::nextafter(maxFs, 1.0), prev.poses, boxStart, b0) ||
+                apartBy(k, std::nextafter(maxTe, 1.0), s.poses, boxEnd, b1)) {
+                remaining[c] = 0;
+                std::fill(due.begin() + std::ptrdiff_t(c * ns), due.begin() + std::ptrdiff_t((c + 1) * ns), 0);
+                continue;
+            }
+            head[0] = 0;
+            for (std::size_t j = 1; j < ns - 1; ++j) head[j] = std::max(head[j - 1], due[c * ns + j] ? fs[j] : 0.0);
+            tail[ns - 1] = 0;
+            for (std::size_t j = ns - 1; j-- > 1;) tail[j] = std::max(tail[j + 1], due[c * ns + j] ? te[j] : 0.0);
+            double best = std::numeric_limits<double>::infinity(), t0 = 0, t1 = 0;
+            for (std::size_t split = 0; split < ns - 1; ++split) {  // samples 1..split from the start, the rest from the end
+                const double need0 = head[split], need1 = tail[split + 1];
+                if (std::max(need0, need1) < best) best = std::max(need0, need1), t0 = need0, t1 = need1;
+            }
+            if (t0 > 0) apartBy(k, std::nextafter(t0, 1.0), prev.poses, boxStart, b0);
+            if (t1 > 0) apartBy(k, std::nextafter(t1, 1.0), s.poses, boxEnd, b1);
+            if (clearBy(c, b0.lower, b1.lower) < kExactWorth) continue;
+            if (!b0.exact) needStart.push_back(int(k));
+            if (!b1.exact) needEnd.push_back(int(k));
+        }
+        // Exact distances where the bounds fall short by many samples: at the start (the world
+        // still stands there, as the last state's check left it) and at the end.
+        measure(needStart, &boundPrev, nullptr);
+        if (!needEnd.empty()) {
+            world.update(s.poses);
+            measure(needEnd, &boundNext, nullptr);
+        }
+        if (!needStart.empty() || !needEnd.empty())
+            for (std::size_t c = 0; c < nc; ++c) {
+                const std::size_t k = std::size_t(candidates[c]);
+                if (!remaining[c] || (!boundPrev[k].exact && !boundNext[k].exact)) continue;
+                pairMotion(k);
+                clearBy(c, boundPrev[k].lower, boundNext[k].lower);
+            }
+        // The samples, in order. At each, a pair still due is first shown apart by its
+        // triangles' boxes if it can be, with the largest margin that helps (clearing the
+        // samples after it that it moves less than that from here); else by an exact distance,
+        // where that promises to clear several samples; else it is tested.
+        std::vector<int> exact, ks;
+        std::vector<sdk::BodyPair> test;
+        std::vector<double> dist(pairs.size(), -1);
+        std::vector<double> mv(ns);
+        std::vector<char> tested;
+        tight.assign(nc, 0);
+        for (int j = 1; j < n; ++j) {
+            const auto& pj = samplePoses[std::size_t(j)];
+            tested.assign(nc, 0);
+            exact.clear();
+            bool anyTest = false;
+            for (std::size_t c = 0; c < nc; ++c) {
+                if (!due[c * ns + std::size_t(j)]) continue;
+                const std::size_t k = std::size_t(candidates[c]);
+                const auto [a, b] = pairs[k];
+                const int other = pairMesh[k] == a ? b : a;
+                const double m = pairMargin[k];
+                double full = 0;
+                for (std::size_t q = std::size_t(j); q < ns - 1; ++q) {
+                    if (!due[c * ns + q]) continue;
+                    const auto& pq = samplePoses[q];
+                    mv[q] = (moving[std::size_t(a)] ? displacement(reach[std::size_t(a)], pj[std::size_t(a)], pq[std::size_t(a)]) : 0.0) +
+                            (moving[std::size_t(b)] ? displacement(reach[std::size_t(b)], pj[std::size_t(b)], pq[std::size_t(b)]) : 0.0) + m;
+                    full = std::max(full, mv[q]);
+                }
+                const sdk::Aabb box = localBox[std::size_t(other)].transformed(pj[std::size_t(other)]);
+                double proven = 0;
+                for (double T = std::nextafter(full, 1.0);; T *= 0.25) {
+                    if (T < 4 * m) T = 4 * m;
+                    if (apartAt(k, T, pj, box)) {
+                        proven = T;
+                        break;
+                    }
+                    if (T <= 4 * m) break;
+                }
+                if (proven > 0) {
+                    for (std::size_t q = std::size_t(j); q < ns - 1; ++q)
+                        if (due[c * ns + q] && mv[q] < proven) due[c * ns + q] = 0, --remaining[c];
+                    continue;
+                }
+                if (!tight[c] && remaining[c] >= kExactWorth) exact.push_back(int(c));
+                else tested[c] = 1, anyTest = true;
+            }
+            if (!exact.empty() || anyTest || !always.empty()) {
+                const double u = double(j) / n;
+                if (!always.empty()) deformables->apply(world, prev, s, u, pj);
+                world.update(pj);
+            }
+            if (!exact.empty()) {
+                std::vector<int> which;
+                for (int c : exact) which.push_back(candidates[std::size_t(c)]);
+                measure(which, nullptr, &dist);
+                for (int c : exact) {
+                    const std::size_t k = std::size_t(candidates[std::size_t(c)]);
+                    const auto [a, b] = pairs[k];
+                    const double d = dist[k], m = pairMargin[k];
+                    if (!(d > m)) {
+                        tested[std::size_t(c)] = 1;
+                        tight[std::size_t(c)] = 1;
+                        continue;
+                    }
+                    int cleared = 0;
+                    for (std::size_t q = std::size_t(j); q < ns - 1; ++q) {
+                        char& x = due[std::size_t(c) * ns + q];
+                        if (!x) continue;
+                        const auto& pq = samplePoses[q];
+                        const double move = (moving[std::size_t(a)] ? displacement(reach[std::size_t(a)], pj[std::size_t(a)], pq[std::size_t(a)]) : 0.0) +
+                                            (moving[std::size_t(b)] ? displacement(reach[std::size_t(b)], pj[std::size_t(b)], pq[std::size_t(b)]) : 0.0);
+                        if (move + m >= d) break;
+                        x = 0, --remaining[std::size_t(c)], ++cleared;
+                    }
+                    if (cleared < kExactWorth / 2) tight[std::size_t(c)] = 1;
+                }
+            }
+            ks = always;
+            for (std::size_t c = 0; c < nc; ++c)
+                if (tested[c]) ks.push_back(candidates[c]), due[c * ns + std::size_t(j)] = 0, --remaining[c];
+            if (ks.empty()) continue;
+            std::sort(ks.begin(), ks.end());
+            test.clear();
+            for (int k : ks) test.push_back(pairs[std::size_t(k)]);
+            const double u = double(j) / n;
+            if (check(between(prev, s, u), s.step, prev.time + u * (s.time - prev.time), u, &test)) break;  // one report per motion
+        }
+        // The state at the end: the pairs not shown apart there are tested. Those outside the
+        // candidates are apart (their boxes over the whole motion do not meet).
+        ks = always;
+        for (std::size_t c = 0; c < nc; ++c) {
+            const std::size_t k = std::size_t(candidates[c]);
+            Bound& b1 = boundNext[k];
+            if (b1.lower > pairMargin[k]) continue;
+            const auto [a, b] = pairs[k];
+            const double toHere = fromStart[std::size_t(n) * nb + std::size_t(a)] + fromStart[std::size_t(n) * nb + std::size_t(b)] + pairMargin[k];
+            if (boundPrev[k].lower > toHere) {
+                b1.lower = boundPrev[k].lower - toHere;  // still this far apart
+                continue;
+            }
+            const double guess = std::nextafter(2 * sweep[std::size_t(pairs[k].first)] + 2 * sweep[std::size_t(pairs[k].second)], 1.0);
+            if (apartBy(k, guess, s.poses, boxEnd, b1) || apartBy(k, 4 * pairMargin[k], s.poses, boxEnd, b1)) continue;
+            ks.push_back(int(k));
+        }
+        std::sort(ks.begin(), ks.end());
+        stateTest.clear();
+        for (int k : ks) stateTest.push_back(pairs[std::size_t(k)]);
+        stateKnown = true;
+    }
+
     bool containmentAtSamples = true;
 
     Exempt* exemption(const sdk::BodyPair& p) {
@@ -261,11 +659,22 @@ struct TrajectoryVerifier::Impl {
     // with `where`. True when there was one. Containment is tested at the first state only: after
     // it, samples are finer than any body, so a body getting inside another meets its surface at
     // a sample first.
-    bool check(const std::string& where, std::int64_t step, double time, double fraction) {
+    //
+    // `pairs`: the pairs to test (sorted, as the broad phase reports them); null: every
+    // collision pair through the backend's broad phase. The shortcut passes the pairs it could
+    // not prove apart: the others cannot collide at these poses, so what is found (the pairs,
+    // the deepest contact) is what a test of every pair finds.
+    bool check(const std::string& where, std::int64_t step, double time, double fraction,
+               const std::vector<sdk::BodyPair>* pairs = nullptr) {
+        if (pairs && pairs->empty()) {  // every pair proven apart (an empty request would mean all pairs)
+            res.clear();
+            return false;
+        }
         ++rep.samples;
         sdk::CollisionRequest req;
         req.computeContacts = false;
         req.containment = rep.samples == 1 || containmentAtSamples;
+        if (pairs) req.pairs = *pairs;
         world.collide(req, res);
         std::vector<sdk::BodyPair> bad;
         bool found = false;
@@ -392,23 +801,16 @@ struct TrajectoryVerifier::Impl {
                 if (!deformables->deforms(int(i))) motion = std::max(motion, vertexMotion(reach[i], prev.poses[i], s.poses[i]));
             motion = std::max(motion, deformables->motion(prev, s));
             const int n = std::max(1, int(std::ceil(motion / rep.resolution)));
-            for (int j = 1; j < n; ++j) {
-                const double u = double(j) / n;
-                for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = sdk::interpolate(prev.poses[i], s.poses[i], u);
-                chains->apply(model, prev, s, u, poses);
-                deformables->apply(world, prev, s, u, poses);
-                world.update(poses);
-                std::ostringstream w;
-                w << "between steps " << prev.step << " and " << s.step << " (fraction " << u << ")";
-                if (check(w.str(), s.step, prev.time + u * (s.time - prev.time), u)) break;  // one report per motion
-            }
+            if (shortcut) motionShortcut(prev, s, n);  // for n = 1 too: it finds the pairs to test at s
+            else motionExhaustive(prev, s, n);
         }
         std::ostringstream where;
         where << "step " << s.step << " (t = " << s.time << " s)";
         ++rep.states;
         deformables->apply(world, s, s, 1.0, s.poses);
         world.update(s.poses);
-        check(where.str(), s.step, s.time, 1.0);
+        check(where.str(), s.step, s.time, 1.0, stateKnown ? &stateTest : nullptr);
+        stateKnown = false;
         // An exempt pair apart at a recorded state is enforced from then on.
         for (std::size_t k = 0; k < exempt.size(); ++k) {
             auto& e = exempt[k];
@@ -461,6 +863,8 @@ struct TrajectoryVerifier::Impl {
             }
         }
         previous = s;
+        boundPrev.swap(boundNext);
+        std::fill(boundNext.begin(), boundNext.end(), Bound{});
         spent += std::chrono::steady_clock::now() - t0;
         rep.seconds = std::chrono::duration<double>(spent).count();
         rep.cpuSeconds += threadCpuSeconds() - cpu0;

@@ -35,6 +35,10 @@ struct VerifyOptions {
     double resolution = 0;  ///< m; overrides the rule when > 0
     double jointTolerance = 1e-4;  ///< rad beyond a limit that still counts as within it
     double strainTolerance = 1e-6;  ///< strain beyond a material limit that still counts as within it
+    /// Leave out of a sample's collision test the pairs proven apart there (bounding boxes, or
+    /// a distance at a nearby pose against how far the bodies can move); false: test every pair
+    /// at every sample. The verdict and the violations found are the same either way.
+    bool shortcut = true;
 };
 
 /// One violation, as found (the first of each motion; every state's).
@@ -60,7 +64,9 @@ struct ExemptionOutcome {
 struct VerifyReport {
     std::size_t states = 0;
     std::size_t motions = 0;
-    std::size_t samples = 0;  ///< collision checks made
+    std::size_t samples = 0;  ///< collision checks made (queries of the world, each over the pairs not proven apart)
+    std::size_t distances = 0;   ///< exact pair distances measured for the shortcut
+    std::size_t boxQueries = 0;  ///< triangle-box tests of one body against another's box, for the shortcut
     double resolution = 0;    ///< m
     std::string resolutionRule;  ///< where the resolution came from, one phrase
     std::size_t jointsChecked = 0;  ///< limited joints checked at every state

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 namespace {
 
 using namespace protoplan;
@@ -38,12 +40,18 @@ protected:
 
 TEST_F(Verifier, CleanMotionPasses) {
     for (int i = 0; i <= 10; ++i) state(i, -1 + 0.08 * i);  // stops short of the wall (at x = -0.2)
-    const auto rep = app::verifyTrajectory(model_, traj_, *world_, {});
+    app::VerifyOptions exhaustive;
+    exhaustive.shortcut = false;
+    const auto rep = app::verifyTrajectory(model_, traj_, *world_, exhaustive);
     EXPECT_TRUE(rep.violations.empty());
     EXPECT_EQ(rep.states, 11u);
     EXPECT_EQ(rep.motions, 10u);
     EXPECT_NEAR(rep.resolution, 0.1 * 0.02, 1e-12);  // a tenth of the wall's thickness
     EXPECT_GE(rep.samples, 10u * 0.08 / 0.002);
+    // The shortcut shows the box apart from the wall over every motion: no sample is tested.
+    const auto fast = app::verifyTrajectory(model_, traj_, *world_, {});
+    EXPECT_TRUE(fast.valid());
+    EXPECT_LT(fast.samples, 10u);
 }
 
 TEST_F(Verifier, TunnellingBetweenFreeStatesIsCaught) {
@@ -64,6 +72,189 @@ TEST_F(Verifier, CollidingStateIsCaughtAndMismatchesAreErrors) {
     rep = app::verifyTrajectory(model_, traj_, *world_, {});
     ASSERT_EQ(rep.errors.size(), 1u);
     EXPECT_EQ(rep.errors[0], "body 1 is \"floor\" in the trajectory but \"wall\" in the study");
+}
+
+
+// ---- The shortcut (VerifyOptions::shortcut): pairs proven apart are left out of a sample's
+// test. It must never skip a sample at which a pair collides, and must find what the
+// exhaustive check finds.
+
+sdk::Mesh shifted(sdk::Mesh m, const sdk::Vec3& by) {
+    for (auto& v : m.vertices) v += by;
+    return m;
+}
+
+// Two meshes as one (a slab with a bump on it).
+sdk::Mesh joined(sdk::Mesh a, const sdk::Mesh& b) {
+    const auto base = std::int32_t(a.vertices.size());
+    a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
+    for (auto t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    return a;
+}
+
+sdk::Pose pose(double x, double y, double z, double yaw, double pitch = 0) {
+    sdk::Pose p;
+    p.position = {x, y, z};
+    p.orientation = sdk::Quat(Eigen::AngleAxisd(yaw, sdk::Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, sdk::Vec3::UnitY()));
+    return p;
+}
+
+class Shortcut : public ::testing::Test {
+protected:
+    void SetUp() override { registry_.loadDirectories({PROTOPLAN_PLUGIN_DIR}); }
+    void add(const std::string& name, sdk::Mesh mesh, const sdk::Pose& p, bool robot) {
+        model_.bodies.push_back(protoplan::testing::makeTestBody(name, std::move(mesh), p, robot));
+        traj_.bodies.push_back(name);
+    }
+    void state(std::int64_t step, std::vector<sdk::Pose> poses) {
+        app::TrajectoryState s;
+        s.step = step;
+        s.time = 0.01 * double(step);
+        s.poses = std::move(poses);
+        traj_.states.push_back(std::move(s));
+    }
+    app::VerifyReport verify(bool shortcut) {
+        auto* p = registry_.get<sdk::CollisionProvider>(sdk::ProviderKind::Collision, "fcl");
+        EXPECT_TRUE(p);
+        sdk::Diagnostics d;
+        auto world = p->createWorld(model_, sdk::ParamValues(nlohmann::json{{"containment", true}}), d);
+        app::VerifyOptions o;
+        o.shortcut = shortcut;
+        return app::verifyTrajectory(model_, traj_, *world, o);
+    }
+    // Both checks, which must agree on everything they report but the counts.
+    app::VerifyReport both() {
+        const auto fast = verify(true), full = verify(false);
+        EXPECT_EQ(fast.valid(), full.valid());
+        EXPECT_EQ(fast.violations, full.violations);
+        EXPECT_EQ(fast.details.size(), full.details.size());
+        for (std::size_t i = 0; i < std::min(fast.details.size(), full.details.size()); ++i) {
+            EXPECT_EQ(fast.details[i].step, full.details[i].step);
+            EXPECT_EQ(fast.details[i].fraction, full.details[i].fraction);
+            EXPECT_EQ(fast.details[i].depth, full.details[i].depth);
+        }
+        EXPECT_EQ(fast.resolution, full.resolution);
+        EXPECT_EQ(fast.states, full.states);
+        EXPECT_EQ(fast.motions, full.motions);
+        EXPECT_LE(fast.samples, full.samples);
+        EXPECT_EQ(fast.exemptions.size(), full.exemptions.size());
+        for (std::size_t i = 0; i < std::min(fast.exemptions.size(), full.exemptions.size()); ++i) {
+            EXPECT_EQ(fast.exemptions[i].releasedAt, full.exemptions[i].releasedAt);
+            EXPECT_EQ(fast.exemptions[i].largestGrowth, full.exemptions[i].largestGrowth);
+        }
+        return fast;
+    }
+    app::PluginRegistry registry_;
+    sdk::SceneModel model_;
+    app::Trajectory traj_;
+};
+
+// A small box tunnels through a 2 cm wall between two recorded states, each well clear of it
+// (0.45 m): the distances at the ends do not cover the motion, so its middle is sampled.
+TEST_F(Shortcut, ThinWallBetweenFreeStatesIsNotSkipped) {
+    add("box", sdk::makeBox({0.05, 0.05, 0.05}), at(-0.5), true);
+    add("wall", sdk::makeBox({0.02, 2, 2}), at(0), false);
+    add("far", sdk::makeBox({0.1, 0.1, 0.1}), at(0, 5), false);
+    protoplan::testing::addAllPairs(model_);
+    state(0, {at(-0.5), at(0), at(0, 5)});
+    state(10, {at(-0.48), at(0), at(0, 5)});  // slow: nothing to sample
+    state(20, {at(0.5), at(0), at(0, 5)});
+    state(30, {at(0.52), at(0), at(0, 5)});
+    const auto rep = both();
+    ASSERT_EQ(rep.violations.size(), 1u);
+    EXPECT_EQ(rep.details[0].step, 20);
+    EXPECT_EQ(rep.violations[0].rfind("between steps 10 and 20", 0), 0u) << rep.violations[0];
+    EXPECT_NE(rep.violations[0].find("\"box\" with \"wall\" collide"), std::string::npos) << rep.violations[0];
+    EXPECT_GT(rep.distances + rep.boxQueries, 0u);
+}
+
+// A 1 m bar turns a quarter about its end (its mesh-frame origin, which does not move) and
+// sweeps through a post at 45 degrees; both recorded states are clear of the post. Only the
+// rotation times the bar's reach says it can get there.
+TEST_F(Shortcut, RotationDominatedSwingIsNotSkipped) {
+    add("bar", shifted(sdk::makeBox({1.0, 0.02, 0.02}), {0.5, 0, 0}), pose(0, 0, 0, 0), true);
+    add("post", sdk::makeBox({0.05, 0.05, 0.5}), at(0.5, 0.5), false);
+    protoplan::testing::addAllPairs(model_);
+    state(0, {pose(0, 0, 0, 0), at(0.5, 0.5)});
+    state(1, {pose(0.001, 0, 0, M_PI / 2), at(0.5, 0.5)});
+    const auto rep = both();
+    ASSERT_EQ(rep.violations.size(), 1u);
+    EXPECT_EQ(rep.details[0].step, 1);
+    EXPECT_GT(rep.details[0].fraction, 0.3);
+    EXPECT_LT(rep.details[0].fraction, 0.7);
+    EXPECT_NE(rep.violations[0].find("\"bar\" with \"post\" collide"), std::string::npos) << rep.violations[0];
+}
+
+// The same bar clear of the post by 2 cm at the end of a small turn: its motion is less than
+// the distances at both ends, so the shortcut tests no sample at all; a turn that brings it
+// to the post is caught at the state where it touches.
+TEST_F(Shortcut, ClearMotionNeedsNoSamplesButContactIsFound) {
+    add("bar", shifted(sdk::makeBox({1.0, 0.02, 0.02}), {0.5, 0, 0}), pose(0, 0, 0, 0), true);
+    add("post", sdk::makeBox({0.05, 0.05, 0.5}), at(0.5, 0.5), false);
+    protoplan::testing::addAllPairs(model_);
+    for (int i = 0; i <= 10; ++i) state(i, {pose(0, 0, 0, 0.02 * i), at(0.5, 0.5)});
+    auto rep = both();
+    EXPECT_TRUE(rep.valid());
+    EXPECT_LT(rep.samples, verify(false).samples);
+    traj_.states.clear();
+    for (int i = 0; i <= 40; ++i) state(i, {pose(0, 0, 0, 0.02 * i), at(0.5, 0.5)});
+    rep = both();
+    EXPECT_FALSE(rep.valid());
+}
+
+// An exempt pair (allowed to start in contact) slides along its base at a constant 1 mm
+// overlap, recorded only at the two ends, over a 5 mm bump in the middle: it deepens between
+// samples, never at a recorded state, and must be caught there.
+TEST_F(Shortcut, ExemptPairDeepeningBetweenStatesIsCaught) {
+    const sdk::Mesh slab = shifted(sdk::makeBox({1.0, 0.4, 0.1}), {0, 0, -0.05});
+    const sdk::Mesh bump = shifted(sdk::makeBox({0.1, 0.4, 0.01}), {0, 0, 0});  // top at z = 0.005
+    add("block", shifted(sdk::makeBox({0.1, 0.1, 0.1}), {0, 0, 0.05}), at(-0.3, 0, -0.001), true);
+    add("base", joined(slab, bump), at(0), false);
+    protoplan::testing::addAllPairs(model_);
+    model_.initialContactPairs = {{0, 1}};
+    state(0, {at(-0.3, 0, -0.001), at(0)});
+    state(1, {at(0.3, 0, -0.001), at(0)});
+    const auto rep = both();
+    ASSERT_FALSE(rep.details.empty()) << "the deepening went unseen";
+    EXPECT_EQ(rep.details[0].kind, app::Violation::Kind::Exemption);
+    EXPECT_EQ(rep.details[0].step, 1);
+    EXPECT_LT(rep.details[0].fraction, 1.0);
+    ASSERT_EQ(rep.exemptions.size(), 1u);
+    EXPECT_EQ(rep.exemptions[0].releasedAt, -1);
+}
+
+// Random motions of three boxes and a bar among walls and posts, recorded coarsely, some
+// through obstacles: the shortcut's report equals the exhaustive check's, violation for
+// violation (both() compares them).
+TEST_F(Shortcut, SameVerdictAndViolationsAsExhaustive) {
+    add("a", sdk::makeBox({0.05, 0.05, 0.05}), at(0), true);
+    add("b", sdk::makeBox({0.1, 0.03, 0.03}), at(0), true);
+    add("bar", shifted(sdk::makeBox({0.6, 0.02, 0.02}), {0.3, 0, 0}), at(0), true);
+    add("wall", sdk::makeBox({0.02, 1.5, 1.5}), at(0.4), false);
+    add("post", sdk::makeBox({0.05, 0.05, 1.0}), at(-0.3, 0.3), false);
+    add("floor", sdk::makeBox({3, 3, 0.02}), at(0, 0, -0.3), false);
+    protoplan::testing::addAllPairs(model_);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> x(-0.6, 0.8), y(-0.5, 0.5), z(-0.28, 0.3), turn(-M_PI, M_PI);
+    int invalid = 0, valid = 0;
+    for (int run = 0; run < 12; ++run) {
+        traj_.states.clear();
+        std::vector<sdk::Pose> p = {pose(x(rng), y(rng), z(rng), turn(rng)), pose(x(rng), y(rng), z(rng), turn(rng)),
+                                    pose(x(rng), y(rng), z(rng), turn(rng), 0.3), at(0.4), at(-0.3, 0.3), at(0, 0, -0.3)};
+        for (int i = 0; i < 8; ++i) {
+            state(i * 10, p);
+            const double step = run % 3 == 0 ? 0.02 : 0.15;  // some slow, some coarse
+            for (int k = 0; k < 3; ++k) {
+                std::uniform_real_distribution<double> d(-step, step);
+                p[std::size_t(k)].position += sdk::Vec3(d(rng), d(rng), 0.3 * d(rng));
+                p[std::size_t(k)].orientation = (p[std::size_t(k)].orientation * sdk::Quat(Eigen::AngleAxisd(4 * d(rng), sdk::Vec3::UnitZ()))).normalized();
+            }
+        }
+        const auto rep = both();
+        (rep.valid() ? valid : invalid) += 1;
+    }
+    EXPECT_GT(invalid, 0);
+    EXPECT_GT(valid, 0);
 }
 
 }  // namespace
