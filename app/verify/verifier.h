@@ -17,6 +17,12 @@
 // deepen: each is exempt while its interpenetration — the deepest contact the backend reports —
 // stays within scene.initial_contact_tolerance of what it was at the first state, and is
 // enforced like any pair from the first recorded state at which it is apart.
+//
+// The shortcut (VerifyOptions::shortcut): the samples stay the same, but a sample's query
+// leaves out the pairs proven apart there — by how far each body's points can move (translation
+// plus rotation times reach) against a lower bound of the pair's distance at a nearby pose
+// (boxes, the triangles' boxes of one body, or the backend's exact distance). It finds the same
+// first violation of every motion as a test of every pair; only the count of queries differs.
 
 #include "report/trajectory.h"
 #include "protoplan/collision.h"
