@@ -445,12 +445,18 @@ TEST_F(Chain, AFreeBaseChainFallsFreelyLandsOnTheFloorAndVerifies) {
     ASSERT_TRUE(world) << diag.format();
     // A 0.1 mm resolution (the default, a tenth of the 1 cm link diameter, exceeds a step's
     // motion) makes it sample between the states.
+    // Every pair at every sample (the shortcut would leave out the links it shows apart).
     app::VerifyOptions vo;
     vo.resolution = 1e-4;
+    vo.shortcut = false;
     const auto rep = app::verifyTrajectory(m, r.trajectory, *world, vo);
     ASSERT_TRUE(rep.errors.empty()) << rep.errors.front();
     EXPECT_TRUE(rep.violations.empty()) << rep.violations.size() << " violations, first: " << rep.violations.front();
     EXPECT_GT(rep.samples, st.size() + 100);  // 910 samples for 701 states
+    vo.shortcut = true;
+    const auto fast = app::verifyTrajectory(m, r.trajectory, *world, vo);
+    EXPECT_TRUE(fast.valid());
+    EXPECT_LE(fast.samples, rep.samples);
 }
 
 // goal_attraction's `links` (SPEC 3: the whole body, some links or the end effector), on a free
