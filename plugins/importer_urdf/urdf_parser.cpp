@@ -532,7 +532,16 @@ std::optional<UrdfModel> parseUrdf(const std::string& text, const std::string& f
                        "joint \"" + j.name + "\" mimics joint \"" + j.mimic->joint + "\", which is not defined; the mimic is ignored");
             j.mimic.reset();
         }
-    m.root = linkIndex.at(um->getRoot()->name);
+    // urdfdom's root must be one of the links read from the <robot> element above (a text with a
+    // second <robot> after the first, say, can give it another one).
+    const auto rootLink = um->getRoot();
+    const auto rootIt = rootLink ? linkIndex.find(rootLink->name) : linkIndex.end();
+    if (rootIt == linkIndex.end()) {
+        rd.error(at.line(robot), "the URDF's root link" + (rootLink ? " \"" + rootLink->name + "\"" : std::string()) +
+                                     " is not one of the links of its <robot> element; a URDF is one <robot> element whose links form a tree");
+        return std::nullopt;
+    }
+    m.root = rootIt->second;
     // Every link reachable from the root: urdfdom finds one root, and a cycle elsewhere leaves
     // links unreachable.
     std::vector<bool> seen(m.links.size(), false);

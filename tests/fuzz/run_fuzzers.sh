@@ -29,7 +29,9 @@ for t in "${targets[@]}"; do
   # second in a release build).
   limit=20
   [ "$t" != fuzz_study ] || limit=180
-  if ! "$build/bin/$t" -max_total_time="$seconds" -timeout="$limit" -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 \
+  # A fixed seed (FUZZ_SEED, default 1): the same mutations in the same order on every run, so a
+  # CI run explores what the last one did (as far as its time allows) and a failure reproduces.
+  if ! "$build/bin/$t" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout="$limit" -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 \
         -artifact_prefix="$dir/artifacts/" "$dir/corpus" "$work/seeds/$t" > "$log" 2>&1; then
     echo "$t: FAILED (reproducer in $dir/artifacts/)"; tail -n 60 "$log"; exit 1
   fi

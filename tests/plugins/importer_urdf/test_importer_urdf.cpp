@@ -154,6 +154,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Broken{"box_without_size.urdf", ":5: error: urdfdom rejects the file: Box shape has no size attribute"},
                       Broken{"limit_without_effort.urdf", ":8: error: urdfdom rejects the file: joint limit: no effort"},
                       Broken{"unknown_geometry.urdf", ":5: error: unknown geometry <capsule>; valid: mesh, box, cylinder, sphere"},
+                      // A fuzzer's input (fuzz_urdf): a second <robot> element after the first, whose root
+                      // urdfdom takes from elsewhere (was: std::out_of_range, a crash).
+                      Broken{"second_robot_element.urdf", ":55: error: the URDF's root link \"base\" is not one of the links of its <robot> element"},
                       // urdfdom lets the second joint take the child: our check.
                       Broken{"child_of_two_joints.urdf", ":10: error: link \"b\" is the child of two joints (\"ab\" and \"cb\"); a "
                                                          "URDF is a tree"}),
