@@ -98,9 +98,9 @@ bool checkStart(const sdk::SceneModel& model, sdk::CollisionWorld& world, const 
             }
         if (self) {
             // The SRDF names links as the URDF does, without the robot's "<name>/" prefix.
+            const std::string prefix = model.robots[r].name + "/";  // (a structured binding: not captured, for clang 14)
             auto link = [&](int body) {
                 const std::string& n = model.bodies[std::size_t(body)].name;
-                const std::string prefix = model.robots[r].name + "/";
                 return n.rfind(prefix, 0) == 0 ? n.substr(prefix.size()) : n;
             };
             why << ". Change its start (a start_configuration whose links are apart), or, where the two links may touch, "
