@@ -116,6 +116,19 @@ bool checkStart(const sdk::SceneModel& model, sdk::CollisionWorld& world, const 
     return diag.errorCount() == before;
 }
 
+// The collisions of `pairs` at the world's current poses, the allowed initial contacts left out.
+static sdk::CollisionResult collideBeyondAllowed(const sdk::SceneModel& model, sdk::CollisionWorld& world, std::vector<sdk::BodyPair> pairs) {
+    const auto& allowed = model.initialContactPairs;
+    std::erase_if(pairs, [&](const sdk::BodyPair& p) { return std::find(allowed.begin(), allowed.end(), p) != allowed.end(); });
+    sdk::CollisionResult res;
+    if (pairs.empty()) return res;
+    sdk::CollisionRequest req;
+    req.pairs = std::move(pairs);
+    req.computeContacts = false;
+    world.collide(req, res);
+    return res;
+}
+
 bool checkGoals(const sdk::SceneModel& model, sdk::CollisionWorld& world, const sdk::RunState& state, sdk::Diagnostics& diag) {
     const int before = diag.errorCount();
     std::vector<sdk::Pose> poses = state.poses();
@@ -135,14 +148,8 @@ bool checkGoals(const sdk::SceneModel& model, sdk::CollisionWorld& world, const 
             world.update(poses);
             std::vector<sdk::BodyPair> pairs;
             for (const auto& p : model.collisionPairs)
-                if ((model.bodies[std::size_t(p.first)].robot == int(r) || model.bodies[std::size_t(p.second)].robot == int(r)) &&
-                    std::find(model.initialContactPairs.begin(), model.initialContactPairs.end(), p) == model.initialContactPairs.end())
-                    pairs.push_back(p);
-            sdk::CollisionRequest req;
-            req.pairs = pairs;
-            req.computeContacts = false;
-            sdk::CollisionResult res;
-            if (!pairs.empty()) world.collide(req, res);
+                if (model.bodies[std::size_t(p.first)].robot == int(r) || model.bodies[std::size_t(p.second)].robot == int(r)) pairs.push_back(p);
+            const sdk::CollisionResult res = collideBeyondAllowed(model, world, std::move(pairs));
             if (res.colliding()) {
                 std::size_t n = 0;
                 const sdk::Contact c = deepest(world, res.collidingPairs, n);
@@ -165,15 +172,7 @@ bool checkGoals(const sdk::SceneModel& model, sdk::CollisionWorld& world, const 
             const sdk::Pose goal{robot.goal.position, robot.goal.hasOrientation ? robot.goal.orientation : robot.start.orientation};
             poses[std::size_t(b)] = goal * robot.referenceFrame.inverse();
             world.update(poses);
-            std::vector<sdk::BodyPair> pairs;
-            for (const auto& p : model.pairsOf(b))
-                if (std::find(model.initialContactPairs.begin(), model.initialContactPairs.end(), p) == model.initialContactPairs.end())
-                    pairs.push_back(p);
-            sdk::CollisionRequest req;
-            req.pairs = pairs;
-            req.computeContacts = false;
-            sdk::CollisionResult res;
-            if (!pairs.empty()) world.collide(req, res);
+            const sdk::CollisionResult res = collideBeyondAllowed(model, world, model.pairsOf(b));
             if (res.colliding()) {
                 std::size_t n = 0;
                 const sdk::Contact c = deepest(world, res.collidingPairs, n);

@@ -279,7 +279,9 @@ TEST(BadCommandLine, ABadOutFolderIsRefusedBeforeAnythingRuns) {
     fs::permissions(dir, fs::perms::others_exec | fs::perms::others_read, fs::perm_options::add);
     CliResult u;
     if (::geteuid() == 0) {
-        if (!fs::exists("/usr/bin/setpriv")) GTEST_SKIP() << "running as root without setpriv: cannot make a folder unwritable";
+        // As root every folder is writable: run as nobody. setpriv is util-linux's (essential on
+        // Debian), so its absence is a broken machine, not a reason to pass.
+        ASSERT_TRUE(fs::exists("/usr/bin/setpriv")) << "running as root without /usr/bin/setpriv (util-linux): cannot make a folder unwritable";
         u = runCliWith("/usr/bin/setpriv", {"--reuid=65534", "--regid=65534", "--clear-groups", kProtoplan, "run",
                                             QString::fromStdString(kPegStudy), "--out", QString::fromStdString(locked)},
                        {{"PROTOPLAN_CACHE_DIR", std::nullopt}, {"HOME", QString("/nonexistent")}});
