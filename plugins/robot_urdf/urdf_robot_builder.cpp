@@ -269,8 +269,10 @@ std::optional<sdk::RobotBuild> UrdfRobotBuilder::doBuild(const sdk::RobotBuildRe
     // Positions by URDF joint name, each a movable joint within its limits; mimic joints follow.
     auto jointGoal = [&](const std::vector<std::tuple<std::string, double, std::string, std::string, int>>& entries) {
         std::map<std::string, double> target;
-        for (const auto& [k, x, where, inFile, line] : entries) {
-            auto report = [&](const std::string& m) {
+        for (const auto& entry : entries) {
+            // Named copies: clang 14 (the asan preset's) does not let a lambda capture a structured binding.
+            const auto& [k, x, where, inFile, line] = entry;
+            auto report = [&, where = where, inFile = inFile, line = line](const std::string& m) {
                 if (inFile.empty()) diag.error(where, m);
                 else fileError(diag, where, inFile, line, m);
             };
