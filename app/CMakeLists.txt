@@ -76,6 +76,7 @@ add_library(protoplan_host STATIC
   engine/force_field.cpp
   engine/goal_tracker.cpp
   engine/path_check.cpp
+  engine/recording_world.cpp
   engine/guide_planner.cpp
   engine/run_metrics.cpp
   engine/start_check.cpp

@@ -118,6 +118,7 @@ add_executable(test_app
   app/test_study_loader.cpp
   app/test_plugin_registry.cpp
   app/test_verifier.cpp
+  app/test_recording_world.cpp
   app/test_articulated.cpp
   app/test_chain.cpp
   app/test_chain_tree.cpp

@@ -35,8 +35,8 @@ RunOptions runOptionsOf(const EngineSettings& settings) {
 
 Engine::Engine(const sdk::SceneModel& model, RunComponents& components, const RunOptions& options)
     : model_(model), c_(components), options_(options), maxSteps_(options.maxSteps.value_or(model.simulation.maxSteps)),
-      goals_(model), planner_(model, *components.sampler, *components.collision, options.stop),
-      metrics_(model, *components.collision, options.clearanceEvery) {}
+      goals_(model), loopWorld_(*components.collision), planner_(model, *components.sampler, loopWorld_, options.stop),
+      metrics_(model, loopWorld_, options.clearanceEvery) {}
 
 void Engine::sampleObstacles(double time) {
     for (std::size_t i = 0; i < model_.bodies.size(); ++i) {
@@ -90,8 +90,8 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
             state_.bodies[i].angularVelocity.setZero();
         }
     state_.suspendedPairs = model_.initialContactPairs;
-    if (!checkStart(model_, *c_.collision, state_, diag, log)) return false;
-    if (!checkGoals(model_, *c_.collision, state_, diag)) return false;
+    if (!checkStart(model_, loopWorld_, state_, diag, log)) return false;
+    if (!checkGoals(model_, loopWorld_, state_, diag)) return false;
     if (!checkSamplers(diag)) return false;
     if (options_.checksOnly) return true;
     // Where the scene is: a body a million times its size away has diverged.
@@ -111,7 +111,7 @@ bool Engine::prepare(sdk::Diagnostics& diag, std::vector<std::string>& log) {
     goals_.reset();
     prepareFailure_ = planner_.planStart(state_, goals_, plans_, log);
     if (!prepareFailure_.empty()) return true;
-    c_.collision->update(state_.poses());
+    loopWorld_.update(state_.poses());
     metrics_.preparePairs();
     return true;
 }
@@ -121,7 +121,7 @@ bool Engine::checkSamplers(sdk::Diagnostics& diag) {
     const sdk::NeverTerminate never;
     for (std::size_t r = 0; r < model_.robots.size(); ++r) {
         const auto& robot = model_.robots[r];
-        sdk::SamplerQuery q{model_, int(r), robot.reference(state_.bodies[robot.referenceBody].pose), *c_.collision, state_.rng, never};
+        sdk::SamplerQuery q{model_, int(r), robot.reference(state_.bodies[robot.referenceBody].pose), loopWorld_, state_.rng, never};
         if (std::string why = c_.sampler->check(q); !why.empty()) diag.error(model_.sampler.pointer, why);
     }
     return diag.errorCount() == before;
@@ -133,7 +133,7 @@ void Engine::syncDeformed() {
         const sdk::Pose& pose = state_.bodies[d.body].pose;
         vertexScratch_.resize(d.vertices);
         for (std::size_t i = 0; i < d.vertices; ++i) vertexScratch_[i] = pose.inverseTransformPoint(points[i]);
-        c_.collision->updateVertices(d.body, vertexScratch_);
+        loopWorld_.updateVertices(d.body, vertexScratch_);
     }
 }
 
@@ -144,8 +144,8 @@ void Engine::releaseInitialContacts() {
     req.computeContacts = false;
     sdk::CollisionResult res;
     state_.copyPoses(poses_);
-    c_.collision->update(poses_);
-    c_.collision->collide(req, res);
+    loopWorld_.update(poses_);
+    loopWorld_.collide(req, res);
     for (auto it = state_.suspendedPairs.begin(); it != state_.suspendedPairs.end();) {
         if (std::find(res.collidingPairs.begin(), res.collidingPairs.end(), *it) == res.collidingPairs.end()) {
             result_.initialContactReleases.push_back({*it, state_.step});
@@ -174,7 +174,7 @@ void Engine::record(double residual) {
         const auto& points = state_.robots[d.robot].points;
         s.vertices.emplace_back(points.begin(), points.begin() + std::ptrdiff_t(d.vertices));
     }
-    if (check_) check_->push(s);
+    if (check_) check_->push(s, loopWorld_.knownAt(s.poses));
     if (options_.onRecord) options_.onRecord(result_.trajectory, s);
     result_.trajectory.states.push_back(std::move(s));
 }
@@ -284,13 +284,13 @@ void Engine::begin() {
     check_.reset();
     if (options_.verify && c_.verification) check_ = std::make_unique<PathCheck>(model_, result_.trajectory, *c_.verification, VerifyOptions{});
     record();
-    forces_ = std::make_unique<SoftForceField>(model_, *c_.collision, c_.soft);
+    forces_ = std::make_unique<SoftForceField>(model_, loopWorld_, c_.soft);
     std::vector<const sdk::StepValues*> sources;
     if (auto* v = dynamic_cast<const sdk::StepValues*>(c_.dynamics.get())) sources.push_back(v);
     for (const auto& c : c_.constraints)
         if (auto* v = dynamic_cast<const sdk::StepValues*>(c.get())) sources.push_back(v);
     metrics_.begin(result_, state_, std::move(sources));
-    constraintContext_.emplace(sdk::ConstraintContext{model_, previous_, state_, *c_.collision, model_.simulation.timeStep, points_.get()});
+    constraintContext_.emplace(sdk::ConstraintContext{model_, previous_, state_, loopWorld_, model_.simulation.timeStep, points_.get()});
     solverContext_.emplace(sdk::SolverContext{*constraintContext_, c_.hard});
     failure_ = prepareFailure_;
     capRun_ = 0;

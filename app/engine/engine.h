@@ -13,6 +13,7 @@
 #include "engine/goal_tracker.h"
 #include "engine/guide_planner.h"
 #include "engine/path_check.h"
+#include "engine/recording_world.h"
 #include "engine/run_metrics.h"
 #include "engine/run_result.h"
 
@@ -87,6 +88,9 @@ private:
     std::string prepareFailure_;
     std::vector<RunResult::Plan> plans_;
     GoalTracker goals_;
+    /// The backend's world as the run's components see it (every query of the run goes through
+    /// it, so that it knows what was shown at the current poses).
+    RecordingWorld loopWorld_;
     GuidePlanner planner_;
     RunMetrics metrics_;
     int backtracks_ = 0;

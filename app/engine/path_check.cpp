@@ -16,17 +16,17 @@ PathCheck::~PathCheck() {
     if (thread_.joinable()) thread_.join();
 }
 
-void PathCheck::push(const TrajectoryState& state) {
+void PathCheck::push(const TrajectoryState& state, std::vector<KnownPair> known) {
     {
         std::lock_guard lock(mutex_);
-        queue_.push_back(state);
+        queue_.push_back({state, std::move(known)});
     }
     ready_.notify_one();
 }
 
 void PathCheck::work() {
     for (;;) {
-        TrajectoryState s;
+        Item s;
         {
             std::unique_lock lock(mutex_);
             ready_.wait(lock, [this] { return !queue_.empty() || closed_; });
@@ -34,7 +34,7 @@ void PathCheck::work() {
             s = std::move(queue_.front());
             queue_.pop_front();
         }
-        verifier_.add(s);
+        verifier_.add(s.state, s.known.empty() ? nullptr : &s.known);
     }
 }
 

@@ -28,8 +28,9 @@ public:
     PathCheck(const PathCheck&) = delete;
     PathCheck& operator=(const PathCheck&) = delete;
 
-    /// Hands a recorded state (copied) to the check, in recording order.
-    void push(const TrajectoryState& state);
+    /// Hands a recorded state (copied) to the check, in recording order, with what the loop
+    /// measured of its pairs at exactly its poses (the clearance metric's distances; empty: none).
+    void push(const TrajectoryState& state, std::vector<KnownPair> known = {});
     /// Waits until every state pushed has been checked — or, with `abandon` (an interrupted
     /// run), stops after the state in hand — and returns the report; `complete` says whether
     /// every state was checked.
@@ -43,7 +44,11 @@ private:
     TrajectoryVerifier verifier_;
     std::mutex mutex_;
     std::condition_variable ready_;
-    std::deque<TrajectoryState> queue_;
+    struct Item {
+        TrajectoryState state;
+        std::vector<KnownPair> known;
+    };
+    std::deque<Item> queue_;
     bool closed_ = false, abandon_ = false;
     double wait_ = 0;
     std::thread thread_;

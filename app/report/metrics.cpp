@@ -32,6 +32,7 @@ nlohmann::json verificationJson(const VerifyReport& v, bool complete, double wai
                         {"collision_checks", v.samples},
                         {"distance_queries", v.distances},
                         {"box_tests", v.boxQueries},
+                        {"reused_distances", v.reused},
                         {"resolution_m", v.resolution},
                         {"resolution_rule", v.resolutionRule},
                         {"max_penetration_m", v.maxPenetration},

@@ -612,7 +612,7 @@ struct TrajectoryVerifier::Impl {
         for (std::size_t c = 0; c < nc; ++c) {
             const std::size_t k = std::size_t(candidates[c]);
             Bound& b1 = boundNext[k];
-            if (b1.lower > pairMargin[k]) continue;
+            if (b1.lower > pairMargin[k] || (!stateFree.empty() && stateFree[k])) continue;
             const auto [a, b] = pairs[k];
             const double toHere = fromStart[std::size_t(n) * nb + std::size_t(a)] + fromStart[std::size_t(n) * nb + std::size_t(b)] + pairMargin[k];
             if (boundPrev[k].lower > toHere) {
@@ -785,10 +785,33 @@ struct TrajectoryVerifier::Impl {
         containmentAtSamples = !(rep.resolution <= 0.5 * feature);
     }
 
-    void add(const TrajectoryState& s) {
+    // What the caller's queries showed at this state: bounds of its pairs there (boundNext), and
+    // the pairs a collision test found free there (stateFree), which its test leaves out.
+    std::vector<char> stateFree;
+    void useKnown(const std::vector<KnownPair>& known) {
+        stateFree.assign(pairs.size(), 0);
+        for (const auto& d : known) {
+            const auto it = std::lower_bound(pairs.begin(), pairs.end(), d.pair);
+            if (it == pairs.end() || *it != d.pair) continue;
+            const std::size_t k = std::size_t(it - pairs.begin());
+            if (!pairRigid[k] || exemptNow(d.pair)) continue;
+            bool used = false;
+            if (d.lower > pairMargin[k]) {
+                Bound& b = boundNext[k];
+                if (d.lower > b.lower) b.lower = d.lower;
+                b.exact = b.exact || d.exact;
+                used = true;
+            }
+            if (d.free && (d.containment || !containmentAtSamples)) stateFree[k] = 1, used = true;
+            rep.reused += used;
+        }
+    }
+
+    void add(const TrajectoryState& s, const std::vector<KnownPair>* known) {
         if (!ready()) return;
         const auto t0 = std::chrono::steady_clock::now();
         const double cpu0 = threadCpuSeconds();
+        if (started && shortcut && known) useKnown(*known);
         if (!started) {
             start(s);
             started = true;
@@ -881,6 +904,7 @@ struct TrajectoryVerifier::Impl {
         previous = s;
         boundPrev.swap(boundNext);
         std::fill(boundNext.begin(), boundNext.end(), Bound{});
+        stateFree.clear();
         spent += std::chrono::steady_clock::now() - t0;
         rep.seconds = std::chrono::duration<double>(spent).count();
         rep.cpuSeconds += threadCpuSeconds() - cpu0;
@@ -892,7 +916,7 @@ TrajectoryVerifier::TrajectoryVerifier(const sdk::SceneModel& model, const Traje
     : impl_(std::make_unique<Impl>(model, trajectory, world, options)) {}
 TrajectoryVerifier::~TrajectoryVerifier() = default;
 bool TrajectoryVerifier::ready() const { return impl_->ready(); }
-void TrajectoryVerifier::add(const TrajectoryState& state) { impl_->add(state); }
+void TrajectoryVerifier::add(const TrajectoryState& state, const std::vector<KnownPair>* known) { impl_->add(state, known); }
 const VerifyReport& TrajectoryVerifier::report() const { return impl_->rep; }
 
 VerifyReport verifyTrajectory(const sdk::SceneModel& model, const Trajectory& t, sdk::CollisionWorld& world,

@@ -36,6 +36,17 @@
 
 namespace protoplan::app {
 
+/// What the caller already knows of a pair at a state it hands to TrajectoryVerifier::add(),
+/// from queries of the same backend over the same model at exactly that state's poses (the
+/// planning loop's: its collision tests and clearance distances, app/engine/recording_world.h).
+struct KnownPair {
+    sdk::BodyPair pair{-1, -1};  ///< first < second
+    double lower = 0;            ///< m: the bodies are at least this far apart (0: not known)
+    bool exact = false;          ///< `lower` is the backend's distance()
+    bool free = false;           ///< a collide() of the pair found no collision there
+    bool containment = false;    ///< that collide() tested containment too
+};
+
 /// The most collision checks one motion between two recorded states is sampled with.
 inline constexpr std::int64_t kMaxMotionSamples = 1'000'000;
 
@@ -77,6 +88,7 @@ struct VerifyReport {
     std::size_t samples = 0;  ///< collision checks made (queries of the world, each over the pairs not proven apart)
     std::size_t distances = 0;   ///< exact pair distances measured for the shortcut
     std::size_t boxQueries = 0;  ///< triangle-box tests of one body against another's box, for the shortcut
+    std::size_t reused = 0;      ///< pairs at states left out of a test or bounded by what the caller knew (KnownPair)
     double resolution = 0;    ///< m
     std::string resolutionRule;  ///< where the resolution came from, one phrase
     std::size_t jointsChecked = 0;  ///< limited joints checked at every state
@@ -109,7 +121,10 @@ public:
 
     /// False when the trajectory cannot be checked against the model (see report().errors).
     bool ready() const;
-    void add(const TrajectoryState& state);
+    /// `known` (optional): what the caller's queries showed at exactly `state`'s poses. With the
+    /// shortcut on, a pair they show free or apart is not tested at that state, and a distance
+    /// bounds the motions to and from it; the verdict and the violations are those without.
+    void add(const TrajectoryState& state, const std::vector<KnownPair>* known = nullptr);
     /// The report so far (complete once every state was added).
     const VerifyReport& report() const;
 

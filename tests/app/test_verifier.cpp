@@ -113,17 +113,47 @@ protected:
         s.poses = std::move(poses);
         traj_.states.push_back(std::move(s));
     }
-    app::VerifyReport verify(bool shortcut) {
+    // `known`: the states are handed over with what queries in a world of their own showed
+    // there, as the run hands over its loop's: every other state the exact distances of its
+    // pairs not in contact, the others the pairs a collision test found free.
+    app::VerifyReport verify(bool shortcut, bool known = false) {
         auto* p = registry_.get<sdk::CollisionProvider>(sdk::ProviderKind::Collision, "fcl");
         EXPECT_TRUE(p);
         sdk::Diagnostics d;
-        auto world = p->createWorld(model_, sdk::ParamValues(nlohmann::json{{"containment", true}}), d);
+        const sdk::ParamValues params(nlohmann::json{{"containment", true}});
+        auto world = p->createWorld(model_, params, d);
         app::VerifyOptions o;
         o.shortcut = shortcut;
-        return app::verifyTrajectory(model_, traj_, *world, o);
+        if (!known) return app::verifyTrajectory(model_, traj_, *world, o);
+        auto measuring = p->createWorld(model_, params, d);
+        app::TrajectoryVerifier v(model_, traj_, *world, o);
+        for (std::size_t i = 0; i < traj_.states.size(); ++i) {
+            std::vector<app::KnownPair> k;
+            measuring->update(traj_.states[i].poses);
+            if (i % 2 == 0) {
+                sdk::DistanceRequest req;
+                sdk::DistanceResult res;
+                measuring->distance(req, res);
+                for (const auto& pd : res.pairs)
+                    if (!pd.penetrating) k.push_back({pd.pair, pd.distance, true});
+            } else {
+                sdk::CollisionRequest req;
+                req.containment = true;
+                sdk::CollisionResult res;
+                measuring->collide(req, res);
+                for (const auto& p : model_.collisionPairs)
+                    if (std::find(res.collidingPairs.begin(), res.collidingPairs.end(), p) == res.collidingPairs.end())
+                        k.push_back({p, 0, false, true, true});
+            }
+            v.add(traj_.states[i], k.empty() ? nullptr : &k);
+        }
+        return v.report();
     }
-    // Both checks, which must agree on everything they report but the counts.
+    // The checks, which must agree on everything they report but the counts: every pair at
+    // every sample, the shortcut, the shortcut given distances measured at the states.
     app::VerifyReport both() {
+        const auto reuse = verify(true, true);
+        EXPECT_EQ(reuse.violations, verify(false).violations);
         const auto fast = verify(true), full = verify(false);
         EXPECT_EQ(fast.valid(), full.valid());
         EXPECT_EQ(fast.violations, full.violations);
@@ -255,6 +285,54 @@ TEST_F(Shortcut, SameVerdictAndViolationsAsExhaustive) {
     }
     EXPECT_GT(invalid, 0);
     EXPECT_GT(valid, 0);
+}
+
+// A bar sliding through a square ring with 1 mm of play, 0.9 mm a state: its box is
+// inside the ring's and the ring's faces span it, so the shortcut tests every state — unless
+// it is given the distances the run measured at them (the clearance metric's), which show each
+// state apart: then none is tested but the first, and the verdict is the same.
+TEST_F(Shortcut, DistancesMeasuredAtTheStatesAreReusedNotRetested) {
+    sdk::Mesh ring = shifted(sdk::makeBox({0.05, 0.1, 0.02}), {0, 0, 0.031});
+    ring = joined(ring, shifted(sdk::makeBox({0.05, 0.1, 0.02}), {0, 0, -0.031}));
+    ring = joined(ring, shifted(sdk::makeBox({0.05, 0.02, 0.1}), {0, 0.031, 0}));
+    ring = joined(ring, shifted(sdk::makeBox({0.05, 0.02, 0.1}), {0, -0.031, 0}));
+    // Both turned 45 degrees about the bar's axis, so that no face is axis-aligned.
+    sdk::Pose turned = at(0);
+    turned.orientation = sdk::Quat(Eigen::AngleAxisd(M_PI / 4, sdk::Vec3::UnitX()));
+    add("bar", sdk::makeBox({0.3, 0.04, 0.04}), turned, true);  // 1 mm from each face
+    add("ring", ring, turned, false);
+    protoplan::testing::addAllPairs(model_);
+    for (int i = 0; i <= 20; ++i) {
+        sdk::Pose b = turned;
+        b.position.x() = 0.0009 * i;
+        state(i, {b, turned});
+    }
+    const auto fast = verify(true);
+    EXPECT_TRUE(fast.valid());
+    EXPECT_GE(fast.samples, 21u);
+    auto* p = registry_.get<sdk::CollisionProvider>(sdk::ProviderKind::Collision, "fcl");
+    sdk::Diagnostics d;
+    const sdk::ParamValues params(nlohmann::json{{"containment", true}});
+    auto world = p->createWorld(model_, params, d);
+    auto measuring = p->createWorld(model_, params, d);
+    app::TrajectoryVerifier v(model_, traj_, *world, {});
+    for (const auto& s : traj_.states) {
+        measuring->update(s.poses);
+        sdk::DistanceRequest req;
+        sdk::DistanceResult res;
+        measuring->distance(req, res);
+        ASSERT_EQ(res.pairs.size(), 1u);
+        EXPECT_NEAR(res.pairs[0].distance, 0.001, 1e-9);
+        const std::vector<app::KnownPair> k = {{res.pairs[0].pair, res.pairs[0].distance, true}};
+        v.add(s, &k);
+    }
+    EXPECT_TRUE(v.report().valid());
+    EXPECT_EQ(v.report().samples, 1u);  // the first state, checked in full
+    EXPECT_EQ(v.report().reused, 20u);
+    // The same bar pushed 2 mm into a face at one state: a violation with or without the
+    // distances (the state's distance is 0, so nothing is reused there).
+    traj_.states[10].poses[0].position += turned.orientation * sdk::Vec3(0, 0, 0.002);
+    EXPECT_FALSE(both().valid());
 }
 
 }  // namespace
