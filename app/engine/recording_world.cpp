@@ -77,6 +77,9 @@ void RecordingWorld::doDistance(const sdk::DistanceRequest& request, sdk::Distan
 
 std::vector<KnownPair> RecordingWorld::knownAt(std::span<const sdk::Pose> poses) const {
     std::vector<KnownPair> out;
+    // Only an exact backend's answers are the verifier's whatever the request: an approximate
+    // or conservative one (overlap25d) may answer a pair differently by the way it was asked.
+    if (inner_.capabilities().accuracy != sdk::CollisionAccuracy::Exact) return out;
     if (!placed_ || inner_.stats().updateCalls != innerUpdates_ || deformed_ || poses.size() != poses_.size() || (tested_.empty() && measured_.empty())) return out;
     for (std::size_t i = 0; i < poses.size(); ++i)
         if (poses[i].position != poses_[i].position || poses[i].orientation.coeffs() != poses_[i].orientation.coeffs()) return out;

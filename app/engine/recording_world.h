@@ -27,7 +27,8 @@ public:
     std::vector<std::pair<std::string, double>> phaseSeconds() const override;
 
     /// What the queries since the bodies last moved showed, when the bodies are now at exactly
-    /// `poses` (bit for bit); empty otherwise, or after a mesh deformed. One entry per pair.
+    /// `poses` (bit for bit); empty otherwise, after a mesh deformed, or for a backend whose
+    /// answers are not exact (CollisionAccuracy). One entry per pair.
     std::vector<KnownPair> knownAt(std::span<const sdk::Pose> poses) const;
 
 protected:

@@ -86,6 +86,19 @@ TEST_F(PegRun, VerifyPassesAndCatchesATamperedTrajectory) {
     const CliResult v = runCli({"verify", QString::fromStdString(kPegStudy), QString::fromStdString(out_ + "/trajectory.json")});
     EXPECT_EQ(v.exitCode, 0) << v.out << v.err;
     EXPECT_NE(v.out.find("valid: no collisions"), std::string::npos) << v.out;
+    // The run's own check made the same check, reusing the loop's clearance distances at every
+    // state after the first (clearance every step): one collision query of its own, where
+    // verify, without them, tests the peg in its bore at many states.
+    const auto m = readJson(out_ + "/metrics.json");
+    const auto& check = m["verification"];
+    EXPECT_EQ(check["valid"], true);
+    EXPECT_EQ(check["states"].get<std::size_t>(), m["steps"].get<std::size_t>() + 1);
+    EXPECT_EQ(check["reused_distances"].get<std::size_t>(), m["steps"].get<std::size_t>());
+    EXPECT_EQ(check["collision_checks"].get<std::size_t>(), 1u);
+    const auto at = v.out.find(" collision checks");
+    ASSERT_NE(at, std::string::npos) << v.out;
+    const auto open = v.out.rfind('(', at);
+    EXPECT_GT(std::stoi(v.out.substr(open + 1, at - open - 1)), 100) << v.out;
     // Push the peg 1 mm sideways while it is still in the bore: verify must object.
     auto t = readJson(out_ + "/trajectory.json");
     t["states"][20]["poses"][0][0] = 0.001;
