@@ -3,6 +3,13 @@
 #include <algorithm>
 
 namespace protoplan::app {
+namespace {
+
+bool samePose(const sdk::Pose& a, const sdk::Pose& b) {
+    return a.position == b.position && a.orientation.coeffs() == b.orientation.coeffs();
+}
+
+}  // namespace
 
 RecordingWorld::RecordingWorld(sdk::CollisionWorld& inner) : sdk::CollisionWorld(inner.model()), inner_(inner) {}
 
@@ -16,7 +23,7 @@ void RecordingWorld::moved() {
     measured_.clear();
 }
 
-bool RecordingWorld::inStep() {
+bool RecordingWorld::inSync() {
     if (placed_ && inner_.stats().updateCalls == innerUpdates_) return true;
     placed_ = false;
     moved();
@@ -24,9 +31,7 @@ bool RecordingWorld::inStep() {
 }
 
 void RecordingWorld::doUpdate(std::span<const sdk::Pose> poses) {
-    const bool same = placed_ && inStep() && std::equal(poses.begin(), poses.end(), poses_.begin(), [](const sdk::Pose& a, const sdk::Pose& b) {
-                          return a.position == b.position && a.orientation.coeffs() == b.orientation.coeffs();
-                      });
+    const bool same = placed_ && inSync() && std::equal(poses.begin(), poses.end(), poses_.begin(), samePose);
     if (!same) {
         moved();
         poses_.assign(poses.begin(), poses.end());
@@ -37,9 +42,9 @@ void RecordingWorld::doUpdate(std::span<const sdk::Pose> poses) {
 }
 
 void RecordingWorld::doUpdateBody(int body, const sdk::Pose& pose) {
-    if (placed_ && inStep()) {
+    if (placed_ && inSync()) {
         sdk::Pose& p = poses_[std::size_t(body)];
-        if (p.position != pose.position || p.orientation.coeffs() != pose.orientation.coeffs()) {
+        if (!samePose(p, pose)) {
             moved();
             p = pose;
         }
@@ -56,7 +61,7 @@ void RecordingWorld::doUpdateVertices(int body, std::span<const sdk::Vec3> verti
 }
 
 void RecordingWorld::doCollide(const sdk::CollisionRequest& request, sdk::CollisionResult& result) {
-    const bool known = inStep();
+    const bool known = inSync();
     inner_.collide(request, result);
     if (!known || deformed_ || (request.stopAtFirst && result.colliding())) return;  // untested pairs: unknown
     Tested t;
@@ -68,7 +73,7 @@ void RecordingWorld::doCollide(const sdk::CollisionRequest& request, sdk::Collis
 }
 
 void RecordingWorld::doDistance(const sdk::DistanceRequest& request, sdk::DistanceResult& result) {
-    const bool known = inStep();
+    const bool known = inSync();
     inner_.distance(request, result);
     if (!known || deformed_) return;
     for (const auto& d : result.pairs)
@@ -81,8 +86,7 @@ std::vector<KnownPair> RecordingWorld::knownAt(std::span<const sdk::Pose> poses)
     // or conservative one (overlap25d) may answer a pair differently by the way it was asked.
     if (inner_.capabilities().accuracy != sdk::CollisionAccuracy::Exact) return out;
     if (!placed_ || inner_.stats().updateCalls != innerUpdates_ || deformed_ || poses.size() != poses_.size() || (tested_.empty() && measured_.empty())) return out;
-    for (std::size_t i = 0; i < poses.size(); ++i)
-        if (poses[i].position != poses_[i].position || poses[i].orientation.coeffs() != poses_[i].orientation.coeffs()) return out;
+    if (!std::equal(poses.begin(), poses.end(), poses_.begin(), samePose)) return out;
     auto ordered = [](sdk::BodyPair p) { return sdk::BodyPair{std::min(p.first, p.second), std::max(p.first, p.second)}; };
     for (const auto& t : tested_) {
         const auto& asked = t.pairs.empty() ? model().collisionPairs : t.pairs;

@@ -42,7 +42,7 @@ private:
     void moved();
     /// False (and forgets where the bodies are) when the backend's world was placed other than
     /// through this one since its last placement.
-    bool inStep();
+    bool inSync();
 
     sdk::CollisionWorld& inner_;
     std::vector<sdk::Pose> poses_;  ///< where the bodies are now

@@ -289,10 +289,12 @@ struct TrajectoryVerifier::Impl {
     std::vector<sdk::Aabb> localBox;        ///< per body: its vertices' box, mesh frame
     std::vector<char> jointInterpolated;    ///< per body: a link of a chain moved through its joints
     // What is known of a pair at a recorded state: apart by at least `lower` (m); `exact`: that is
-    // the backend's distance; `failed`: the triangle test could not show this much.
+    // the backend's distance; `failed`: the triangle test could not show this much; `free`: the
+    // caller's collision test found it free there (KnownPair), so the state's test leaves it out.
     struct Bound {
         double lower = 0;
         bool exact = false;
+        bool free = false;
         double failed = std::numeric_limits<double>::infinity();
     };
     std::vector<Bound> boundPrev, boundNext;  ///< per pair, at the previous state / at this one
@@ -612,7 +614,7 @@ struct TrajectoryVerifier::Impl {
         for (std::size_t c = 0; c < nc; ++c) {
             const std::size_t k = std::size_t(candidates[c]);
             Bound& b1 = boundNext[k];
-            if (b1.lower > pairMargin[k] || (!stateFree.empty() && stateFree[k])) continue;
+            if (b1.lower > pairMargin[k] || b1.free) continue;
             const auto [a, b] = pairs[k];
             const double toHere = fromStart[std::size_t(n) * nb + std::size_t(a)] + fromStart[std::size_t(n) * nb + std::size_t(b)] + pairMargin[k];
             if (boundPrev[k].lower > toHere) {
@@ -785,11 +787,8 @@ struct TrajectoryVerifier::Impl {
         containmentAtSamples = !(rep.resolution <= 0.5 * feature);
     }
 
-    // What the caller's queries showed at this state: bounds of its pairs there (boundNext), and
-    // the pairs a collision test found free there (stateFree), which its test leaves out.
-    std::vector<char> stateFree;
+    // What the caller's queries showed at this state, into the bounds of its pairs there.
     void useKnown(const std::vector<KnownPair>& known) {
-        stateFree.assign(pairs.size(), 0);
         for (const auto& d : known) {
             const auto it = std::lower_bound(pairs.begin(), pairs.end(), d.pair);
             if (it == pairs.end() || *it != d.pair) continue;
@@ -802,7 +801,7 @@ struct TrajectoryVerifier::Impl {
                 b.exact = b.exact || d.exact;
                 used = true;
             }
-            if (d.free && (d.containment || !containmentAtSamples)) stateFree[k] = 1, used = true;
+            if (d.free && (d.containment || !containmentAtSamples)) boundNext[k].free = true, used = true;
             rep.reused += used;
         }
     }
@@ -904,7 +903,6 @@ struct TrajectoryVerifier::Impl {
         previous = s;
         boundPrev.swap(boundNext);
         std::fill(boundNext.begin(), boundNext.end(), Bound{});
-        stateFree.clear();
         spent += std::chrono::steady_clock::now() - t0;
         rep.seconds = std::chrono::duration<double>(spent).count();
         rep.cpuSeconds += threadCpuSeconds() - cpu0;
