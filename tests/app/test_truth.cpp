@@ -70,6 +70,32 @@ TEST_F(Truth, ARigidPartThroughAWallIsAnInvalidPath) {
     expectInvalid(load(study), "\"cube\" with \"wall\"");
 }
 
+// Non-penetration told to sample a motion only every 0.5 m steps a fast cube clean through a
+// 1 mm sheet, each recorded state free: the loop's own tests at those states (and its clearance
+// distances) are handed to the run's check, which must still sample the motions and refuse.
+TEST_F(Truth, ACubeTheLoopSteppedThroughASheetIsAnInvalidPathThoughItsStatesAreReused) {
+    shape("sheet.shape.json", R"({"protoplan_shape": 1, "parts": [{"box": {"size": [0.001, 1.0, 1.0]}}]})");
+    shape("cube.shape.json", R"({"protoplan_shape": 1, "parts": [{"box": {"size": [0.04, 0.04, 0.04]}}]})");
+    const nlohmann::json study = {
+        {"protoplan", 1},
+        {"name", "stepped through a sheet"},
+        {"scene",
+         {{"robots",
+           {{{"name", "cube"}, {"mesh", "cube.shape.json"}, {"start", {{"position", {-0.5, 0, 0}}}},
+             {"goal", {{"position", {0.5, 0, 0}}, {"tolerance", 0.01}}}}}},
+          {"obstacles", {{{"name", "sheet"}, {"mesh", "sheet.shape.json"}}}}}},
+        {"constraints",
+         {{{"type", "non_penetration"}, {"max_substep_motion", 0.5}},
+          {{"type", "goal_attraction"}, {"robot", "cube"}, {"stiffness", 1500}, {"damping", 60}, {"max_acceleration", 5000}}}},
+        {"components", {{"dynamics", "rigid"}, {"collision", "fcl"}, {"solver", "gauss_seidel"}}},
+        {"simulation", {{"time_step", 0.01}, {"max_steps", 3000}, {"milestone_tolerance", 0.01}}}};
+    const auto s = load(study);
+    expectInvalid(s, "\"cube\" with \"sheet\"");
+    const app::RunResult r = testing_support::runStudy(s, *registry_);
+    ASSERT_TRUE(r.verification);
+    EXPECT_EQ(r.verification->reused, r.verification->states - 1);  // every state after the first
+}
+
 // A deformable ball whose non-penetration sees its vertices only, pulled over a needle thinner
 // than the gaps between them: the needle pierces its faces.
 TEST_F(Truth, ANeedleBetweenADeformablesVerticesIsAnInvalidPath) {
