@@ -33,13 +33,17 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 namespace {
 
-// The planner with its own generator (a protected rng_, where OMPL has one) seeded.
+// The planner with its own generator (a protected rng_, where OMPL has one) seeded. Cleared
+// when it goes: OMPL 1.6's LazyPRM (and LazyPRMstar) destructor is `= default` and never frees
+// the states of its roadmap (only clear() does), so each plan leaked them (found under asan);
+// clear() frees what any planner holds, and the others free it again harmlessly.
 template <class P>
 class Seeded final : public P {
 public:
     Seeded(const ob::SpaceInformationPtr& si, std::uint32_t seed) : P(si) {
         if constexpr (requires { this->rng_.setLocalSeed(seed); }) this->rng_.setLocalSeed(seed);
     }
+    ~Seeded() override { this->clear(); }
 };
 
 using Factory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&, std::uint32_t)>;
