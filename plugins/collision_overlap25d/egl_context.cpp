@@ -22,8 +22,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <map>
-#include <mutex>
 #include <type_traits>
 #include <vector>
 
@@ -105,7 +103,12 @@ bool hasExtension(const char* list, const char* name) {
 }
 
 // The entry points, loaded once per process; libEGL stays loaded (drivers do not like being
-// unloaded), which is also why nothing here is ever dlclose'd.
+// unloaded), which is also why nothing here is ever dlclose'd — and why a display, once
+// initialised, is never terminated: eglTerminate of the last display makes Mesa's libEGL unload
+// its driver, whose allocations then look leaked to LeakSanitizer (the driver's globals that
+// point at them are unmapped; found by the suite under asan) and which the next context would
+// load and initialise again. A display is one object per device and process, shared by every
+// context on it; eglInitialize on one already initialised only returns its version.
 struct EglApi {
     void* lib = nullptr;
     std::string loadError;  // empty when loaded
@@ -114,7 +117,6 @@ struct EglApi {
     const char* (*QueryString)(EGLDisplay, EGLint) = nullptr;
     EGLDisplay (*GetDisplay)(EGLNativeDisplayType) = nullptr;
     EGLBoolean (*Initialize)(EGLDisplay, EGLint*, EGLint*) = nullptr;
-    EGLBoolean (*Terminate)(EGLDisplay) = nullptr;
     EGLBoolean (*BindAPI)(EGLenum) = nullptr;
     EGLBoolean (*ChooseConfig)(EGLDisplay, const EGLint*, EGLConfig*, EGLint, EGLint*) = nullptr;
     EGLContext (*CreateContext)(EGLDisplay, EGLConfig, EGLContext, const EGLint*) = nullptr;
@@ -125,11 +127,6 @@ struct EglApi {
     EGLBoolean (*QueryDevicesEXT)(EGLint, EGLDeviceEXT*, EGLint*) = nullptr;
     const char* (*QueryDeviceStringEXT)(EGLDeviceEXT, EGLint) = nullptr;
     EGLDisplay (*GetPlatformDisplayEXT)(EGLenum, void*, const EGLint*) = nullptr;
-
-    // Displays initialised by this file and the contexts on each: eglTerminate when the last
-    // of them goes (a display is one object per device and process, shared by all contexts).
-    std::mutex mutex;
-    std::map<EGLDisplay, int> users;
 
     EglApi() {
         lib = dlopen("libEGL.so.1", RTLD_NOW | RTLD_LOCAL);
@@ -149,7 +146,6 @@ struct EglApi {
         sym(QueryString, "eglQueryString");
         sym(GetDisplay, "eglGetDisplay");
         sym(Initialize, "eglInitialize");
-        sym(Terminate, "eglTerminate");
         sym(BindAPI, "eglBindAPI");
         sym(ChooseConfig, "eglChooseConfig");
         sym(CreateContext, "eglCreateContext");
@@ -167,17 +163,6 @@ struct EglApi {
 
     std::string lastError() { return errorText(GetError()); }
 
-    void retain(EGLDisplay d) {
-        std::lock_guard<std::mutex> lock(mutex);
-        ++users[d];
-    }
-    void release(EGLDisplay d) {
-        std::lock_guard<std::mutex> lock(mutex);
-        auto it = users.find(d);
-        if (it == users.end() || --it->second > 0) return;
-        users.erase(it);
-        Terminate(d);
-    }
 };
 
 EglApi& egl() {
@@ -193,7 +178,6 @@ public:
             if (api.GetCurrentContext() == ctx_) api.MakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
             api.DestroyContext(dpy_, ctx_);
         }
-        if (dpy_) api.release(dpy_);
     }
 
     // Initialises `dpy` (already obtained) and creates the context on it; false with the reason.
@@ -205,7 +189,6 @@ public:
             return false;
         }
         dpy_ = dpy;
-        api.retain(dpy_);
         const char* exts = api.QueryString(dpy_, EGL_EXTENSIONS);
         const char* apis = api.QueryString(dpy_, EGL_CLIENT_APIS);
         const char* vendor = api.QueryString(dpy_, EGL_VENDOR);
