@@ -41,6 +41,12 @@ target_compile_features(protoplan_sdk PUBLIC cxx_std_20)
 if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")  # see ProtoplanPlugin.cmake
   target_link_options(protoplan_sdk PRIVATE "LINKER:-z,defs")
 endif()
+if(PROTOPLAN_SANITIZE)
+  # A sanitized SDK (the asan preset) needs the sanitizers' runtimes wherever it is linked; an
+  # out-of-tree plugin or test built against the installed package gets the flag from it (and
+  # must use the same compiler: tests/integration/out_of_tree.sh passes it on).
+  target_link_options(protoplan_sdk INTERFACE -fsanitize=address,undefined)
+endif()
 
 # Qt behind an interface target of its own: only a plugin's generated factory (and the host)
 # include protoplan/qt_plugin.h and so need Qt; algorithm code links protoplan::sdk alone.

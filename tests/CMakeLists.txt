@@ -178,7 +178,7 @@ add_subdirectory(plugins_robot_kind)
 # find_package(protoplan_sdk), load it with --plugin-dir and use it in a study.
 add_test(NAME out_of_tree_plugin
   COMMAND ${CMAKE_COMMAND} -E env bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/out_of_tree.sh
-          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_BUILD_TYPE} ${CMAKE_GENERATOR})
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_BUILD_TYPE} ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
 set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 600)
 
 # The JSON Schema of study files against the shipped studies and the bad-input fixtures.

@@ -160,9 +160,11 @@ ${providers_json}
     target_link_libraries(${name} PRIVATE ${name}_core)
   endif()
   target_link_libraries(${name} PRIVATE protoplan::sdk_qt ${arg_LIBRARIES})
-  # Not under sanitizers: their runtime is linked into the executable, so a shared library
-  # leaves its symbols undefined until it is loaded there.
-  if(NOT arg_TESTING_NO_DEFS AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  # Not under sanitizers (this build's flags, or an installed SDK built with them, whose
+  # target then asks for them): their runtime is linked into the executable, so a shared
+  # library leaves its symbols undefined until it is loaded there.
+  get_target_property(_protoplan_sdk_link protoplan::sdk INTERFACE_LINK_OPTIONS)
+  if(NOT arg_TESTING_NO_DEFS AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=" AND NOT "${_protoplan_sdk_link}" MATCHES "-fsanitize=")
     target_link_options(${name} PRIVATE "LINKER:-z,defs")
   endif()
   if(NOT arg_NO_INSTALL AND DEFINED PROTOPLAN_PLUGIN_INSTALL_DIR)

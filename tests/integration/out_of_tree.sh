@@ -3,15 +3,17 @@
 # sdk/examples/constant_force against it with find_package(protoplan_sdk), run its conformance
 # test (the SDK's soft-constraint suite from the installed protoplan/testing/ headers), load it
 # with --plugin-dir and use it in a study.
-#   out_of_tree.sh BUILD_DIR SOURCE_DIR BUILD_TYPE GENERATOR
+#   out_of_tree.sh BUILD_DIR SOURCE_DIR BUILD_TYPE GENERATOR CXX_COMPILER
+# The example is built with the build's own C++ compiler (under the asan preset, clang: a
+# sanitized SDK links only with the runtimes of the compiler that built it).
 set -euo pipefail
-build=$1 src=$2 type=$3 gen=$4
+build=$1 src=$2 type=$3 gen=$4 cxx=$5
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cmake --install "$build" --prefix "$tmp/prefix" > "$tmp/install.log"
 test -f "$tmp/prefix/lib/cmake/protoplan_sdk/protoplan_sdkConfig.cmake"
 cmake -S "$src/sdk/examples/constant_force" -B "$tmp/build" -G "$gen" \
-      -DCMAKE_BUILD_TYPE="$type" -DCMAKE_PREFIX_PATH="$tmp/prefix" > "$tmp/configure.log"
+      -DCMAKE_BUILD_TYPE="$type" -DCMAKE_PREFIX_PATH="$tmp/prefix" -DCMAKE_CXX_COMPILER="$cxx" > "$tmp/configure.log"
 cmake --build "$tmp/build" > "$tmp/build.log" || { cat "$tmp/build.log"; exit 1; }
 test -f "$tmp/prefix/include/protoplan/testing/constraint_conformance.h"
 # GoogleTest is a requirement of this test suite, so the example's test must have been built.
